@@ -1,0 +1,77 @@
+// lensvp correct IN OUT --k K [...]: one image through the bit-accurate core.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "cli/image_io.h"
+#include "cli/options.h"
+#include "cli/stats_json.h"
+#include "core/correction.h"
+
+namespace lensvp::cli {
+
+namespace {
+struct CorrectOptions {
+  std::string in, out, interp = "cache1", centre, norm = "corner";
+  double k = 0;
+  int frac_bits = 8;
+  bool json = false, force = false;
+};
+}  // namespace
+
+Runner add_correct_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("correct", "correct one image file with the bit-accurate core");
+  auto o = std::make_shared<CorrectOptions>();
+  cmd->add_option("IN", o->in, "input image (any format OpenCV reads), or @pattern for the built-in test pattern")->required();
+  cmd->add_option("OUT", o->out, "corrected image to write (format from its extension)")->required();
+  cmd->add_option("--k", o->k, "normalised distortion parameter k (>= 0; k*r_u^2 < 1 over the image)")->required();
+  cmd->add_option("--interp", o->interp, "interpolator: four | cache1 | cache2")
+      ->check(CLI::IsMember({"four", "cache1", "cache2"}))->capture_default_str();
+  cmd->add_option("--centre", o->centre, "centre of distortion X,Y in pixels (default: image centre)");
+  cmd->add_option("--norm", o->norm, "where r_u^2 = 1: corner (half diagonal) | edge (half width)")
+      ->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
+  cmd->add_option("--frac-bits", o->frac_bits, "fraction bits of the distorted coordinates")
+      ->check(CLI::Range(1, 10))->capture_default_str();
+  cmd->add_flag("--json", o->json, "print the figures as one JSON object");
+  cmd->add_flag("--force", o->force, "overwrite OUT if it exists");
+  return [o] {
+    const cv::Mat in = read_image(o->in);
+    core::CorrectionConfig cfg;
+    cfg.k = o->k;
+    cfg.norm = core::normalisation_from_string(o->norm);
+    cfg.frac_bits = o->frac_bits;
+    if (!o->centre.empty()) std::tie(cfg.centre_x, cfg.centre_y) = parse_centre(o->centre);
+    const auto variant = core::interp_variant_from_string(o->interp);
+    const core::MagnificationLut lut;
+    const auto result = core::correct_image(in, cfg, variant, lut);
+    const auto q = core::compare(result.image, core::reference_remap(in, cfg));
+    write_image(o->out, result.image, o->force);
+
+    nlohmann::json j = interp_counters_json(result.counters);
+    j["psnr_vs_float"] = q.psnr_db;
+    j["max_abs_error_vs_float"] = q.max_abs_error;
+    j["interp"] = o->interp;
+    j["k"] = o->k;
+    j["width"] = in.cols;
+    j["height"] = in.rows;
+    j["channels"] = in.channels();
+    if (o->json) {
+      std::cout << j.dump(2) << "\n";
+      return 0;
+    }
+    const auto& n = result.counters;
+    std::cout << std::fixed << std::setprecision(2) << "corrected " << o->in << " (" << in.cols << "x" << in.rows
+              << ", " << in.channels() << " ch) -> " << o->out << " with k=" << o->k << ", interp " << o->interp
+              << "\n  vs OpenCV float remap: PSNR " << q.psnr_db << " dB, max |error| " << q.max_abs_error
+              << "\n  frame-buffer reads/pixel " << std::setprecision(3) << n.framestore_reads_per_pixel()
+              << " (+" << n.blanking_reads << " in h-blanking, " << n.priming_reads << " priming)"
+              << "\n  three-point pixels " << n.three_point_pixels << ", degraded " << n.degraded_pixels
+              << ", cache alias errors " << n.cache_alias_errors << "\n  scenarios: " << j["scenario_histogram"].dump()
+              << "\n";
+    return 0;
+  };
+}
+
+}  // namespace lensvp::cli

@@ -1,0 +1,19 @@
+// Sub-commands of `lensvp`: each registers its options on the app and runs when chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace lensvp::cli {
+
+// Registers a sub-command; the returned function runs it and gives the exit status.
+using Runner = std::function<int()>;
+Runner add_lut_command(CLI::App& app);
+Runner add_correct_command(CLI::App& app);
+
+// A user-facing error: printed as one line "lensvp: <what>", exit status 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace lensvp::cli

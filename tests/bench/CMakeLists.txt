@@ -1,0 +1,4 @@
+# Speed of the core against OpenCV's remap (Google Benchmark): build/bench_core
+add_executable(bench_core bench_core.cpp)
+target_link_libraries(bench_core PRIVATE lensvp_core benchmark::benchmark)
+set_target_properties(bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

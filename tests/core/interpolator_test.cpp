@@ -1,0 +1,172 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "core/correction.h"
+
+using namespace lensvp::core;
+
+namespace {
+
+// Runs one frame through an interpolator and keeps the per-pixel report.
+template <int C>
+struct Frame {
+  cv::Mat out;
+  std::vector<std::uint8_t> kinds;
+  InterpCounters n;
+};
+
+template <int C>
+Frame<C> run(const cv::Mat& img, double k, InterpVariant v) {
+  CorrectionConfig cfg;
+  cfg.width = img.cols;
+  cfg.height = img.rows;
+  cfg.k = k;
+  static const MagnificationLut lut;
+  const DistortionPipeline pipe(make_pipeline_params(cfg), lut.table().data());
+  const auto coords = pipe.frame();
+  Interpolator<C> it(v, img.cols, img.rows, cfg.frac_bits);
+  MatReader<C> rd{&img};
+  Frame<C> f;
+  f.out.create(img.size(), img.type());
+  f.kinds.resize(coords.size());
+  it.begin_frame();
+  it.prime(coords.data(), img.cols, rd);
+  for (int y = 0; y < img.rows; ++y)
+    it.scanline(coords.data() + std::size_t(y * img.cols), img.cols, f.out.template ptr<std::uint8_t>(y), rd,
+                f.kinds.data() + std::size_t(y * img.cols));
+  f.n = it.counters();
+  return f;
+}
+
+// A busy image: every neighbourhood differs, so a wrong pixel cannot hide.
+cv::Mat noise(int w, int h, int type) {
+  cv::Mat m(h, w, type);
+  cv::RNG rng(12345);
+  rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+  return m;
+}
+
+}  // namespace
+
+class StreamingVsReference : public ::testing::TestWithParam<std::tuple<InterpVariant, double>> {};
+
+TEST_P(StreamingVsReference, BitIdenticalWhereAllFourPointsWereHad) {
+  const auto [variant, k] = GetParam();
+  const cv::Mat img = noise(640, 480, CV_8UC1);
+  const auto ref = run<1>(img, k, InterpVariant::four);
+  const auto got = run<1>(img, k, variant);
+  std::size_t exact = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      if (got.kinds[std::size_t(y * img.cols + x)] != std::uint8_t(PixelKind::exact)) continue;
+      ++exact;
+      ASSERT_EQ(got.out.at<std::uint8_t>(y, x), ref.out.at<std::uint8_t>(y, x)) << "pixel " << x << "," << y;
+    }
+  // The one-bit y-offset aliases now and then (and the wrong pixel is carried on).
+  const std::size_t percent = variant == InterpVariant::cache1 ? 90 : 95;
+  EXPECT_GT(exact, img.total() * percent / 100) << "almost every pixel has all four points";
+  const auto three = std::count(got.kinds.begin(), got.kinds.end(), std::uint8_t(PixelKind::three_point));
+  EXPECT_EQ(std::uint64_t(three), got.n.three_point_pixels);
+}
+
+TEST_P(StreamingVsReference, ExactlyOneFrameBufferReadPerOutputPixel) {
+  const auto [variant, k] = GetParam();
+  const auto got = run<1>(noise(640, 480, CV_8UC1), k, variant);
+  EXPECT_EQ(got.n.output_pixels, 640u * 480u);
+  EXPECT_EQ(got.n.framestore_reads, got.n.output_pixels);
+  EXPECT_EQ(got.n.cache_reads, got.n.output_pixels + 640u);  // + the priming pass
+  EXPECT_EQ(got.n.blanking_reads, 4u * 480u);  // line-start neighbourhood, in h-blanking
+  EXPECT_EQ(got.n.priming_reads, 4u + 640u);   // the first row sent twice
+}
+
+TEST_P(StreamingVsReference, ThreePointOnlyWhereThePreviousNeighbourhoodCannotHelp) {
+  const auto [variant, k] = GetParam();
+  const auto got = run<1>(noise(640, 480, CV_8UC1), k, variant);
+  // Scenario 1 (same neighbourhood) and the line start never need an estimate.
+  EXPECT_EQ(got.n.three_point_by_scenario[1], 0u);
+  EXPECT_EQ(got.n.three_point_by_scenario[kScenarioLineStart], 0u);
+  EXPECT_EQ(got.n.scenario[kScenarioJump], 0u) << "steps stay below one pixel";
+  std::uint64_t sum = 0;
+  for (auto v : got.n.three_point_by_scenario) sum += v;
+  EXPECT_EQ(sum, got.n.three_point_pixels);
+  // In scenario 2 (move right) the cache supplies one right-column pixel and the read the
+  // other: an estimate there only follows an estimated corner carried over.
+  EXPECT_LT(got.n.three_point_by_scenario[2], got.n.scenario[2] / 1000 + 1);
+  // Two corners missing at once is the rare case of an estimate carried into a move.
+  EXPECT_LE(got.n.degraded_pixels, got.n.output_pixels / 100000);
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, StreamingVsReference,
+                         ::testing::Combine(::testing::Values(InterpVariant::cache1, InterpVariant::cache2),
+                                            ::testing::Values(0.05, 0.2, 0.7)),
+                         [](const auto& info) {
+                           return std::string(to_string(std::get<0>(info.param))) + "_k" +
+                                  std::to_string(int(std::get<1>(info.param) * 100));
+                         });
+
+TEST(Interpolator, FourPointReadsFourTimesPerPixel) {
+  const auto got = run<1>(noise(64, 48, CV_8UC1), 0.3, InterpVariant::four);
+  EXPECT_EQ(got.n.framestore_reads, 4u * 64u * 48u);
+  EXPECT_EQ(got.n.cache_reads, 0u);
+}
+
+TEST(Interpolator, TwoRowCacheRemovesAliasingAndMostThreePointPixels) {
+  const cv::Mat img = noise(640, 480, CV_8UC1);
+  for (double k : {0.2, 0.7}) {
+    const auto one = run<1>(img, k, InterpVariant::cache1);
+    const auto two = run<1>(img, k, InterpVariant::cache2);
+    EXPECT_GT(one.n.cache_alias_errors, 0u) << "the one-bit y-offset aliases at k=" << k;
+    EXPECT_EQ(two.n.cache_alias_errors, 0u);
+    EXPECT_LT(two.n.three_point_pixels, one.n.three_point_pixels);
+    // Up-right moves (scenario 6) find the top-left pixel in the second row.
+    EXPECT_LT(two.n.three_point_by_scenario[6], one.n.three_point_by_scenario[6] / 50);
+    const auto ref = run<1>(img, k, InterpVariant::four);
+    EXPECT_GT(compare(two.out, ref.out).psnr_db, compare(one.out, ref.out).psnr_db);
+  }
+}
+
+TEST(Interpolator, ZeroKIsTheIdentityForEveryVariant) {
+  const cv::Mat img = noise(320, 240, CV_8UC3);
+  for (auto v : {InterpVariant::four, InterpVariant::cache1, InterpVariant::cache2}) {
+    const auto got = run<3>(img, 0.0, v);
+    EXPECT_EQ(cv::norm(got.out, img, cv::NORM_INF), 0.0) << to_string(v);
+  }
+}
+
+TEST(Interpolator, RgbChannelsAreIndependent) {
+  // Each channel of an RGB run equals the grey run of that channel alone.
+  const cv::Mat rgb = noise(320, 240, CV_8UC3);
+  std::vector<cv::Mat> planes;
+  cv::split(rgb, planes);
+  for (auto v : {InterpVariant::four, InterpVariant::cache1, InterpVariant::cache2}) {
+    const auto colour = run<3>(rgb, 0.4, v);
+    std::vector<cv::Mat> out;
+    cv::split(colour.out, out);
+    for (int ch = 0; ch < 3; ++ch) {
+      const auto grey = run<1>(planes[std::size_t(ch)], 0.4, v);
+      EXPECT_EQ(cv::norm(out[std::size_t(ch)], grey.out, cv::NORM_INF), 0.0) << to_string(v) << " channel " << ch;
+    }
+  }
+}
+
+TEST(Bilinear, ThreePointFormulaEqualsPlanarPatchSubstitution) {
+  // 2004 eq. 5: (1-xf)A + (xf-yf)B + yf D, evaluated in real numbers.
+  for (int a : {0, 17, 255})
+    for (int b : {3, 128, 250})
+      for (int d : {0, 99, 255})
+        for (int xf = 0; xf < 256; xf += 37)
+          for (int yf = 0; yf < 256; yf += 41) {
+            const int v[4] = {a, b, 0, d};
+            const int c = planar_estimate(kC, v);
+            const double exact = ((256 - xf) * a + (xf - yf) * b + yf * d) / 256.0;
+            const int want = std::clamp(int(std::floor(exact + 0.5)), 0, 255);
+            ASSERT_EQ(bilinear(a, b, c, d, xf, yf, 8), want) << a << " " << b << " " << d << " " << xf << " " << yf;
+          }
+}
+
+TEST(Bilinear, WeightsSumToOne) {
+  for (int xf = 0; xf < 256; ++xf)
+    for (int yf = 0; yf < 256; yf += 5) ASSERT_EQ(bilinear(200, 200, 200, 200, xf, yf, 8), 200);
+}
