@@ -1,1 +1,10 @@
 add_subdirectory(core)
+
+# SystemC models: one folder each, one library for the lot (they are small).
+add_library(lensvp_models STATIC
+  block_ram/bram_geometry.cpp
+  block_ram/block_ram.cpp
+  router/router.cpp
+  control_regs/control_regs.cpp)
+target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
+target_link_libraries(lensvp_models PUBLIC lensvp_core PkgConfig::SYSTEMC)
