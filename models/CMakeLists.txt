@@ -5,6 +5,12 @@ add_library(lensvp_models STATIC
   block_ram/bram_geometry.cpp
   block_ram/block_ram.cpp
   router/router.cpp
-  control_regs/control_regs.cpp)
+  control_regs/control_regs.cpp
+  frame_store/frame_store.cpp
+  video_decoder/frame_source.cpp
+  video_decoder/video_decoder.cpp
+  vga_dac/vga_dac.cpp
+  distortion_pipeline/distortion_unit.cpp
+  interp_cache/interp_unit.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
 target_link_libraries(lensvp_models PUBLIC lensvp_core PkgConfig::SYSTEMC)

@@ -1,5 +1,10 @@
+# The boards: what is instantiated and how it is wired.
+add_library(lensvp_rc100 STATIC rc100/rc100.cpp rc100/boot_master.cpp)
+target_include_directories(lensvp_rc100 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lensvp_rc100 PUBLIC lensvp_models)
+
 # The simulator's entry point: the `lensvp` command.
-add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/image_io.cpp)
+add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/image_io.cpp)
 target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lensvp PRIVATE lensvp_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(lensvp PRIVATE lensvp_rc100 CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(lensvp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

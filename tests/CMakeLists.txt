@@ -9,7 +9,8 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
 # A SystemC test binary: lensvp_add_sc_test(NAME sources... LIBS libs...).  Each test is
 # its own ctest entry (own process), as SystemC elaborates once per process.
-add_library(sc_gtest_main STATIC support/sc_gtest_main.cpp)
+# (an object library: libsystemc's main() needs sc_main linked in, not left in an archive)
+add_library(sc_gtest_main OBJECT support/sc_gtest_main.cpp)
 target_link_libraries(sc_gtest_main PUBLIC GTest::gtest PkgConfig::SYSTEMC)
 function(lensvp_add_sc_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
@@ -25,3 +26,16 @@ add_test(NAME cli.smoke COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> 
 if(LENSVP_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# SystemC models: block RAM (+ its geometry), router, control registers.
+lensvp_add_sc_test(block_ram_tests SOURCES models/block_ram/block_ram_test.cpp models/block_ram/bram_geometry_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(router_tests SOURCES models/router/router_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(control_regs_tests SOURCES models/control_regs/control_regs_test.cpp LIBS lensvp_models)
+# sc_main lives in the static sc_gtest_main, which the linker scans before libsystemc asks
+# for it: name it undefined up front so that the archive member is pulled in.
+foreach(t block_ram_tests router_tests control_regs_tests)
+  target_link_options(${t} PRIVATE "LINKER:--undefined=sc_main")
+endforeach()
+
+# Whole-board runs of the RC100 platform (each test its own process).
+lensvp_add_sc_test(rc100_tests SOURCES platform/rc100_test.cpp LIBS lensvp_rc100)

@@ -22,14 +22,26 @@ inline Split split(std::int32_t q, int frac_bits) {
 //   out = (v + 2^(2F-1)) >> 2F, clamped to 0..255        round half up
 // With C = A + D - B this equals the 2004 paper's three-point formula
 // (1-xf)A + (xf-yf)B + yf D exactly (a polynomial identity), so the three-point path needs
-// no arithmetic of its own.  F <= 10 keeps every intermediate inside 32 bits.
-inline std::uint8_t bilinear(int a, int b, int c, int d, int xf, int yf, int frac_bits) {
+// no arithmetic of its own.
+// Computed as top = A·2^F + (B - A)·xf, v = top·2^F + (bottom - top)·yf: the same integers
+// with three multiplies instead of six.  With corners in -255..510 (an estimate of 8-bit
+// pixels) and F <= 10 every intermediate stays inside 32 bits.
+inline int bilinear_q2f(int a, int b, int c, int d, int xf, int yf, int frac_bits) {
   const int one = 1 << frac_bits;
-  const int top = a * (one - xf) + b * xf;
-  const int bottom = c * (one - xf) + d * xf;
-  const int v = top * (one - yf) + bottom * yf;
+  const int top = a * one + (b - a) * xf;
+  const int bottom = c * one + (d - c) * xf;
+  return top * one + (bottom - top) * yf;
+}
+inline std::uint8_t bilinear(int a, int b, int c, int d, int xf, int yf, int frac_bits) {
+  const int v = bilinear_q2f(a, b, c, d, xf, yf, frac_bits);
   const int out = (v + (1 << (2 * frac_bits - 1))) >> (2 * frac_bits);
   return static_cast<std::uint8_t>(std::clamp(out, 0, 255));
+}
+// All four corners genuine pixels (0..255): v is a convex combination, so the rounded
+// result is 0..255 and needs no clamp.
+inline std::uint8_t bilinear_genuine(int a, int b, int c, int d, int xf, int yf, int frac_bits) {
+  const int v = bilinear_q2f(a, b, c, d, xf, yf, frac_bits);
+  return static_cast<std::uint8_t>((v + (1 << (2 * frac_bits - 1))) >> (2 * frac_bits));
 }
 
 // Planar-patch estimate of the one missing corner from the other three (2004 eq. 4 and

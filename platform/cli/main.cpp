@@ -1,16 +1,19 @@
-// lensvp: the virtual platform's command-line tool.
+// lensvp: the virtual platform's command-line tool.  libsystemc supplies main() and calls
+// sc_main(), so this is the entry point of every sub-command.
 #include <iostream>
+#include <systemc>
 #include <map>
 #include <string>
 
 #include "cli/commands.h"
 
-int main(int argc, char** argv) {
+int sc_main(int argc, char** argv) {
   CLI::App app{"lensvp - virtual platform of FPGA lens-distortion correction hardware"};
   app.require_subcommand(1);
   std::map<std::string, lensvp::cli::Runner> runners;
   runners["lut"] = lensvp::cli::add_lut_command(app);
   runners["correct"] = lensvp::cli::add_correct_command(app);
+  runners["run"] = lensvp::cli::add_run_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

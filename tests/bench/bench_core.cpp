@@ -60,6 +60,22 @@ void core_frame(benchmark::State& state, InterpVariant v, int w, int h) {
   state.SetItemsProcessed(state.iterations() * w * h);
 }
 
+// The 5-stage coordinate pipeline alone, every scanline of a frame.
+void pipeline_frame(benchmark::State& state, int w, int h) {
+  CorrectionConfig cfg;
+  cfg.width = w;
+  cfg.height = h;
+  cfg.k = 0.3;
+  const DistortionPipeline pipe(make_pipeline_params(cfg), lut().table().data());
+  std::vector<Coord> line(static_cast<std::size_t>(w));
+  for (auto _ : state) {
+    for (int y = 0; y < h; ++y) pipe.scanline(y, line.data());
+    benchmark::DoNotOptimize(line.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * w * h);
+}
+
 void opencv_remap(benchmark::State& state, int w, int h, int channels) {
   cv::setNumThreads(1);
   const Setup s = make(w, h, channels);
@@ -83,9 +99,12 @@ BENCHMARK_CAPTURE(interp_grey, cache1_vga_grey, InterpVariant::cache1, 640, 480)
 BENCHMARK_CAPTURE(interp_grey, cache2_vga_grey, InterpVariant::cache2, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_grey, four_vga_grey, InterpVariant::four, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_grey, pipeline_cache1_vga_grey, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pipeline_frame, vga, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(opencv_remap, hd720_rgb, 1280, 720, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache2_hd720_rgb, InterpVariant::cache2, 1280, 720)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_rgb, pipeline_cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_CAPTURE(pipeline_frame, hd720, 1280, 720)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

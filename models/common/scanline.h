@@ -1,0 +1,26 @@
+// What travels with a scanline transaction between the correction units and the DAC.
+// A scanline is one TLM write whose data pointer holds the whole line (coordinates, or
+// pixels); this extension says which line it is and when its pixels can be had.
+#pragma once
+
+#include <cstdint>
+#include <systemc>
+#include <tlm>
+
+namespace lensvp::models {
+
+struct ScanlineExt : tlm::tlm_extension<ScanlineExt> {
+  int frame = 0;              // output frame number
+  int row = 0;                // output row, 0..height-1; -1 = the priming pass (no output)
+  int bank = 0;               // frame-store bank the row is read from
+  sc_core::sc_time start;     // absolute time the unit may start on this line (h-blanking)
+  sc_core::sc_time first_ready;     // absolute time pixel 0 is ready (set by the interpolator)
+  sc_core::sc_time pixel_interval;  // time between consecutive ready pixels
+  int source_frame = -1;      // input frame the pixels came from (-1: nothing decoded yet)
+  bool mixed_source = false;  // rows of more than one input frame were read (a tear)
+
+  tlm::tlm_extension_base* clone() const override { return new ScanlineExt(*this); }
+  void copy_from(const tlm::tlm_extension_base& e) override { *this = static_cast<const ScanlineExt&>(e); }
+};
+
+}  // namespace lensvp::models

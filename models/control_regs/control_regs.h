@@ -1,0 +1,79 @@
+// The correction hardware's control/status register block (map: sw/include/lensvp_regs.h).
+//
+// Bus side: 32-bit registers, 4-byte aligned accesses only, 1 clock cycle each.  Hardware
+// side: the platform reads the configuration with config() (woken by config_changed()) and
+// reports state through set_status_bits()/set_banks()/count_*()/raise().
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_target_socket.h>
+
+#include "common/clock.h"
+#include "lensvp_regs.h"
+
+namespace lensvp::models {
+
+class ControlRegs : public sc_core::sc_module {
+ public:
+  tlm_utils::simple_target_socket<ControlRegs> bus;
+  sc_core::sc_out<bool> irq;  // level: (IRQ_STATUS & IRQ_MASK) != 0
+
+  // The registers as the datapath sees them (fields decoded, no validation beyond the two
+  // checks this block makes itself: INTERP == 3 and ENABLE without a valid LUT).
+  struct Config {
+    bool enable;
+    int interp;      // LENSVP_INTERP_*; 3 is kept as written (STATUS.ERR_CONFIG is set)
+    int swap;        // LENSVP_SWAP_*
+    std::uint32_t k_q16;
+    std::int32_t cx2, cy2;  // half pixels, 0..65535
+    std::uint32_t norm;
+    int norm_shift;  // 0..63
+    bool lut_valid;
+  };
+
+  SC_HAS_PROCESS(ControlRegs);
+  ControlRegs(sc_core::sc_module_name name, Clock clk);
+
+  Config config() const;
+  // Notified (delta) on every bus write to CTRL, K, CENTRE, NORM, NORM_SHIFT or LUT_CTRL.
+  sc_core::sc_event& config_changed() { return config_changed_; }
+
+  // Sets or clears STATUS bits.  An ERR_* bit going 0 -> 1 also raises IRQ ERROR.
+  void set_status_bits(std::uint32_t mask, bool on);
+  void set_banks(int write_bank, int read_bank);
+  void count_in_frame();
+  void count_out_frame();
+  void add_underruns(std::uint32_t n);
+  void count_torn();
+  void count_dropped();
+  // Sets IRQ_STATUS bits (LENSVP_IRQ_*) and updates irq.
+  void raise(std::uint32_t irq_bits);
+
+  // Raw register value by offset, as a bus read would return it (no side effects).
+  std::uint32_t peek(std::uint32_t offset) const;
+
+ private:
+  void b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
+  unsigned int transport_dbg(tlm::tlm_generic_payload& trans);
+  bool decode(std::uint32_t offset, std::uint32_t& value) const;
+  void write_reg(std::uint32_t offset, std::uint32_t value);
+  void write_ctrl(std::uint32_t value);
+  void set_status(std::uint32_t value);
+  void update_irq();
+  void drive_irq();
+
+  Clock clk_;
+  std::uint32_t ctrl_ = 0, status_ = 0, k_ = 0, centre_ = 0, norm_ = 0, norm_shift_ = 0, lut_ctrl_ = 0;
+  std::uint32_t in_frames_ = 0, out_frames_ = 0, underruns_ = 0, torn_ = 0, dropped_ = 0;
+  std::uint32_t irq_status_ = 0, irq_mask_ = 0;
+  std::array<bool, LENSVP_REG_COUNT> ro_write_warned_{};
+  bool irq_level_ = false;
+  sc_core::sc_event irq_changed_;
+  sc_core::sc_event config_changed_;
+};
+
+}  // namespace lensvp::models

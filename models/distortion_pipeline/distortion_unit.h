@@ -1,0 +1,63 @@
+// The 5-stage distortion pipeline of the 2003 paper as a SystemC module, driven by the VGA
+// scan position: it is the scan master of the correction path.  For each output frame it
+// latches the configuration registers and the magnification LUT at vsync (so a change takes
+// effect on the next whole frame), sends the first row twice (priming, in vertical blanking),
+// then for every active row computes the distorted coordinates with the core's
+// DistortionPipeline and sends them as one scanline transaction to the interpolator, timed to
+// start in that row's horizontal blanking.  Each coordinate reads two LUT words (the block
+// RAM's two ports, entries idx and idx+1): booked on the LUT block RAM per line.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/tlm_quantumkeeper.h>
+#include <vector>
+
+#include "block_ram/block_ram.h"
+#include "common/clock.h"
+#include "control_regs/control_regs.h"
+#include "core/mapping.h"
+#include "frame_store/frame_store.h"
+#include "vga_dac/vga_dac.h"
+
+namespace lensvp::models {
+
+class DistortionUnit : public sc_core::sc_module {
+ public:
+  static constexpr int kLatencyClocks = core::DistortionPipeline::kStages;
+
+  tlm_utils::simple_initiator_socket<DistortionUnit> coords_out;
+
+  DistortionUnit(sc_core::sc_module_name name, Clock core_clock, ControlRegs& regs, BlockRam& lut, FrameStore& store,
+                 VgaDac& dac, int frames);
+
+  // Called after each output frame (progress display, interrupts).
+  std::function<void(int frame)> on_frame_done;
+  // Called with the registers latched at each vsync (the board applies variant and policy).
+  std::function<void(const ControlRegs::Config&)> on_latch;
+  int frames_run() const { return frames_run_; }
+  std::uint64_t config_errors() const { return config_errors_; }
+
+ private:
+  void scan();
+  // Latches registers + LUT; returns the parameters to run with (the previous good ones if
+  // the new configuration is refused), or nothing while disabled.
+  std::optional<core::PipelineParams> latch_config();
+  void send(std::vector<core::Coord>& coords, ScanlineExt& ext);
+
+  Clock clk_;
+  ControlRegs& regs_;
+  BlockRam& lut_;
+  FrameStore& store_;
+  VgaDac& dac_;
+  int frames_;
+  tlm_utils::tlm_quantumkeeper qk_;
+  std::vector<std::uint16_t> lut_latch_;
+  std::optional<core::PipelineParams> good_;
+  int frames_run_ = 0;
+  std::uint64_t config_errors_ = 0;
+};
+
+}  // namespace lensvp::models

@@ -1,0 +1,158 @@
+#include "frame_store/frame_store.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+namespace lensvp::models {
+
+using sc_core::sc_time;
+
+const char* to_string(SwapPolicy p) { return p == SwapPolicy::immediate ? "immediate" : "vsync"; }
+
+SwapPolicy swap_policy_from_string(const std::string& s) {
+  if (s == "immediate") return SwapPolicy::immediate;
+  if (s == "vsync") return SwapPolicy::vsync;
+  throw std::invalid_argument("swap policy '" + s + "' is not one of: immediate, vsync");
+}
+
+sc_time SramPort::reserve(int initiator, sc_time start, std::uint64_t cycles, sc_time* waited) {
+  const sc_time len = clk_.cycles(cycles);
+  sc_time begin = start;
+  // Intervals ending before `start` can no longer matter for this or later bookings of
+  // the same initiator; keep a short history for the other (up to a quantum behind).
+  auto it = std::lower_bound(recent_.begin(), recent_.end(), start,
+                             [](const Interval& iv, const sc_time& t) { return iv.end <= t; });
+  // Walk the bookings overlapping [begin, begin+len) and push past each.  Waiting behind
+  // another initiator is a conflict; behind one's own earlier burst it is just queueing.
+  sc_time foreign_wait;
+  for (; it != recent_.end() && it->begin < begin + len; ++it)
+    if (it->end > begin) {
+      if (it->initiator != initiator) foreign_wait += it->end - begin;
+      begin = it->end;
+    }
+  sc_time wait = begin - start;
+  if (foreign_wait > sc_core::SC_ZERO_TIME) {
+    ++conflicts_;
+    conflict_cycles_ += clk_.cycles_in(foreign_wait);
+  }
+  if (waited) *waited = wait;
+  const Interval iv{begin, begin + len, initiator};
+  recent_.insert(std::upper_bound(recent_.begin(), recent_.end(), iv,
+                                  [](const Interval& a, const Interval& b) { return a.begin < b.begin; }),
+                 iv);
+  // Prune: nothing that ended more than 64 bookings ago (a few lines) is looked at again.
+  if (recent_.size() > 128) recent_.erase(recent_.begin(), recent_.begin() + 64);
+  busy_cycles_ += cycles;
+  return begin + len;
+}
+
+FrameStore::FrameStore(sc_core::sc_module_name name, int width, int height, int channels, Clock sram_clock,
+                       SwapPolicy policy)
+    : sc_module(name), write_port("write_port"), read_port("read_port"), w_(width), h_(height), c_(channels),
+      clk_(sram_clock), policy_(policy) {
+  if (std::uint64_t(width) * height * channels > kBankStride)
+    throw std::invalid_argument("frame store: a frame does not fit a 1 MiB bank");
+  for (int b = 0; b < 2; ++b) {
+    banks_.emplace_back(clk_);
+    banks_.back().data.assign(std::size_t(width) * height * channels, 0);
+    banks_.back().row_frame.assign(std::size_t(height), -1);
+  }
+  write_port.register_b_transport(this, &FrameStore::b_transport_write);
+  read_port.register_b_transport(this, &FrameStore::b_transport_read);
+  read_port.register_get_direct_mem_ptr(this, &FrameStore::get_dmi);
+  write_port.register_transport_dbg(this, &FrameStore::transport_dbg);
+  read_port.register_transport_dbg(this, &FrameStore::transport_dbg);
+}
+
+void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& delay) {
+  const std::uint64_t addr = gp.get_address();
+  const int bank = int(addr / kBankStride);
+  const std::uint64_t off = addr % kBankStride;
+  const std::uint64_t len = gp.get_data_length();
+  if (bank > 1 || off + len > banks_[0].data.size()) {
+    gp.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    return;
+  }
+  if (len % std::uint64_t(c_) || off % std::uint64_t(c_) || gp.get_byte_enable_ptr()) {
+    gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+    return;
+  }
+  Bank& b = banks_[std::size_t(bank)];
+  const std::uint64_t pixels = len / std::uint64_t(c_);
+  sc_time waited;
+  const sc_time start = sc_core::sc_time_stamp() + delay;
+  const sc_time end = b.port.reserve(who, start, pixels, &waited);
+  if (gp.get_command() == tlm::TLM_IGNORE_COMMAND) {
+    // Timing only: a DMI reader booking the port cycles of the reads it made.
+  } else if (gp.is_write()) {
+    std::memcpy(b.data.data() + off, gp.get_data_ptr(), len);
+    b.pixels_written += pixels;
+    // Rows written carry the input frame being written (tearing is judged from them).
+    const int first_row = int(off / (std::uint64_t(w_) * c_));
+    const int last_row = int((off + len - 1) / (std::uint64_t(w_) * c_));
+    for (int r = first_row; r <= last_row; ++r) b.row_frame[std::size_t(r)] = writing_frame_;
+  } else {
+    std::memcpy(gp.get_data_ptr(), b.data.data() + off, len);
+  }
+  delay = end - sc_core::sc_time_stamp();
+  gp.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+bool FrameStore::get_dmi(tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi) {
+  // Read-only DMI onto one whole bank; the user books its port cycles with reserve().
+  const int bank = int(gp.get_address() / kBankStride);
+  if (bank > 1) return false;
+  dmi.allow_read();
+  dmi.set_dmi_ptr(banks_[std::size_t(bank)].data.data());
+  dmi.set_start_address(std::uint64_t(bank) * kBankStride);
+  dmi.set_end_address(std::uint64_t(bank) * kBankStride + banks_[0].data.size() - 1);
+  dmi.set_read_latency(clk_.period());
+  return true;
+}
+
+unsigned FrameStore::transport_dbg(tlm::tlm_generic_payload& gp) {
+  const std::uint64_t addr = gp.get_address();
+  const int bank = int(addr / kBankStride);
+  const std::uint64_t off = addr % kBankStride;
+  if (bank > 1 || off >= banks_[0].data.size()) return 0;
+  const unsigned n = unsigned(std::min<std::uint64_t>(gp.get_data_length(), banks_[0].data.size() - off));
+  std::uint8_t* mem = banks_[std::size_t(bank)].data.data() + off;
+  if (gp.is_write()) std::memcpy(mem, gp.get_data_ptr(), n);
+  else std::memcpy(gp.get_data_ptr(), mem, n);
+  return n;
+}
+
+void FrameStore::begin_input_frame(int id) { writing_frame_ = id; }
+
+void FrameStore::end_input_frame(int id, sc_time t) {
+  Bank& done = banks_[std::size_t(write_bank_)];
+  done.frame = id;
+  done.completed = t;
+  if (policy_ == SwapPolicy::immediate) {
+    std::swap(write_bank_, read_bank_);  // the display reads the new bank from its next line
+    ++swaps_;
+  } else {
+    pending_bank_ = write_bank_;
+    write_bank_ = -1;  // nothing free until the display takes the pending bank
+  }
+}
+
+int FrameStore::begin_output_frame(sc_time) {
+  if (policy_ == SwapPolicy::vsync && pending_bank_ >= 0) {
+    write_bank_ = read_bank_;
+    read_bank_ = pending_bank_;
+    pending_bank_ = -1;
+    ++swaps_;
+  }
+  return read_bank_;
+}
+
+int FrameStore::bank_for_line(sc_time) { return read_bank_; }
+
+FrameStore::BankStats FrameStore::bank_stats(int bank) const {
+  const Bank& b = banks_[std::size_t(bank)];
+  return {b.port.busy_cycles(), b.port.conflicts(), b.port.conflict_cycles(), b.pixels_written};
+}
+
+}  // namespace lensvp::models

@@ -1,0 +1,131 @@
+// Dual-bank frame store: two banks of single-port synchronous SRAM (RC100, 2003 §3.2.2).
+//
+// One access per clock per bank.  The decoder writes one bank while the display side reads
+// the other; the roles swap per input frame according to a swap policy:
+//   immediate  the paper's: roles swap at the end of each decoded frame, the display reads
+//              the new bank from its next line on (mid-frame: the output frame tears);
+//   vsync      the display takes the new bank at its next vsync; until then neither bank is
+//              free, and an input frame that starts meanwhile is dropped (never tears; costs
+//              dropped input frames and up to one output frame of latency).
+//
+// Bus view (both target sockets): bank b at b * kBankStride, pixel (x, y) of C bytes at
+// (y * width + x) * C.  A transaction of n pixels is a burst of n SRAM cycles on that bank's
+// port; a burst that finds the port busy waits (counted as a conflict, timed).
+// The reading side uses DMI for the data and books its port cycles with reserve().
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <tlm>
+#include <tlm_utils/simple_target_socket.h>
+#include <vector>
+
+#include "common/clock.h"
+
+namespace lensvp::models {
+
+enum class SwapPolicy { immediate, vsync };
+const char* to_string(SwapPolicy p);
+SwapPolicy swap_policy_from_string(const std::string& s);
+
+// Occupancy of one single-port SRAM: busy intervals in simulated time, so that accesses
+// from initiators that run ahead of each other (temporal decoupling) are still arbitrated
+// in time order of their start.
+class SramPort {
+ public:
+  explicit SramPort(Clock clk) : clk_(clk) {}
+  // Books `cycles` consecutive cycles starting no earlier than `start`; returns the end.
+  // If another initiator holds the port then, the burst waits: `waited` gets that time.
+  sc_core::sc_time reserve(int initiator, sc_core::sc_time start, std::uint64_t cycles, sc_core::sc_time* waited);
+
+  std::uint64_t busy_cycles() const { return busy_cycles_; }
+  std::uint64_t conflicts() const { return conflicts_; }
+  std::uint64_t conflict_cycles() const { return conflict_cycles_; }
+
+ private:
+  struct Interval {
+    sc_core::sc_time begin, end;
+    int initiator;
+  };
+  Clock clk_;
+  std::vector<Interval> recent_;  // sorted by begin, pruned behind the oldest start seen
+  std::uint64_t busy_cycles_ = 0;
+  std::uint64_t conflicts_ = 0, conflict_cycles_ = 0;  // bursts that waited for another initiator
+};
+
+class FrameStore : public sc_core::sc_module {
+ public:
+  static constexpr std::uint64_t kBankStride = 0x100000;  // 1 MiB per bank
+  enum Initiator { kDecoder = 0, kDisplay = 1 };
+
+  tlm_utils::simple_target_socket<FrameStore> write_port;  // decoder side
+  tlm_utils::simple_target_socket<FrameStore> read_port;   // display side
+
+  FrameStore(sc_core::sc_module_name name, int width, int height, int channels, Clock sram_clock,
+             SwapPolicy policy);
+
+  int width() const { return w_; }
+  int height() const { return h_; }
+  int channels() const { return c_; }
+  SwapPolicy policy() const { return policy_; }
+  void set_policy(SwapPolicy p) { policy_ = p; }
+  const std::uint8_t* bank_data(int bank) const { return banks_[std::size_t(bank)].data.data(); }
+
+  // Port booking for a DMI user (the interpolator's reads of a line).
+  sc_core::sc_time reserve(int bank, Initiator who, sc_core::sc_time start, std::uint64_t cycles,
+                           sc_core::sc_time* waited) {
+    return banks_[std::size_t(bank)].port.reserve(who, start, cycles, waited);
+  }
+
+  // Bank roles (the FPGA's bank multiplexer).
+  int write_bank() const { return write_bank_; }
+  int read_bank() const { return read_bank_; }
+  // The bank the decoder may write a new input frame into, or -1 (vsync policy, none free).
+  int free_bank() const { return write_bank_; }
+  // The decoder starts writing input frame `id`: rows it writes are tagged with it.
+  void begin_input_frame(int id);
+  // The decoder finished input frame `id` (in the write bank) at time t.
+  void end_input_frame(int id, sc_core::sc_time t);
+  // The display starts an output frame (vsync) at time t; returns the bank it reads.
+  int begin_output_frame(sc_core::sc_time t);
+  // The bank the display reads for a line starting at t (immediate swaps apply per line).
+  int bank_for_line(sc_core::sc_time t);
+  // Input frame id held by each row of a bank (-1: never written) and when it was completed.
+  int row_frame(int bank, int row) const { return banks_[std::size_t(bank)].row_frame[std::size_t(row)]; }
+  int bank_frame(int bank) const { return banks_[std::size_t(bank)].frame; }
+  sc_core::sc_time frame_completed_at(int bank) const { return banks_[std::size_t(bank)].completed; }
+
+  struct BankStats {
+    std::uint64_t busy_cycles, conflicts, conflict_cycles, pixels_written;
+  };
+  BankStats bank_stats(int bank) const;
+  std::uint64_t swaps() const { return swaps_; }
+
+ private:
+  struct Bank {
+    explicit Bank(Clock clk) : port(clk) {}
+    std::vector<std::uint8_t> data;
+    std::vector<int> row_frame;
+    int frame = -1;  // last completed input frame in this bank
+    sc_core::sc_time completed;
+    SramPort port;
+    std::uint64_t pixels_written = 0;
+  };
+
+  void b_transport(int who, tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
+  void b_transport_write(tlm::tlm_generic_payload& gp, sc_core::sc_time& d) { b_transport(kDecoder, gp, d); }
+  void b_transport_read(tlm::tlm_generic_payload& gp, sc_core::sc_time& d) { b_transport(kDisplay, gp, d); }
+  bool get_dmi(tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi);
+  unsigned transport_dbg(tlm::tlm_generic_payload& gp);
+
+  int w_, h_, c_;
+  Clock clk_;
+  SwapPolicy policy_;
+  std::vector<Bank> banks_;
+  int write_bank_ = 0, read_bank_ = 1;
+  int pending_bank_ = -1;  // vsync policy: completed bank waiting for the display
+  std::uint64_t swaps_ = 0;
+  int writing_frame_ = -1;
+};
+
+}  // namespace lensvp::models

@@ -1,0 +1,67 @@
+#include "video_decoder/frame_source.h"
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "core/correction.h"
+
+namespace lensvp::models {
+
+cv::Rect capture_window(int width, int height) {
+  if (width > kPalActiveWidth || height > kPalActiveHeight)
+    throw std::invalid_argument("capture window larger than the PAL active area 720x576");
+  return {(kPalActiveWidth - width) / 2, (kPalActiveHeight - height) / 2, width, height};
+}
+
+FrameSource::FrameSource(const std::string& spec) : spec_(spec) {
+  if (spec.empty() || spec == "@pattern") {
+    description_ = "built-in test pattern (moving marker)";
+    return;
+  }
+  if (!std::filesystem::exists(spec)) throw std::invalid_argument("input '" + spec + "': no such file");
+  cv::Mat img = cv::imread(spec, cv::IMREAD_COLOR);
+  if (!img.empty()) {
+    still_ = fit_to_pal(img);
+    description_ = "image " + spec + " (" + std::to_string(img.cols) + "x" + std::to_string(img.rows) + ")";
+    return;
+  }
+  video_ = std::make_unique<cv::VideoCapture>(spec);
+  cv::Mat first;
+  if (!video_->isOpened() || !video_->read(first) || first.empty())
+    throw std::invalid_argument("input '" + spec + "': neither an image nor a video OpenCV can decode");
+  video_->set(cv::CAP_PROP_POS_FRAMES, 0);
+  description_ = "video " + spec + " (" + std::to_string(first.cols) + "x" + std::to_string(first.rows) + ")";
+}
+
+cv::Mat FrameSource::fit_to_pal(const cv::Mat& picture) const {
+  cv::Mat bgr;
+  if (picture.channels() == 1) cv::cvtColor(picture, bgr, cv::COLOR_GRAY2BGR);
+  else if (picture.channels() == 4) cv::cvtColor(picture, bgr, cv::COLOR_BGRA2BGR);
+  else bgr = picture;
+  // Display aspect 4:3 fills the raster; square-pixel pictures keep their shape.
+  const double raster_aspect = 4.0 / 3.0, aspect = double(bgr.cols) / bgr.rows;
+  int w = kPalActiveWidth, h = kPalActiveHeight;
+  if (aspect > raster_aspect) h = int(std::lround(kPalActiveHeight * raster_aspect / aspect));
+  else w = int(std::lround(kPalActiveWidth * aspect / raster_aspect));
+  cv::Mat scaled;
+  cv::resize(bgr, scaled, {w, h}, 0, 0, w < bgr.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::Mat out(kPalActiveHeight, kPalActiveWidth, CV_8UC3, cv::Scalar::all(0));
+  scaled.copyTo(out(cv::Rect((kPalActiveWidth - w) / 2, (kPalActiveHeight - h) / 2, w, h)));
+  return out;
+}
+
+cv::Mat FrameSource::pal_frame(int n) {
+  if (!still_.empty()) return still_;
+  if (!video_) return core::test_pattern(kPalActiveWidth, kPalActiveHeight, 3, n);
+  cv::Mat f;
+  if (!video_->read(f) || f.empty()) {  // loop at the end
+    video_->set(cv::CAP_PROP_POS_FRAMES, 0);
+    if (!video_->read(f) || f.empty()) throw std::runtime_error("input '" + spec_ + "': video stopped decoding");
+  }
+  ++video_frames_read_;
+  return fit_to_pal(f);
+}
+
+}  // namespace lensvp::models

@@ -1,0 +1,74 @@
+#include "video_decoder/video_decoder.h"
+
+#include <sstream>
+
+namespace lensvp::models {
+
+using sc_core::sc_time;
+
+VideoDecoder::VideoDecoder(sc_core::sc_module_name name, std::shared_ptr<FrameSource> source, FrameStore& store,
+                           PalTiming timing)
+    : sc_module(name), out("out"), source_(std::move(source)), store_(store), timing_(timing) {
+  SC_HAS_PROCESS(VideoDecoder);
+  SC_THREAD(capture);
+}
+
+void VideoDecoder::capture() {
+  const int w = store_.width(), h = store_.height(), c = store_.channels();
+  const cv::Rect win = capture_window(w, h);
+  // Rows in the order the fields deliver them: even rows (field 1), then odd rows (field 2).
+  std::vector<int> order;
+  for (int field = 0; field < 2; ++field)
+    for (int r = win.y + ((win.y + field) % 2 ? 1 : 0); r < win.y + win.height; r += 2) order.push_back(r);
+  // The captured segment of a line has fully arrived this long after the line starts.
+  const sc_time segment_done = timing_.sample_clock.cycles(std::uint64_t(timing_.active_offset_samples + win.x + w));
+
+  tlm::tlm_generic_payload gp;
+  std::vector<std::uint8_t> line(std::size_t(w) * std::size_t(c));
+  for (int n = 0;; ++n) {
+    const sc_time frame_t0 = timing_.frame_period() * double(n);
+    auto time_of = [&](int active_row) {
+      return frame_t0 + timing_.line_period() * double(timing_.line_of_row(active_row)) + segment_done;
+    };
+    // The bank is chosen when the frame's first captured row arrives.
+    qk_.set(time_of(order.front()) - sc_core::sc_time_stamp());
+    qk_.sync();
+    const int bank = store_.free_bank();
+    if (bank < 0) {
+      ++frames_dropped_;
+      std::ostringstream m;
+      m << "input frame " << n << " dropped: no free frame-store bank (vsync policy)";
+      SC_REPORT_INFO("lensvp/video_decoder", m.str().c_str());
+      qk_.set(frame_t0 + timing_.frame_period() - sc_core::sc_time_stamp());
+      qk_.sync();
+      continue;
+    }
+    const cv::Mat pal = source_->pal_frame(n);
+    store_.begin_input_frame(n);
+    sc_time last;
+    for (int r : order) {
+      const int row = r - win.y;
+      std::memcpy(line.data(), pal.ptr<std::uint8_t>(r) + std::size_t(win.x) * 3, line.size());
+      sc_time delay = time_of(r) - sc_core::sc_time_stamp();
+      gp.set_command(tlm::TLM_WRITE_COMMAND);
+      gp.set_address(std::uint64_t(bank) * FrameStore::kBankStride + std::uint64_t(row) * line.size());
+      gp.set_data_ptr(line.data());
+      gp.set_data_length(unsigned(line.size()));
+      gp.set_streaming_width(unsigned(line.size()));
+      gp.set_byte_enable_ptr(nullptr);
+      gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+      out->b_transport(gp, delay);
+      if (!gp.is_response_ok()) SC_REPORT_ERROR("lensvp/video_decoder", "frame-store write failed");
+      last = sc_core::sc_time_stamp() + delay;
+      qk_.set(delay);
+      if (qk_.need_sync()) qk_.sync();
+    }
+    qk_.set(last - sc_core::sc_time_stamp());
+    qk_.sync();  // end of frame is an event others see at its time
+    store_.end_input_frame(n, last);
+    ++frames_written_;
+    if (on_frame_end) on_frame_end(n, last);
+  }
+}
+
+}  // namespace lensvp::models

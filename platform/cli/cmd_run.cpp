@@ -1,0 +1,179 @@
+// lensvp run --platform rc100 [...]: the whole board, simulated.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "cli/stats_json.h"
+#include "rc100/rc100.h"
+
+namespace lensvp::cli {
+
+namespace {
+
+struct RunOptions {
+  std::string platform = "rc100", input, centre, interp = "cache1", swap = "immediate", out, stats, norm = "corner";
+  int frames = 60;
+  double k = 0.3, clock_mhz = 25.175;
+  bool force = false, quiet = false;
+};
+
+std::string hex64(std::uint64_t v) {
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << v;
+  return s.str();
+}
+
+int run_rc100(const RunOptions& o) {
+  platform::Rc100Config cfg;
+  cfg.input = o.input;
+  cfg.frames = o.frames;
+  cfg.correction.k = o.k;
+  cfg.correction.norm = core::normalisation_from_string(o.norm);
+  if (!o.centre.empty()) std::tie(cfg.correction.centre_x, cfg.correction.centre_y) = parse_centre(o.centre);
+  cfg.correction.width = platform::Rc100::kWidth;
+  cfg.correction.height = platform::Rc100::kHeight;
+  core::make_pipeline_params(cfg.correction);  // refuse a bad k before building anything
+  cfg.interp = core::interp_variant_from_string(o.interp);
+  cfg.swap = models::swap_policy_from_string(o.swap);
+  cfg.clock_mhz = o.clock_mhz;
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    if (!o.force && std::filesystem::exists(o.out + "/frame_00000.png"))
+      throw UsageError("'" + o.out + "' already holds frames; pass --force to overwrite them");
+    cfg.out_dir = o.out;
+  }
+  if (!o.stats.empty() && !o.force && std::filesystem::exists(o.stats))
+    throw UsageError("'" + o.stats + "' exists; pass --force to overwrite it");
+
+  sc_core::sc_report_handler::set_actions("lensvp/video_decoder", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  std::unique_ptr<platform::Rc100> board;
+  try {
+    board = std::make_unique<platform::Rc100>("rc100", cfg);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  // Temporal decoupling: one VGA line of lead at most.
+  tlm::tlm_global_quantum::instance().set(board->vga.line_period());
+  const bool progress = !o.quiet && o.frames >= 30 && isatty(STDERR_FILENO);
+  board->pipeline.on_frame_done = [&](int f) {
+    if (!progress) return;
+    const int done = f + 1, bar = 30 * done / o.frames;
+    std::cerr << "\r[" << std::string(std::size_t(bar), '#') << std::string(std::size_t(30 - bar), '.') << "] " << done
+              << "/" << o.frames << " frames" << std::flush;
+  };
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  sc_core::sc_start();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (progress) std::cerr << "\n";
+
+  const platform::Rc100& b = *board;
+  const double sim_s = sc_core::sc_time_stamp().to_seconds();
+  const auto& frames = b.dac.frames();
+  const core::InterpCounters n = b.interp.counters();
+  int good = 0, torn = 0;
+  for (const auto& f : frames) good += f.underruns == 0, torn += f.torn;
+  const std::uint64_t total_cycles = b.core_clock.cycles_in(sc_core::sc_time_stamp());
+  const double frame_rate = b.vga.frame_rate();
+  const double sustainable =
+      b.interp.max_frame_cycles() ? std::min(frame_rate, o.clock_mhz * 1e6 / double(b.interp.max_frame_cycles())) : frame_rate;
+
+  nlohmann::json j;
+  j["platform"] = "rc100";
+  j["sim_time_s"] = sim_s;
+  j["output_frames"] = frames.size();
+  j["output_fps"] = good / sim_s;
+  j["dac_fps"] = frame_rate;
+  j["sustainable_fps"] = sustainable;
+  j["input_fps"] = b.decoder.frames_written() / sim_s;
+  j["input_frames"] = b.decoder.frames_written();
+  j["dropped_input_frames"] = b.decoder.frames_dropped();
+  j["underruns"] = b.dac.underruns();
+  j["torn_frames"] = torn;
+  j["framestore_reads_per_pixel"] = n.framestore_reads_per_pixel();
+  j["interpolator"] = interp_counters_json(n);
+  j["three_point_pixels"] = n.three_point_pixels;
+  nlohmann::json util = nlohmann::json::array(), conflicts = 0;
+  std::uint64_t conflict_total = 0;
+  for (int bank = 0; bank < 2; ++bank) {
+    const auto s = b.frame_store.bank_stats(bank);
+    util.push_back(total_cycles ? double(s.busy_cycles) / double(total_cycles) : 0.0);
+    conflict_total += s.conflicts;
+  }
+  j["bank_utilisation"] = util;
+  j["bank_conflicts"] = conflict_total;
+  j["bram_blocks"] = {{"correction", b.lut_ram.blocks()},
+                      {"interpolation", b.interp.bram_blocks()},
+                      {"total", b.lut_ram.blocks() + b.interp.bram_blocks()},
+                      {"device", b.fpga.blocks},
+                      {"paper_table1", {{"correction", 1}, {"interpolation", 3}, {"video_decoder_vga", 4}, {"keyboard", 1}, {"total", 9}}}};
+  j["latency_clocks"] = models::DistortionUnit::kLatencyClocks + models::InterpolationUnit::kLatencyClocks;
+  j["clock_mhz"] = o.clock_mhz;
+  j["required_clock_mhz"] = b.interp.required_clock_mhz();
+  j["sim_wall_s"] = wall;
+  j["sim_mpix_per_s"] = double(frames.size()) * platform::Rc100::kWidth * platform::Rc100::kHeight / wall / 1e6;
+  j["sim_frames_per_wall_s"] = double(frames.size()) / wall;
+  nlohmann::json sums = nlohmann::json::array(), sources = nlohmann::json::array();
+  for (const auto& f : frames) sums.push_back(hex64(f.checksum)), sources.push_back(f.source_frame);
+  j["output_checksums"] = sums;
+  j["output_sources"] = sources;
+  j["interp"] = o.interp;
+  j["swap"] = o.swap;
+  j["k"] = o.k;
+
+  if (!o.stats.empty()) {
+    std::ofstream f(o.stats);
+    if (!f) throw UsageError("cannot write '" + o.stats + "'");
+    f << j.dump(2) << "\n";
+  }
+  if (!o.quiet) {
+    std::cout << std::fixed << std::setprecision(2) << "rc100: " << frames.size() << " output frames in " << sim_s * 1e3
+              << " ms simulated (" << wall << " s wall, " << j["sim_frames_per_wall_s"].get<double>() << " frames/s, "
+              << j["sim_mpix_per_s"].get<double>() << " Mpix/s)\n"
+              << "  input  " << b.decoder.frames_written() << " frames (" << j["input_fps"].get<double>() << " fps), "
+              << b.decoder.frames_dropped() << " dropped; swap " << o.swap << "\n"
+              << "  output " << good << " frames without underrun (" << j["output_fps"].get<double>() << " fps of "
+              << frame_rate << "), underruns " << b.dac.underruns() << ", torn " << torn << "\n"
+              << "  interpolator " << o.interp << ": " << std::setprecision(3) << n.framestore_reads_per_pixel()
+              << " frame-store reads/pixel, three-point " << n.three_point_pixels << "; sustainable "
+              << std::setprecision(2) << sustainable << " fps, needs " << b.interp.required_clock_mhz() << " MHz (runs at "
+              << o.clock_mhz << ")\n"
+              << "  block RAMs: correction " << b.lut_ram.blocks() << ", interpolation " << b.interp.bram_blocks()
+              << " of " << b.fpga.blocks << " (paper: 1 and 3)\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner add_run_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("run", "simulate a whole platform");
+  auto o = std::make_shared<RunOptions>();
+  cmd->add_option("--platform", o->platform, "board to simulate: rc100")->check(CLI::IsMember({"rc100"}))->capture_default_str();
+  cmd->add_option("--input", o->input, "image or video file (default: built-in test pattern)");
+  cmd->add_option("--frames", o->frames, "output frames to simulate")->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_option("--k", o->k, "normalised distortion parameter k")->capture_default_str();
+  cmd->add_option("--centre", o->centre, "centre of distortion X,Y in pixels (default: image centre)");
+  cmd->add_option("--norm", o->norm, "where r_u^2 = 1: corner | edge")->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
+  cmd->add_option("--interp", o->interp, "interpolator: four | cache1 | cache2")
+      ->check(CLI::IsMember({"four", "cache1", "cache2"}))->capture_default_str();
+  cmd->add_option("--clock-mhz", o->clock_mhz, "FPGA core clock (SRAM, pipeline, interpolator) in MHz")
+      ->check(CLI::Range(1.0, 1000.0))->capture_default_str();
+  cmd->add_option("--swap", o->swap, "bank swap policy: immediate | vsync")
+      ->check(CLI::IsMember({"immediate", "vsync"}))->capture_default_str();
+  cmd->add_option("--out", o->out, "directory for the displayed frames (PNG)");
+  cmd->add_option("--stats", o->stats, "write the figures as one JSON object to this file");
+  cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
+  cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar");
+  return [o] { return run_rc100(*o); };
+}
+
+}  // namespace lensvp::cli

@@ -1,0 +1,64 @@
+// The RC100 board (Gribbon, Johnston & Bailey 2003): what is instantiated, how it is wired,
+// which clock drives what.
+//
+//   PAL decoder --(write port)--> frame store (2 single-port SRAM banks) --(read port)-->
+//   interpolation unit <--(scanlines of coordinates)-- distortion pipeline (scan master)
+//   interpolation unit --(scanlines of pixels)--> VGA DAC
+//   boot master --> router --> control registers | LUT block RAM | row-cache block RAM
+//
+// Clocks: the FPGA core clock (default 25.175 MHz, the VGA pixel clock, as on the board)
+// drives the SRAM banks, the pipeline and the interpolator; the DAC runs at 25.175 MHz;
+// the decoder delivers samples at 13.5 MHz.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "block_ram/block_ram.h"
+#include "common/tie_off.h"
+#include "control_regs/control_regs.h"
+#include "distortion_pipeline/distortion_unit.h"
+#include "frame_store/frame_store.h"
+#include "interp_cache/interp_unit.h"
+#include "rc100/boot_master.h"
+#include "router/router.h"
+#include "vga_dac/vga_dac.h"
+#include "video_decoder/video_decoder.h"
+
+namespace lensvp::platform {
+
+struct Rc100Config {
+  std::string input;  // "" or "@pattern": built-in test pattern; else image or video file
+  int frames = 60;    // output frames to simulate
+  core::CorrectionConfig correction;  // k, centre, normalisation (width/height: 640x480)
+  core::InterpVariant interp = core::InterpVariant::cache1;
+  double clock_mhz = 25.175;
+  models::SwapPolicy swap = models::SwapPolicy::immediate;
+  std::string out_dir;  // PNG per displayed frame when set
+};
+
+class Rc100 : public sc_core::sc_module {
+ public:
+  static constexpr int kWidth = 640, kHeight = 480;
+
+  explicit Rc100(sc_core::sc_module_name name, const Rc100Config& cfg);
+
+  const Rc100Config cfg;
+  models::Clock core_clock;
+  models::VgaTiming vga;
+  models::BramDevice fpga;
+
+  models::ControlRegs regs;
+  models::BlockRam lut_ram;
+  models::FrameStore frame_store;
+  models::VideoDecoder decoder;
+  models::VgaDac dac;
+  models::InterpolationUnit interp;
+  models::DistortionUnit pipeline;
+  models::Router bus;
+  BootMaster boot;
+  sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> irq;  // written from whichever process raises it
+  std::vector<std::unique_ptr<models::TieOff>> tie_offs;  // unused block-RAM ports
+};
+
+}  // namespace lensvp::platform

@@ -1,0 +1,117 @@
+// Whole-board runs of the RC100 platform.  Each test elaborates its own board, so each runs
+// in its own process (ctest does that; directly: --gtest_filter=Rc100.<Test>).
+#include <gtest/gtest.h>
+
+#include <map>
+#include <opencv2/core.hpp>
+
+#include "core/correction.h"
+#include "rc100/rc100.h"
+
+using namespace lensvp;
+
+namespace {
+
+platform::Rc100Config config(int frames, core::InterpVariant v = core::InterpVariant::cache1,
+                             models::SwapPolicy swap = models::SwapPolicy::immediate, double clock = 25.175) {
+  platform::Rc100Config c;
+  c.frames = frames;
+  c.interp = v;
+  c.swap = swap;
+  c.clock_mhz = clock;
+  c.correction.k = 0.3;
+  return c;
+}
+
+std::unique_ptr<platform::Rc100> run(const platform::Rc100Config& c) {
+  sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+  auto b = std::make_unique<platform::Rc100>("rc100", c);
+  tlm::tlm_global_quantum::instance().set(b->vga.line_period());
+  sc_core::sc_start();
+  return b;
+}
+
+}  // namespace
+
+TEST(Rc100, OneRowCacheKeepsUpAtThePixelClock) {
+  const auto b = run(config(12));
+  const auto& frames = b->dac.frames();
+  ASSERT_EQ(frames.size(), 12u);
+  EXPECT_EQ(b->dac.underruns(), 0u);
+  const auto n = b->interp.counters();
+  EXPECT_EQ(n.framestore_reads, n.output_pixels) << "exactly one frame-store read per output pixel";
+  EXPECT_EQ(n.output_pixels, std::uint64_t(12) * 640 * 480) << "the boot is done before the first vsync";
+  EXPECT_NEAR(sc_core::sc_time_stamp().to_seconds(), 12 / 59.94, 1e-3);
+  EXPECT_LE(b->interp.required_clock_mhz(), 25.175);
+  EXPECT_EQ(b->frame_store.bank_stats(0).conflicts + b->frame_store.bank_stats(1).conflicts, 0u);
+}
+
+TEST(Rc100, DisplayedFramesAreBitIdenticalToTheCore) {
+  const auto b = run(config(14, core::InterpVariant::cache1, models::SwapPolicy::vsync));
+  models::FrameSource source("@pattern");
+  const core::MagnificationLut lut;
+  core::CorrectionConfig cfg;
+  cfg.k = 0.3;
+  int compared = 0;
+  std::map<int, std::uint64_t> expected;
+  for (const auto& f : b->dac.frames()) {
+    if (f.source_frame < 0) continue;
+    ASSERT_FALSE(f.torn);
+    if (!expected.count(f.source_frame)) {
+      const cv::Mat in = source.pal_frame(f.source_frame)(models::capture_window(640, 480)).clone();
+      const auto want = core::correct_image(in, cfg, core::InterpVariant::cache1, lut);
+      expected[f.source_frame] = models::fnv1a64(want.image.data, want.image.total() * want.image.elemSize());
+    }
+    EXPECT_EQ(f.checksum, expected[f.source_frame]) << "output frame " << f.frame << " from input " << f.source_frame;
+    ++compared;
+  }
+  EXPECT_GE(compared, 8);
+}
+
+TEST(Rc100, FourReadInterpolatorCannotKeepUpOnSinglePortSram) {
+  const auto b = run(config(4, core::InterpVariant::four));
+  EXPECT_GT(b->dac.underruns(), 100000u);
+  for (std::size_t i = 1; i < b->dac.frames().size(); ++i) EXPECT_GT(b->dac.frames()[i].underruns, 0u);
+  // Four reads a pixel: it needs about 3.2x the pixel clock.
+  EXPECT_NEAR(b->interp.required_clock_mhz(), 80.9, 1.0);
+  EXPECT_EQ(b->interp.counters().framestore_reads, 4 * b->interp.counters().output_pixels);
+}
+
+TEST(Rc100, FourReadInterpolatorKeepsUpAtTheClockItNeeds) {
+  const auto b = run(config(4, core::InterpVariant::four, models::SwapPolicy::immediate, 82.0));
+  EXPECT_EQ(b->dac.underruns(), 0u);
+}
+
+TEST(Rc100, ImmediateSwapTearsAndShowsEachInputFrameTwoOrThreeTimesInOrder) {
+  const auto b = run(config(40));
+  int torn = 0;
+  std::map<int, int> shown;
+  int last = -1;
+  for (const auto& f : b->dac.frames()) {
+    torn += f.torn;
+    if (f.source_frame < 0) continue;
+    EXPECT_GE(f.source_frame, last) << "in order";
+    last = f.source_frame;
+    ++shown[f.source_frame];
+  }
+  EXPECT_GT(torn, 0) << "swapping mid-scan tears";
+  ASSERT_GE(shown.size(), 10u);
+  for (auto [src, times] : shown) {
+    if (src == shown.begin()->first || src == shown.rbegin()->first) continue;  // cut by the run's ends
+    EXPECT_GE(times, 2) << "input " << src;
+    EXPECT_LE(times, 3) << "input " << src;
+  }
+}
+
+TEST(Rc100, VsyncSwapNeverTearsAndCostsDroppedInputFrames) {
+  const auto b = run(config(40, core::InterpVariant::cache1, models::SwapPolicy::vsync));
+  for (const auto& f : b->dac.frames()) EXPECT_FALSE(f.torn) << "frame " << f.frame;
+  EXPECT_GT(b->decoder.frames_dropped(), 0);
+  EXPECT_EQ(b->dac.underruns(), 0u);
+}
+
+TEST(Rc100, BlockRamsPerModel) {
+  const platform::Rc100 b("rc100", config(1));
+  EXPECT_EQ(b.lut_ram.blocks(), 1) << "256 x 16 bits: one 4-Kbit block, as the paper's Table 1";
+  EXPECT_EQ(b.interp.bram_blocks(), 6) << "640 entries x (24-bit RGB + y-offset bit)";
+}
