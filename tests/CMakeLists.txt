@@ -31,11 +31,6 @@ endif()
 lensvp_add_sc_test(block_ram_tests SOURCES models/block_ram/block_ram_test.cpp models/block_ram/bram_geometry_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(router_tests SOURCES models/router/router_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(control_regs_tests SOURCES models/control_regs/control_regs_test.cpp LIBS lensvp_models)
-# sc_main lives in the static sc_gtest_main, which the linker scans before libsystemc asks
-# for it: name it undefined up front so that the archive member is pulled in.
-foreach(t block_ram_tests router_tests control_regs_tests)
-  target_link_options(${t} PRIVATE "LINKER:--undefined=sc_main")
-endforeach()
 
 # Whole-board runs of the RC100 platform (each test its own process).
 lensvp_add_sc_test(rc100_tests SOURCES platform/rc100_test.cpp LIBS lensvp_rc100)
