@@ -18,6 +18,7 @@ DistortionUnit::DistortionUnit(sc_core::sc_module_name name, Clock core_clock, C
 
 std::optional<core::PipelineParams> DistortionUnit::latch_config() {
   const ControlRegs::Config c = regs_.config();
+  regs_.set_status_bits(LENSVP_STATUS_RUNNING, c.enable);
   if (!c.enable) return std::nullopt;
   if (on_latch) on_latch(c);
   for (int i = 0; i < core::MagnificationLut::kEntries; ++i)
