@@ -116,9 +116,8 @@ cv::Mat barrel_distort(const cv::Mat& undistorted, CorrectionConfig cfg) {
   return out;
 }
 
-cv::Mat test_pattern(int width, int height, int channels, int frame_index) {
+cv::Mat test_pattern_still(int width, int height) {
   if (width < 16 || height < 16) throw std::invalid_argument("test pattern needs at least 16x16");
-  if (channels != 1 && channels != 3) throw std::invalid_argument("test pattern has 1 or 3 channels");
   cv::Mat img(height, width, CV_8UC3);
   // Colour bars (75 % BT.601-style), a horizontal ramp in the bottom eighth.
   static const cv::Vec3b bars[8] = {{191, 191, 191}, {0, 191, 191}, {191, 191, 0}, {0, 191, 0},
@@ -132,11 +131,20 @@ cv::Mat test_pattern(int width, int height, int channels, int frame_index) {
   const int ox = (width / 2) % step, oy = (height / 2) % step;
   for (int x = ox; x < width; x += step) cv::line(img, {x, 0}, {x, height - 1}, cv::Scalar::all(255), 2, cv::LINE_AA);
   for (int y = oy; y < height; y += step) cv::line(img, {0, y}, {width - 1, y}, cv::Scalar::all(255), 2, cv::LINE_AA);
-  // A moving marker so consecutive frames differ (frame counter visible in the output).
-  const int mx = (frame_index * 7) % std::max(1, width - 24);
-  cv::rectangle(img, {mx, 4}, {mx + 20, 14}, cv::Scalar(0, 0, 255), cv::FILLED);
+  return img;
+}
+
+cv::Mat test_pattern(int width, int height, int channels, int frame_index) {
+  if (channels != 1 && channels != 3) throw std::invalid_argument("test pattern has 1 or 3 channels");
+  cv::Mat img = test_pattern_still(width, height);
+  draw_frame_marker(img, frame_index);
   if (channels == 1) cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
   return img;
+}
+
+void draw_frame_marker(cv::Mat& img, int frame_index) {
+  const int mx = (frame_index * 7) % std::max(1, img.cols - 24);
+  cv::rectangle(img, {mx, 4}, {mx + 20, 14}, cv::Scalar(0, 0, 255), cv::FILLED);
 }
 
 }  // namespace lensvp::core

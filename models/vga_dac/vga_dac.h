@@ -20,13 +20,14 @@ namespace lensvp::models {
 
 struct DisplayedFrame {
   int frame = 0;
-  std::uint64_t checksum = 0;   // FNV-1a 64 over the frame's bytes (row-major, C bytes a pixel)
+  std::uint64_t checksum = 0;   // fnv1a64 of the frame's bytes (row-major, C bytes a pixel)
   std::uint64_t underruns = 0;  // pixels not ready in time
   int source_frame = -1;        // input frame shown (-1: none decoded yet)
   bool torn = false;            // rows of more than one input frame
 };
 
-// FNV-1a 64-bit over a byte buffer (the checksum of displayed frames).
+// The checksum of displayed frames: FNV-1a 64 over the buffer's 64-bit little-endian words
+// (a short tail zero-padded to a word).
 std::uint64_t fnv1a64(const std::uint8_t* data, std::size_t n);
 
 class VgaDac : public sc_core::sc_module {

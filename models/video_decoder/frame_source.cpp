@@ -54,7 +54,12 @@ cv::Mat FrameSource::fit_to_pal(const cv::Mat& picture) const {
 
 cv::Mat FrameSource::pal_frame(int n) {
   if (!still_.empty()) return still_;
-  if (!video_) return core::test_pattern(kPalActiveWidth, kPalActiveHeight, 3, n);
+  if (!video_) {  // the pattern: the still part drawn once, the marker per frame
+    if (pattern_.empty()) pattern_ = core::test_pattern_still(kPalActiveWidth, kPalActiveHeight);
+    cv::Mat f = pattern_.clone();
+    core::draw_frame_marker(f, n);
+    return f;
+  }
   cv::Mat f;
   if (!video_->read(f) || f.empty()) {  // loop at the end
     video_->set(cv::CAP_PROP_POS_FRAMES, 0);

@@ -30,7 +30,8 @@ class FrameSource {
   cv::Mat fit_to_pal(const cv::Mat& picture) const;
 
   std::string spec_, description_;
-  cv::Mat still_;  // image file, fitted once
+  cv::Mat still_;    // image file, fitted once
+  cv::Mat pattern_;  // the test pattern's still part
   std::unique_ptr<cv::VideoCapture> video_;
   int video_frames_read_ = 0;
 };
