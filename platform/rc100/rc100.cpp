@@ -29,6 +29,7 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
                                         c.swap == models::SwapPolicy::vsync}),
       irq("irq") {
   // Video path.
+  if (!c.out_dir.empty()) dac.set_output_dir(c.out_dir);
   decoder.out.bind(frame_store.write_port);
   interp.frame_read.bind(frame_store.read_port);
   pipeline.coords_out.bind(interp.coords_in);

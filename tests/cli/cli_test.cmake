@@ -84,6 +84,14 @@ foreach(key output_fps input_fps output_frames underruns torn_frames framestore_
   endif()
 endforeach()
 run(FALSE run --platform rc100 --frames 2 --quiet --stats ${WORK}/a.json)  # exists: needs --force
+# A still image as the camera's picture, displayed frames written as PNG.
+run(TRUE run --input ${WORK}/in.pgm --frames 4 --quiet --out ${WORK}/frames)
+foreach(f 00000 00003)
+  if(NOT EXISTS ${WORK}/frames/frame_${f}.png)
+    message(FATAL_ERROR "run --out wrote no frame_${f}.png")
+  endif()
+endforeach()
+run(FALSE run --input ${WORK}/in.pgm --frames 1 --quiet --out ${WORK}/frames)  # would overwrite
 run(FALSE run --platform rc100 --k 2)
 if(NOT ERR MATCHES "k must be <=")
   message(FATAL_ERROR "run with bad k: ${ERR}")
