@@ -74,7 +74,7 @@ void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& del
     gp.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
     return;
   }
-  if (len % std::uint64_t(c_) || off % std::uint64_t(c_) || gp.get_byte_enable_ptr()) {
+  if (len == 0 || len % std::uint64_t(c_) || off % std::uint64_t(c_) || gp.get_byte_enable_ptr()) {
     gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
     return;
   }
