@@ -34,3 +34,14 @@ lensvp_add_sc_test(control_regs_tests SOURCES models/control_regs/control_regs_t
 
 # Whole-board runs of the RC100 platform (each test its own process).
 lensvp_add_sc_test(rc100_tests SOURCES platform/rc100_test.cpp LIBS lensvp_rc100)
+
+# Shared test support (tests/support/*.h: the stimulus initiator) for every SystemC test.
+target_include_directories(sc_gtest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# SystemC models of the video path: frame store, PAL decoder, VGA DAC, distortion pipeline,
+# interpolation unit.
+lensvp_add_sc_test(frame_store_tests SOURCES models/frame_store/frame_store_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(video_decoder_tests SOURCES models/video_decoder/video_decoder_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(vga_dac_tests SOURCES models/vga_dac/vga_dac_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(distortion_pipeline_tests SOURCES models/distortion_pipeline/distortion_pipeline_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(interp_cache_tests SOURCES models/interp_cache/interp_cache_test.cpp LIBS lensvp_models)

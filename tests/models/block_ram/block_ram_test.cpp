@@ -7,58 +7,16 @@
 
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
 
 #include "block_ram/block_ram.h"
+#include "support/test_initiator.h"
 
 namespace lensvp::models {
 namespace {
 
 using sc_core::sc_time;
 
-// An initiator whose thread runs the test's body.
-struct Initiator : sc_core::sc_module {
-  tlm_utils::simple_initiator_socket<Initiator> socket;
-  std::function<void(Initiator&)> body;
-
-  SC_HAS_PROCESS(Initiator);
-  explicit Initiator(sc_core::sc_module_name n) : sc_module(n), socket("socket") { SC_THREAD(run); }
-  void run() {
-    if (body) body(*this);
-  }
-
-  // n words at addr; delay is what the target annotated (starting from zero).
-  tlm::tlm_response_status transact(tlm::tlm_command cmd, std::uint64_t addr, std::vector<std::uint32_t>& words,
-                                    sc_time& delay, unsigned int length = 0, const unsigned char* be = nullptr,
-                                    unsigned int be_len = 0, unsigned int streaming = 0) {
-    std::vector<unsigned char> bytes(words.size() * 4 + 8, 0);
-    for (std::size_t i = 0; i < words.size(); ++i)
-      for (int b = 0; b < 4; ++b) bytes[4 * i + b] = static_cast<unsigned char>(words[i] >> (8 * b));
-    const unsigned int len = length ? length : static_cast<unsigned int>(words.size() * 4);
-    tlm::tlm_generic_payload t;
-    t.set_command(cmd);
-    t.set_address(addr);
-    t.set_data_ptr(bytes.data());
-    t.set_data_length(len);
-    t.set_streaming_width(streaming ? streaming : len);
-    t.set_byte_enable_ptr(const_cast<unsigned char*>(be));
-    t.set_byte_enable_length(be_len);
-    t.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    delay = sc_core::SC_ZERO_TIME;
-    socket->b_transport(t, delay);
-    if (cmd == tlm::TLM_READ_COMMAND && t.is_response_ok())
-      for (std::size_t i = 0; i < words.size(); ++i)
-        words[i] = std::uint32_t(bytes[4 * i]) | std::uint32_t(bytes[4 * i + 1]) << 8 |
-                   std::uint32_t(bytes[4 * i + 2]) << 16 | std::uint32_t(bytes[4 * i + 3]) << 24;
-    return t.get_response_status();
-  }
-  tlm::tlm_response_status write(std::uint64_t addr, std::vector<std::uint32_t> words, sc_time& delay) {
-    return transact(tlm::TLM_WRITE_COMMAND, addr, words, delay);
-  }
-  tlm::tlm_response_status read(std::uint64_t addr, std::vector<std::uint32_t>& words, sc_time& delay) {
-    return transact(tlm::TLM_READ_COMMAND, addr, words, delay);
-  }
-};
+using Initiator = test::TestInitiator;
 
 const Clock kClk{"pix", 25.0};  // 40 ns
 

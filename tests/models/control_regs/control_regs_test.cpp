@@ -7,56 +7,17 @@
 
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
 
 #include "control_regs/control_regs.h"
 #include "lensvp_regs.h"
+#include "support/test_initiator.h"
 
 namespace lensvp::models {
 namespace {
 
 using sc_core::sc_time;
 
-struct Cpu : sc_core::sc_module {
-  tlm_utils::simple_initiator_socket<Cpu> socket;
-  std::function<void(Cpu&)> body;
-  sc_time last_delay;
-
-  SC_HAS_PROCESS(Cpu);
-  explicit Cpu(sc_core::sc_module_name n) : sc_module(n), socket("socket") { SC_THREAD(run); }
-  void run() {
-    if (body) body(*this);
-  }
-
-  tlm::tlm_response_status access(tlm::tlm_command cmd, std::uint64_t offset, std::uint32_t& value,
-                                  unsigned int len = 4, const unsigned char* be = nullptr) {
-    unsigned char bytes[8] = {};
-    for (int b = 0; b < 4; ++b) bytes[b] = static_cast<unsigned char>(value >> (8 * b));
-    tlm::tlm_generic_payload t;
-    t.set_command(cmd);
-    t.set_address(offset);
-    t.set_data_ptr(bytes);
-    t.set_data_length(len);
-    t.set_streaming_width(len);
-    t.set_byte_enable_ptr(const_cast<unsigned char*>(be));
-    t.set_byte_enable_length(be ? 4 : 0);
-    t.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    last_delay = sc_core::SC_ZERO_TIME;
-    socket->b_transport(t, last_delay);
-    if (cmd == tlm::TLM_READ_COMMAND)
-      value = std::uint32_t(bytes[0]) | std::uint32_t(bytes[1]) << 8 | std::uint32_t(bytes[2]) << 16 |
-              std::uint32_t(bytes[3]) << 24;
-    return t.get_response_status();
-  }
-  std::uint32_t rd(std::uint32_t offset) {
-    std::uint32_t v = 0;
-    EXPECT_EQ(access(tlm::TLM_READ_COMMAND, offset, v), tlm::TLM_OK_RESPONSE) << "read 0x" << std::hex << offset;
-    return v;
-  }
-  void wr(std::uint32_t offset, std::uint32_t v) {
-    EXPECT_EQ(access(tlm::TLM_WRITE_COMMAND, offset, v), tlm::TLM_OK_RESPONSE) << "write 0x" << std::hex << offset;
-  }
-};
+using Cpu = test::TestInitiator;
 
 const Clock kClk{"sys", 50.0};  // 20 ns
 

@@ -9,65 +9,19 @@
 
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
 #include <tlm_utils/simple_target_socket.h>
 
 #include "block_ram/block_ram.h"
 #include "lensvp_regs.h"
 #include "router/router.h"
+#include "support/test_initiator.h"
 
 namespace lensvp::models {
 namespace {
 
 using sc_core::sc_time;
 
-struct Initiator : sc_core::sc_module {
-  tlm_utils::simple_initiator_socket<Initiator> socket;
-  std::function<void(Initiator&)> body;
-  std::vector<std::pair<sc_dt::uint64, sc_dt::uint64>> invalidated;
-
-  SC_HAS_PROCESS(Initiator);
-  explicit Initiator(sc_core::sc_module_name n) : sc_module(n), socket("socket") {
-    socket.register_invalidate_direct_mem_ptr(this, &Initiator::invalidate);
-    SC_THREAD(run);
-  }
-  void run() {
-    if (body) body(*this);
-  }
-  void invalidate(sc_dt::uint64 start, sc_dt::uint64 end) { invalidated.emplace_back(start, end); }
-
-  tlm::tlm_response_status access(tlm::tlm_command cmd, std::uint64_t addr, std::uint32_t& word, sc_time& delay,
-                                  unsigned int len = 4, std::uint64_t* addr_after = nullptr) {
-    unsigned char bytes[8] = {};
-    for (int b = 0; b < 4; ++b) bytes[b] = static_cast<unsigned char>(word >> (8 * b));
-    tlm::tlm_generic_payload t;
-    t.set_command(cmd);
-    t.set_address(addr);
-    t.set_data_ptr(bytes);
-    t.set_data_length(len);
-    t.set_streaming_width(len);
-    t.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-    delay = sc_core::SC_ZERO_TIME;
-    socket->b_transport(t, delay);
-    if (addr_after) *addr_after = t.get_address();
-    if (cmd == tlm::TLM_READ_COMMAND)
-      word = std::uint32_t(bytes[0]) | std::uint32_t(bytes[1]) << 8 | std::uint32_t(bytes[2]) << 16 |
-             std::uint32_t(bytes[3]) << 24;
-    return t.get_response_status();
-  }
-  tlm::tlm_response_status write(std::uint64_t addr, std::uint32_t word, sc_time& delay) {
-    return access(tlm::TLM_WRITE_COMMAND, addr, word, delay);
-  }
-  tlm::tlm_response_status read(std::uint64_t addr, std::uint32_t& word, sc_time& delay) {
-    return access(tlm::TLM_READ_COMMAND, addr, word, delay);
-  }
-  bool dmi(std::uint64_t addr, tlm::tlm_dmi& d) {
-    tlm::tlm_generic_payload t;
-    t.set_command(tlm::TLM_READ_COMMAND);
-    t.set_address(addr);
-    return socket->get_direct_mem_ptr(t, d);
-  }
-};
+using Initiator = test::TestInitiator;
 
 const Clock kClk{"sys", 50.0};  // 20 ns
 const sc_time kHop(5, sc_core::SC_NS);

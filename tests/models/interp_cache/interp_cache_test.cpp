@@ -1,0 +1,306 @@
+// InterpolationUnit driven directly: a stimulus in the distortion pipeline's place sends
+// scanlines of coordinates (the core's DistortionPipeline) at their horizontal blanking, the
+// unit reads a frame store by DMI and books its port, the VgaDac shows the result.  Checks
+// the pixels against the core, the read counts, the line schedule in time, port waits,
+// the disabled path, where the pixels came from, and which variants keep up at which clock.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <systemc>
+#include <tlm>
+
+#include "common/scanline.h"
+#include "common/tie_off.h"
+#include "core/correction.h"
+#include "frame_store/frame_store.h"
+#include "interp_cache/interp_unit.h"
+#include "support/test_initiator.h"
+#include "vga_dac/vga_dac.h"
+
+namespace lensvp::models {
+namespace {
+
+using sc_core::sc_time;
+using Initiator = test::TestInitiator;
+constexpr int kW = 640, kH = 480;
+constexpr std::uint64_t kPixels = std::uint64_t(kW) * kH;
+constexpr int kStages = 5;  // the distortion pipeline's latency before a line's coordinates arrive
+constexpr int kBank = 1;    // the read bank of a fresh frame store
+
+::testing::AssertionResult near(const sc_time& a, const sc_time& b, double tol_ps = 2.0) {
+  const double d = (a.to_seconds() - b.to_seconds()) * 1e12;
+  if (d <= tol_ps && d >= -tol_ps) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a << " vs " << b << ": " << d << " ps apart";
+}
+
+std::uint64_t checksum(const cv::Mat& m) { return fnv1a64(m.data, m.total() * m.elemSize()); }
+
+core::CorrectionConfig correction() {
+  core::CorrectionConfig c;
+  c.width = kW;
+  c.height = kH;
+  c.k = 0.3;
+  return c;
+}
+
+struct Bench {
+  Clock core_clock;
+  VgaTiming vga;
+  FrameStore store;
+  VgaDac dac;
+  InterpolationUnit interp;
+  Initiator scan{"scan"};        // in the distortion pipeline's place
+  Initiator decoder{"decoder"};  // on the frame store's write port
+  std::vector<std::unique_ptr<TieOff>> ties;
+  cv::Mat picture = core::test_pattern(kW, kH, 3, 0);
+  const core::MagnificationLut lut;
+  const core::PipelineParams params = core::make_pipeline_params(correction());
+  core::DistortionPipeline pipe{params, lut.table().data()};
+  std::vector<core::Coord> coords = std::vector<core::Coord>(kW);
+
+  explicit Bench(core::InterpVariant v, double mhz = 25.175)
+      : core_clock{"core", mhz},
+        store("store", kW, kH, 3, core_clock, SwapPolicy::immediate),
+        dac("dac", vga, 3),
+        interp("interp", core_clock, vga, store, v, spartan2_xc2s200()) {
+    scan.socket.bind(interp.coords_in);
+    interp.frame_read.bind(store.read_port);
+    interp.pixels_out.bind(dac.in);
+    decoder.socket.bind(store.write_port);
+    for (auto& ram : interp.cache_rams()) {
+      tie(ram->port_a);
+      tie(ram->port_b);
+    }
+    // The picture in the read bank (untimed), before anything runs.
+    decoder.body = [this](Initiator& i) { load(i); };
+    sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+  }
+  void tie(tlm::tlm_target_socket<>& port) {
+    ties.push_back(std::make_unique<TieOff>(sc_core::sc_gen_unique_name("tie_off")));
+    ties.back()->socket.bind(port);
+  }
+  void load(Initiator& i) {
+    const unsigned n = unsigned(picture.total() * picture.elemSize());
+    EXPECT_EQ(i.debug(tlm::TLM_WRITE_COMMAND, kBank * FrameStore::kBankStride, picture.data, n), n);
+  }
+  sc_time tclk() const { return core_clock.period(); }
+
+  // Sends output row `row` of frame f (-1: the priming pass of row 0) at the start of its
+  // horizontal blanking (priming: two lines before row 0), as the pipeline does; returns the
+  // extension as the unit and the DAC left it.
+  ScanlineExt line(Initiator& i, int f, int row, int bank = kBank) {
+    ScanlineExt ext;
+    ext.frame = f;
+    ext.row = row;
+    ext.bank = bank;
+    ext.start = row < 0 ? vga.line_start(f, 0) - vga.line_period() * 2.0 : vga.line_start(f, row);
+    pipe.scanline(row < 0 ? 0 : row, coords.data());
+    sc_core::wait(ext.start - sc_core::sc_time_stamp());
+    tlm::tlm_generic_payload gp;
+    gp.set_command(tlm::TLM_WRITE_COMMAND);
+    gp.set_address(std::uint64_t(row < 0 ? 0 : row));
+    gp.set_data_ptr(reinterpret_cast<unsigned char*>(coords.data()));
+    gp.set_data_length(unsigned(coords.size() * sizeof(core::Coord)));
+    gp.set_streaming_width(gp.get_data_length());
+    gp.set_extension(&ext);
+    sc_time delay;
+    i.socket->b_transport(gp, delay);
+    gp.clear_extension(&ext);
+    EXPECT_TRUE(gp.is_response_ok()) << "row " << row;
+    return ext;
+  }
+  // A whole frame: priming, every row, end of frame after the last active pixel.
+  void frame(Initiator& i, int f) {
+    line(i, f, -1);
+    for (int y = 0; y < kH; ++y) line(i, f, y);
+    sc_core::wait(vga.pixel_time(f, kH - 1, kW - 1) + vga.pixel_clock.period() - sc_core::sc_time_stamp());
+    dac.end_frame(f);
+  }
+  std::uint64_t expected(core::InterpVariant v) const {
+    return checksum(core::correct_image(picture, correction(), v, lut).image);
+  }
+};
+
+TEST(InterpolationUnit, OneRowCacheMatchesTheCoreWithOneFrameStoreReadPerPixel) {
+  Bench tb(core::InterpVariant::cache1);
+  tb.scan.body = [&](Initiator& i) {
+    for (int f = 0; f < 2; ++f) tb.frame(i, f);
+  };
+  sc_core::sc_start();
+  const std::uint64_t want = tb.expected(core::InterpVariant::cache1);
+  ASSERT_EQ(tb.dac.frames().size(), 2u);
+  for (const auto& f : tb.dac.frames()) {
+    EXPECT_EQ(f.checksum, want) << "frame " << f.frame;
+    EXPECT_EQ(f.underruns, 0u);
+  }
+  const core::InterpCounters n = tb.interp.counters();
+  EXPECT_EQ(n.output_pixels, 2 * kPixels);
+  EXPECT_EQ(n.framestore_reads, n.output_pixels) << "exactly one frame-store read per output pixel";
+  EXPECT_EQ(n.blanking_reads, 2u * 4 * kH) << "the line-start 2x2 in horizontal blanking";
+  // Every read is booked on the read bank's port, and on nothing else.
+  const std::uint64_t reads = n.framestore_reads + n.blanking_reads + n.priming_reads;
+  EXPECT_EQ(tb.store.bank_stats(kBank).busy_cycles, reads);
+  EXPECT_EQ(tb.interp.busy_cycles(), reads);
+  EXPECT_EQ(tb.store.bank_stats(1 - kBank).busy_cycles, 0u);
+  EXPECT_EQ(tb.interp.wait_cycles(), 0u);
+  EXPECT_LE(tb.interp.required_clock_mhz(), 25.175);
+  EXPECT_GT(tb.interp.required_clock_mhz(), 0.0);
+  // The row cache's block RAM: reads on port A, write-backs on port B, as counted.
+  ASSERT_EQ(tb.interp.cache_rams().size(), 1u);
+  const BlockRam& ram = *tb.interp.cache_rams()[0];
+  EXPECT_EQ(ram.reads(BlockRam::kPortA), n.cache_reads);
+  EXPECT_EQ(ram.writes(BlockRam::kPortB), n.cache_writes);
+  EXPECT_GT(n.cache_writes, 0u);
+  EXPECT_EQ(tb.interp.bram_blocks(), ram.blocks());
+}
+
+TEST(InterpolationUnit, TwoRowCacheMatchesTheCore) {
+  Bench tb(core::InterpVariant::cache2);
+  tb.scan.body = [&](Initiator& i) { tb.frame(i, 0); };
+  sc_core::sc_start();
+  ASSERT_EQ(tb.dac.frames().size(), 1u);
+  EXPECT_EQ(tb.dac.frames()[0].checksum, tb.expected(core::InterpVariant::cache2));
+  EXPECT_EQ(tb.dac.underruns(), 0u);
+  EXPECT_EQ(tb.interp.cache_rams().size(), 2u) << "even and odd rows";
+  EXPECT_EQ(tb.interp.counters().framestore_reads, kPixels);
+}
+
+TEST(InterpolationUnit, FourReadsPerPixelUnderrunAtThePixelClock) {
+  Bench tb(core::InterpVariant::four, 25.175);
+  tb.scan.body = [&](Initiator& i) {
+    for (int f = 0; f < 2; ++f) tb.frame(i, f);
+  };
+  sc_core::sc_start();
+  ASSERT_EQ(tb.dac.frames().size(), 2u);
+  for (const auto& f : tb.dac.frames()) EXPECT_GT(f.underruns, kPixels / 2) << "frame " << f.frame;
+  const core::InterpCounters n = tb.interp.counters();
+  EXPECT_EQ(n.framestore_reads, 4 * n.output_pixels);
+  EXPECT_TRUE(tb.interp.cache_rams().empty());
+  EXPECT_NEAR(tb.interp.required_clock_mhz(), 80.9, 1.0);
+}
+
+TEST(InterpolationUnit, FourReadsPerPixelKeepUpAt90MHz) {
+  Bench tb(core::InterpVariant::four, 90.0);
+  tb.scan.body = [&](Initiator& i) {
+    for (int f = 0; f < 2; ++f) tb.frame(i, f);
+  };
+  sc_core::sc_start();
+  ASSERT_EQ(tb.dac.frames().size(), 2u);
+  const std::uint64_t want = tb.expected(core::InterpVariant::four);
+  for (const auto& f : tb.dac.frames()) {
+    EXPECT_EQ(f.underruns, 0u) << "frame " << f.frame;
+    EXPECT_EQ(f.checksum, want);
+  }
+  EXPECT_LE(tb.interp.required_clock_mhz(), 90.0);
+}
+
+TEST(InterpolationUnit, LineScheduleInCoreClocks) {
+  Bench tb(core::InterpVariant::cache1);
+  ScanlineExt prime, row0, row1;
+  core::InterpCounters after_prime, after_row0;
+  tb.scan.body = [&](Initiator& i) {
+    prime = tb.line(i, 0, -1);
+    after_prime = tb.interp.counters();
+    row0 = tb.line(i, 0, 0);
+    after_row0 = tb.interp.counters();
+    row1 = tb.line(i, 0, 1);
+  };
+  sc_core::sc_start();
+  const sc_time t = tb.tclk();
+  EXPECT_EQ(after_prime.output_pixels, 0u) << "priming shows nothing";
+  EXPECT_GT(after_prime.priming_reads, 0u);
+  // Row 0: starts 5 pipeline clocks into its h-blank, loads its 2x2 (4 clocks), then one
+  // read a pixel; pixel 0 after the loads, its read and the 4 interpolation stages.
+  EXPECT_EQ(after_row0.blanking_reads - after_prime.blanking_reads, 4u);
+  EXPECT_EQ(after_row0.framestore_reads - after_prime.framestore_reads, std::uint64_t(kW));
+  const sc_time start0 = tb.vga.line_start(0, 0) + t * double(kStages);
+  EXPECT_TRUE(near(row0.first_ready, start0 + t * (4 + 1 + InterpolationUnit::kLatencyClocks)));
+  EXPECT_TRUE(near(row0.pixel_interval, t, 1.0));
+  EXPECT_TRUE(near(row1.first_ready, tb.vga.line_start(0, 1) + t * double(kStages + 4 + 1 + 4)));
+  // Far ahead of the display (160 pixel clocks of blanking): nothing late.
+  EXPECT_LT(row0.first_ready, tb.vga.pixel_time(0, 0, 0));
+  EXPECT_EQ(tb.dac.underruns(), 0u);
+  // What reached the DAC is the core's row 0 and row 1.
+  const cv::Mat want = core::correct_image(tb.picture, correction(), core::InterpVariant::cache1, tb.lut).image;
+  EXPECT_EQ(cv::norm(tb.dac.last_image().rowRange(0, 2), want.rowRange(0, 2), cv::NORM_INF), 0.0);
+  EXPECT_EQ(row0.source_frame, -1) << "the bank was loaded, not decoded";
+}
+
+TEST(InterpolationUnit, BusyBankPortStretchesTheLine) {
+  Bench tb(core::InterpVariant::cache1);
+  ScanlineExt row4, row5;
+  tb.scan.body = [&](Initiator& i) {
+    tb.line(i, 0, -1);
+    for (int y = 0; y < 4; ++y) tb.line(i, 0, y);
+    row4 = tb.line(i, 0, 4);
+    row5 = tb.line(i, 0, 5);
+  };
+  tb.decoder.body = [&](Initiator& i) {
+    tb.load(i);
+    // One clock before row 5's h-blank, a 640-pixel burst on the read bank's port.
+    sc_core::wait(tb.vga.line_start(0, 5) - tb.tclk());
+    std::vector<unsigned char> row(tb.picture.ptr(100), tb.picture.ptr(100) + kW * 3);
+    sc_time d;
+    EXPECT_EQ(i.transport(tlm::TLM_WRITE_COMMAND, kBank * FrameStore::kBankStride + 100u * kW * 3, row.data(),
+                          unsigned(row.size()), d),
+              tlm::TLM_OK_RESPONSE);
+  };
+  sc_core::sc_start();
+  // Row 5 wanted the port 5 clocks into its h-blank and got it 634 clocks later.
+  EXPECT_EQ(tb.interp.wait_cycles(), 634u);
+  EXPECT_EQ(tb.store.bank_stats(kBank).conflicts, 1u);
+  EXPECT_EQ(tb.store.bank_stats(kBank).conflict_cycles, 634u);
+  EXPECT_TRUE(near(row4.pixel_interval, tb.tclk(), 1.0));
+  EXPECT_TRUE(near(row5.pixel_interval, tb.tclk() * ((634.0 + 640.0) / 640.0), 2.0));
+}
+
+TEST(InterpolationUnit, DisabledLineIsBlackAndOnTime) {
+  Bench tb(core::InterpVariant::cache1);
+  ScanlineExt off;
+  tb.scan.body = [&](Initiator& i) { off = tb.line(i, 0, 3, /*bank=*/-1); };
+  sc_core::sc_start();
+  EXPECT_EQ(off.first_ready, tb.vga.line_start(0, 3) + tb.tclk() * double(kStages));
+  EXPECT_EQ(off.pixel_interval, sc_core::SC_ZERO_TIME);
+  EXPECT_EQ(off.source_frame, -1);
+  EXPECT_EQ(cv::countNonZero(tb.dac.last_image().row(3).reshape(1)), 0);
+  EXPECT_EQ(tb.dac.underruns(), 0u);
+  EXPECT_EQ(tb.interp.counters().output_pixels, 0u);
+  EXPECT_EQ(tb.store.bank_stats(kBank).busy_cycles, 0u);
+}
+
+TEST(InterpolationUnit, LinesCarryTheInputFrameOfTheRowsTheyRead) {
+  Bench tb(core::InterpVariant::cache1);
+  ScanlineExt top, middle, bottom;
+  tb.decoder.body = [&](Initiator& i) {
+    // Input frame 3 wrote the upper half of the read bank, frame 4 the lower half.
+    sc_time d;
+    for (int r = 0; r < kH; ++r) {
+      if (r == 0) tb.store.begin_input_frame(3);
+      if (r == kH / 2) tb.store.begin_input_frame(4);
+      EXPECT_EQ(i.transport(tlm::TLM_WRITE_COMMAND, kBank * FrameStore::kBankStride + std::uint64_t(r) * kW * 3,
+                            tb.picture.ptr(r), kW * 3, d),
+                tlm::TLM_OK_RESPONSE);
+    }
+    sc_core::wait(d);  // the bursts end well before frame 1
+  };
+  tb.scan.body = [&](Initiator& i) {
+    tb.line(i, 1, -1);
+    top = tb.line(i, 1, 0);
+    middle = tb.line(i, 1, kH / 2);
+    bottom = tb.line(i, 1, kH - 1);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(top.source_frame, 3);
+  EXPECT_FALSE(top.mixed_source);
+  EXPECT_TRUE(middle.mixed_source) << "the centre row reads input rows 239 and 240";
+  EXPECT_EQ(bottom.source_frame, 4);
+  EXPECT_FALSE(bottom.mixed_source);
+  EXPECT_EQ(tb.store.bank_stats(kBank).conflicts, 0u);
+}
+
+}  // namespace
+}  // namespace lensvp::models
