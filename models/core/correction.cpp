@@ -36,6 +36,7 @@ InterpCounters& InterpCounters::operator+=(const InterpCounters& o) {
   three_point_pixels += o.three_point_pixels;
   degraded_pixels += o.degraded_pixels;
   cache_alias_errors += o.cache_alias_errors;
+  lookahead_stalls += o.lookahead_stalls;
   return *this;
 }
 

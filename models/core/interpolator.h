@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "bilinear.h"
+#include "lookahead_interpolator.h"
 #include "mapping.h"
 
 namespace lensvp::core {
@@ -67,6 +69,7 @@ struct InterpCounters {
   std::uint64_t three_point_pixels = 0;
   std::uint64_t degraded_pixels = 0;     // more than one corner missing: nearest known used
   std::uint64_t cache_alias_errors = 0;  // a cache tag read as the wrong row (checker only)
+  std::uint64_t lookahead_stalls = 0;    // cache2: clocks the interpolator waited for a fetch
 
   InterpCounters& operator+=(const InterpCounters& o);
   double framestore_reads_per_pixel() const {
@@ -92,7 +95,7 @@ class Interpolator {
     const std::size_t slots = variant == InterpVariant::four ? 0
                               : std::size_t(width) * (variant == InterpVariant::cache2 ? 2 : 1);
     slot_.resize(slots);
-    slot_row_.resize(slots);
+    if (variant == InterpVariant::cache2) la_ = std::make_unique<LookaheadInterpolator<C>>(width, height, frac_bits);
   }
 
   InterpVariant variant() const { return variant_; }
@@ -106,66 +109,109 @@ class Interpolator {
 
   // Vertical blanking: invalidate the cache.
   void begin_frame() {
+    if (la_) return la_->begin_frame();
     for (auto& s : slot_) s.valid = 0;
   }
 
   // First row of coordinates sent once more before the frame (outputs dropped).
   template <class Reader>
   void prime(const Coord* coords, int n, Reader& read) {
-    if (variant_ == InterpVariant::cache1) run_line<true, false>(coords, n, nullptr, read, nullptr);
-    if (variant_ == InterpVariant::cache2) run_line<true, true>(coords, n, nullptr, read, nullptr);
+    if (la_) {
+      const std::uint64_t before = la_->stats().priming_fetches;
+      la_->prime(coords, n, read);
+      line_ = {0, la_->stats().priming_fetches - before, 0};
+      return sync_lookahead();
+    }
+    if (variant_ != InterpVariant::four) cache_line<true>(coords, n, nullptr, read, nullptr);
+    line_ = {0, std::uint64_t(std::max(n, 0)) + 4, 0};
   }
 
   // One output scanline: n coordinates in, n pixels (C bytes each) out.
   // `kinds`, if given, receives a PixelKind per pixel.
   template <class Reader>
   void scanline(const Coord* coords, int n, std::uint8_t* out, Reader& read, std::uint8_t* kinds = nullptr) {
-    switch (variant_) {
-      case InterpVariant::four:
-        four_point_line(coords, n, out, read);
-        if (kinds) std::fill(kinds, kinds + std::max(n, 0), std::uint8_t(PixelKind::exact));
-        return;
-      case InterpVariant::cache1: return run_line<false, false>(coords, n, out, read, kinds);
-      case InterpVariant::cache2: return run_line<false, true>(coords, n, out, read, kinds);
+    const std::uint64_t pixels = std::uint64_t(std::max(n, 0));
+    if (la_) {  // cache2: every neighbour fetched ahead, never an estimate
+      la_->scanline(coords, n, out, read);
+      if (kinds) std::fill(kinds, kinds + pixels, std::uint8_t(PixelKind::exact));
+      line_ = la_->last_line();
+      return sync_lookahead();
     }
+    // four: pixel 0 waits for its own 4 reads; cache1: for the 4 line-start loads.
+    line_ = variant_ == InterpVariant::four ? LineTiming{3, 4 * pixels, 0} : LineTiming{4, 4 + pixels, 0};
+    if (variant_ == InterpVariant::four) {
+      if (f_ == kCommonF) four_point_line<kCommonF>(coords, n, out, read);
+      else four_point_line<0>(coords, n, out, read);
+      if (kinds) std::fill(kinds, kinds + std::max(n, 0), std::uint8_t(PixelKind::exact));
+      return;
+    }
+    cache_line<false>(coords, n, out, read, kinds);
   }
 
   const InterpCounters& counters() const { return n_; }
-  void reset_counters() { n_ = InterpCounters{}; }
+  void reset_counters() {
+    n_ = InterpCounters{};
+    if (la_) la_ = std::make_unique<LookaheadInterpolator<C>>(w_, h_, f_);
+  }
+  // Clocks of the last scanline (or priming pass): lead before pixel 0, total, stalls.
+  const LineTiming& last_line() const { return line_; }
 
  private:
-  // One cache slot as the hardware holds it: the pixel, the tag, the valid bit.
+  // The hot loops are compiled once more for the default 8 fraction bits (shifts by a
+  // constant); kF = 0 takes f_ at run time.
+  static constexpr int kCommonF = 8;
+
+  // A pixel as one word: channel ch in bits 8ch..8ch+7.  The cache and the neighbourhood
+  // hold words, not byte arrays: a store of a char type may alias anything, and the
+  // compiler would then reload the frame buffer's pointers for every read.  (Built with
+  // shifts, not memcpy: a word assembled in memory from narrower stores stalls the load.)
+  using Word = std::uint32_t;
+  static Word load_pixel(const std::uint8_t* p) {
+    Word w = 0;
+    for (int ch = 0; ch < C; ++ch) w |= Word(p[ch]) << (8 * ch);
+    return w;
+  }
+  static int channel(Word w, int ch) { return int((w >> (8 * ch)) & 0xFFu); }
+
+  // One cache slot: what the hardware holds (the pixel, the tag, the valid bit) and the
+  // checker's record of the true row, which is not hardware and only decides whether a
+  // taken pixel was an alias.
   //   cache1: one slot per input column, tag = row & 1 (the y-offset bit).
   //   cache2: two slots per column, one per row parity (two block RAMs, even and odd input
   //           rows, each read and written once a clock), tag = row & 3.
-  // The true row of each slot is the checker's (slot_row_, a parallel array): it is not
-  // hardware, and only decides whether a taken pixel was an alias.
   struct Slot {
-    std::uint8_t pix[C];
-    std::uint8_t valid = 0;
-    std::uint8_t tag = 0;
+    Word pix = 0;
+    std::uint16_t tag = 0;
+    std::uint16_t valid = 0;
+    std::int32_t row = 0;  // checker
   };
 
   static constexpr unsigned kAll = 0xFu;  // corner masks: bit c for corner c (A..D)
   static constexpr unsigned bit(int corner) { return 1u << corner; }
 
-  int clamp_x(int x) const { return std::min(std::max(x, 0), w_ - 1); }
-  int clamp_y(int y) const { return std::min(std::max(y, 0), h_ - 1); }
+  // Counters of one line, kept locally until the line ends.
+  struct LineCounts {
+    std::uint64_t alias = 0, writes = 0, three_point = 0, degraded = 0;
+    std::int64_t slow_dx = 0;                     // x steps of the slow pixels
+    std::uint64_t scenario[kScenarioSlots] = {};  // slow pixels by scenario
+    std::uint64_t three_point_by_scenario[kScenarioSlots] = {};
+  };
 
-  template <class Reader>
+  template <int kF, class Reader>
   void four_point_line(const Coord* coords, int n, std::uint8_t* out, Reader& read) {
-    const int f = f_;
-    const int fmask = (1 << f) - 1;
+    const int f = kF ? kF : f_;
+    const int fmask = (1 << f) - 1, wmax = w_ - 1, hmax = h_ - 1;
     for (int i = 0; i < n; ++i) {
       const int xi = coords[i].x >> f, yi = coords[i].y >> f;
       const int xf = coords[i].x & fmask, yf = coords[i].y & fmask;
-      const int x0 = clamp_x(xi), x1 = clamp_x(xi + 1), y0 = clamp_y(yi), y1 = clamp_y(yi + 1);
+      const int x0 = std::clamp(xi, 0, wmax), x1 = std::clamp(xi + 1, 0, wmax);
+      const int y0 = std::clamp(yi, 0, hmax), y1 = std::clamp(yi + 1, 0, hmax);
       // The four reads, in the order A, B, C, D.
-      const std::uint8_t* a = read(x0, y0);
-      const std::uint8_t* b = read(x1, y0);
-      const std::uint8_t* c = read(x0, y1);
-      const std::uint8_t* d = read(x1, y1);
-      for (int ch = 0; ch < C; ++ch) out[i * C + ch] = bilinear_genuine(a[ch], b[ch], c[ch], d[ch], xf, yf, f);
+      const Word a = load_pixel(read(x0, y0));
+      const Word b = load_pixel(read(x1, y0));
+      const Word c = load_pixel(read(x0, y1));
+      const Word d = load_pixel(read(x1, y1));
+      blend(a, b, c, d, xf, yf, f, out + std::size_t(i) * C);
     }
     if (n > 0) {
       n_.framestore_reads += 4u * std::uint64_t(n);
@@ -173,226 +219,306 @@ class Interpolator {
     }
   }
 
-  // Which previous corner becomes which current corner, per scenario: kMoves[s][to] is the
-  // previous corner that lands on `to`, or -1.  (Slot 0, the line start, keeps the
-  // neighbourhood just loaded in blanking; it is never applied as a move.)
-  static constexpr int kMoves[kScenarioSlots][4] = {
-      {-1, -1, -1, -1}, {kA, kB, kC, kD}, {kB, -1, kD, -1}, {kC, kD, -1, -1},
-      {-1, -1, kA, kB}, {kD, -1, -1, -1}, {-1, -1, kB, -1}, {-1, -1, -1, -1}};
-
-  // Every move of a scenario shifts by the same number of corners (right: one to the left,
-  // down: two, ...), so on a corner mask it is a shift plus the mask of corners that land.
-  struct Move {
-    std::uint8_t up = 0, down = 0;  // shift left by `up` corners, then right by `down`
-    std::uint8_t lands = 0;         // corners that receive a previous corner
-  };
-  struct MoveTable {
-    Move m[kScenarioSlots];
-    constexpr MoveTable() : m() {
-      for (int s = 0; s < kScenarioSlots; ++s)
-        for (int to = 0; to < 4; ++to) {
-          const int from = s == kScenarioLineStart ? to : kMoves[s][to];  // line start: keep all
-          if (from < 0) continue;
-          m[s].lands = std::uint8_t(m[s].lands | (1u << to));
-          if (to > from) m[s].up = std::uint8_t(to - from);
-          if (from > to) m[s].down = std::uint8_t(from - to);
-        }
+  template <bool kPriming, class Reader>
+  void cache_line(const Coord* coords, int n, std::uint8_t* out, Reader& read, std::uint8_t* kinds) {
+    const bool two = variant_ == InterpVariant::cache2;
+    if (f_ == kCommonF) {
+      if (two) run_line<kPriming, true, kCommonF>(coords, n, out, read, kinds);
+      else run_line<kPriming, false, kCommonF>(coords, n, out, read, kinds);
+    } else {
+      if (two) run_line<kPriming, true, 0>(coords, n, out, read, kinds);
+      else run_line<kPriming, false, 0>(coords, n, out, read, kinds);
     }
-  };
-  static constexpr MoveTable kMoveTable{};
-  static unsigned moved(unsigned mask, const Move& m) { return ((mask << m.up) >> m.down) & m.lands; }
-
-  // Scenario from the step (dx, dy) of the integer position: dx in {0, 1} and dy in
-  // {-1, 0, 1} are the six of Fig. 3, anything else a jump.  Indexed [min(dx, 2)][min(dy+1, 3)]
-  // (as unsigned, so a negative step lands on 2 or 3 too): no branch.
-  static constexpr std::uint8_t kScenarioOf[3][4] = {{4, 1, 3, kScenarioJump},
-                                                     {6, 2, 5, kScenarioJump},
-                                                     {kScenarioJump, kScenarioJump, kScenarioJump, kScenarioJump}};
-  static int scenario_of(int dx, int dy) {
-    const unsigned ux = std::min(unsigned(dx), 2u), uy = std::min(unsigned(dy) + 1u, 3u);
-    return kScenarioOf[ux][uy];
   }
 
-  // The frame-buffer read's target, by the mask of corners held: a missing right-column
-  // pixel first, bottom-right before top-right (the bottom-right is what the cache keeps for
-  // the next line), then the left column; with nothing missing, the bottom-right is read
-  // again.  Both tables are packed in one word (2 and 4 bits per mask value), so the
-  // lookup is a shift, not a memory access on the pixel-to-pixel dependency chain.
-  static constexpr int fetch_target_of(unsigned held) {
-    constexpr int order[4] = {kD, kB, kA, kC};
-    for (int c : order)
-      if (!(held & (1u << c))) return c;
-    return kD;
+  // Output pixel from the four corners (genuine pixels).
+  static void blend(Word a, Word b, Word c, Word d, int xf, int yf, int f, std::uint8_t* o) {
+    bilinear_genuine_px<C>(a, b, c, d, xf, yf, f, o);
   }
-  static constexpr std::uint32_t kTargetOfHeld = [] {
-    std::uint32_t t = 0;
-    for (unsigned h = 0; h < 16; ++h) t |= std::uint32_t(fetch_target_of(h)) << (2 * h);
-    return t;
-  }();
-  static constexpr std::uint64_t kHeldAfterRead = [] {
-    std::uint64_t t = 0;
-    for (unsigned h = 0; h < 16; ++h) t |= std::uint64_t(h | bit(fetch_target_of(h))) << (4 * h);
-    return t;
-  }();
 
-  // The neighbourhood's pixels are kept where their input position puts them, in slot
-  // (x & 1) + 2 (y & 1): a scenario's move then moves no pixel, only the held/taint masks
-  // (corner c of the neighbourhood at (xi, yi) is slot c ^ parity(xi, yi)).  A fifth slot
-  // takes the cache pixel when it is not taken, so that there is no branch.
-  static constexpr int kNoSlot = 4;
-  static unsigned parity(int xi, int yi) { return unsigned(xi & 1) | (unsigned(yi & 1) << 1); }
-
-  // Counters of one line, in registers until the line ends.  Scenarios 1..7 are counted in
-  // 16-bit fields of two words (flushed every kBlock pixels).
-  static constexpr int kBlock = 0xFFFF;
-  static constexpr std::uint64_t scen_field(int s, int word) {
-    return s >= 1 && (s - 1) / 4 == word ? std::uint64_t(1) << (16 * ((s - 1) % 4)) : 0;
+  static void put(Slot& s, Word pix, int row, int tag_mask) {
+    s.pix = pix;
+    s.tag = std::uint16_t(row & tag_mask);
+    s.valid = 1;
+    s.row = row;
   }
-  static constexpr std::uint64_t kScenLo[kScenarioSlots] = {scen_field(0, 0), scen_field(1, 0), scen_field(2, 0),
-                                                            scen_field(3, 0), scen_field(4, 0), scen_field(5, 0),
-                                                            scen_field(6, 0), scen_field(7, 0)};
-  static constexpr std::uint64_t kScenHi[kScenarioSlots] = {scen_field(0, 1), scen_field(1, 1), scen_field(2, 1),
-                                                            scen_field(3, 1), scen_field(4, 1), scen_field(5, 1),
-                                                            scen_field(6, 1), scen_field(7, 1)};
 
-  template <bool kPriming, bool kTwoRows, class Reader>
+  // One line through the streaming interpolator.  The loop is the steady state: all four
+  // corners held and genuine, a step of one pixel right (A and C become the previous B
+  // and D; the cache gives one right-column pixel, the read the other) or none (nothing to
+  // take; the read repeats the bottom-right), and the neighbourhood inside the image (no
+  // clamping).  The neighbourhood is then four words in registers, and the fast path one
+  // straight sequence for both steps (selects, no moves through memory).  Every other
+  // pixel goes through slow_step, the general machine.  Output pixels and kinds are
+  // collected per block in local buffers (their byte stores then cannot alias the reader's
+  // state).
+  static constexpr int kBlock = 128;
+  template <bool kPriming, bool kTwoRows, int kF, class Reader>
   void run_line(const Coord* coords, int n, std::uint8_t* out, Reader& read, std::uint8_t* kinds) {
     if (n <= 0) return;
-    const int f = f_, one = 1 << f, fmask = one - 1;
-    const int wmax = w_ - 1, hmax = h_ - 1;
+    const int f = kF ? kF : f_, fmask = (1 << f) - 1;
+    const unsigned wmax = unsigned(w_ - 1), hmax = unsigned(h_ - 1);
     Slot* const slots = slot_.data();
-    std::int32_t* const slot_rows = slot_row_.data();
-    std::uint64_t alias = 0, writes = 0;
+    LineCounts cnt;
+    std::uint8_t obuf[kBlock * C], kbuf[kBlock];
 
-    alignas(16) std::uint8_t px[5][4] = {};
     // Horizontal (or, priming, vertical) blanking: load the first neighbourhood, A, B, C, D.
-    int xp = coords[0].x >> f, yp = coords[0].y >> f;
+    const int x0 = coords[0].x >> f, y0 = coords[0].y >> f;
+    Word nb[4];
     {
-      const unsigned par = parity(xp, yp);
-      const int x0 = std::clamp(xp, 0, wmax), x1 = std::clamp(xp + 1, 0, wmax);
-      const int y0 = std::clamp(yp, 0, hmax), y1 = std::clamp(yp + 1, 0, hmax);
-      std::memcpy(px[kA ^ par], read(x0, y0), C);
-      std::memcpy(px[kB ^ par], read(x1, y0), C);
-      std::memcpy(px[kC ^ par], read(x0, y1), C);
-      std::memcpy(px[kD ^ par], read(x1, y1), C);
+      const int xa = std::clamp(x0, 0, w_ - 1), xb = std::clamp(x0 + 1, 0, w_ - 1);
+      const int ya = std::clamp(y0, 0, h_ - 1), yc = std::clamp(y0 + 1, 0, h_ - 1);
+      nb[kA] = load_pixel(read(xa, ya));
+      nb[kB] = load_pixel(read(xb, ya));
+      nb[kC] = load_pixel(read(xa, yc));
+      nb[kD] = load_pixel(read(xb, yc));
     }
-    unsigned held = kAll;  // corners holding genuine frame-buffer pixels
+    Word a = nb[kA], b = nb[kB], c = nb[kC], d = nb[kD];
+    // The first pixel keeps that neighbourhood, as scenario 1 does: it runs as one, and is
+    // counted as scenario 0 at the end.
+    bool steady = true;
+    unsigned held = kAll;  // corners holding genuine frame-buffer pixels (outside the steady state)
     unsigned taint = 0;    // corners holding a pixel of the wrong row (cache alias)
+    int xp = x0, yp = y0;
 
     for (int b0 = 0; b0 < n; b0 += kBlock) {
-      const int b1 = std::min(n, b0 + kBlock);
-      std::uint64_t scen_lo = 0, scen_hi = 0;
-      for (int i = b0; i < b1; ++i) {
-        const int xi = coords[i].x >> f, yi = coords[i].y >> f;
-        const int scen = i == 0 ? kScenarioLineStart : scenario_of(xi - xp, yi - yp);
+      const int len = std::min(kBlock, n - b0);
+      const Coord* const q = coords + b0;
+      for (int j = 0; j < len; ++j) {
+        const int xi = q[j].x >> f, yi = q[j].y >> f;
+        const int dx = xi - xp, dy = yi - yp;
         xp = xi;
         yp = yi;
-        scen_lo += kScenLo[scen];
-        scen_hi += kScenHi[scen];
-        const Move& mv = kMoveTable.m[scen];
-        held = moved(held, mv);
-        taint = moved(taint, mv);
-        const unsigned par = parity(xi, yi);
-
-        // Cache read at the right column: a slot offers its pixel for one corner; it is
-        // taken if that corner is not held.  A taken pixel whose true row differs is an
-        // alias (counted, and the corner tainted until it is read again).
-        const int col = std::clamp(xi + 1, 0, wmax);
-        auto offer = [&](const Slot& s, std::int32_t true_row, int corner, int row, bool offered) {
-          const bool take = offered && !(held & bit(corner));
-          const bool wrong = take && row != true_row;
-          held |= offered ? bit(corner) : 0u;
-          taint |= wrong ? bit(corner) : 0u;
-          alias += wrong;
-          std::memcpy(px[take ? int(unsigned(corner) ^ par) : kNoSlot], s.pix, C);
-        };
-        if constexpr (!kTwoRows) {
-          // cache1: the y-offset bit has the parity of yi -> top-right, else bottom-right.
-          const Slot& s = slots[col];
-          const int odd = (s.tag ^ yi) & 1;
-          offer(s, slot_rows[col], kB + 2 * odd, yi + odd, s.valid);
-        } else {
-          // cache2: the 2-bit tag tells rows yi-1 .. yi+2 apart; the slot of yi's parity can
-          // only offer row yi (top-right), the other only row yi+1 (bottom-right).
-          const int sb = 2 * col + (yi & 1), sd = 2 * col + ((yi + 1) & 1);
-          offer(slots[sb], slot_rows[sb], kB, yi, slots[sb].valid && slots[sb].tag == (yi & 3));
-          offer(slots[sd], slot_rows[sd], kD, yi + 1, slots[sd].valid && slots[sd].tag == ((yi + 1) & 3));
-        }
-
-        // The one frame-buffer read.
-        const int target = int((kTargetOfHeld >> (2 * held)) & 3u);
-        held = unsigned(kHeldAfterRead >> (4 * held)) & kAll;
-        taint &= ~bit(target);
-        std::memcpy(px[unsigned(target) ^ par],
-                    read(std::clamp(xi + (target & 1), 0, wmax), std::clamp(yi + (target >> 1), 0, hmax)), C);
-
-        if (!kPriming) {
-          const int xf = coords[i].x & fmask, yf = coords[i].y & fmask;
-          std::uint8_t* o = out + std::size_t(i) * C;
-          PixelKind kind;
-          if (held == kAll) {
-            // Bilinear on the slots in their own order: with the fraction mirrored where the
-            // parity is odd it is the same sum of the same products.
-            const int sxf = par & 1 ? one - xf : xf, syf = par & 2 ? one - yf : yf;
-            for (int ch = 0; ch < C; ++ch) o[ch] = bilinear_genuine(px[0][ch], px[1][ch], px[2][ch], px[3][ch], sxf, syf, f);
-            kind = taint ? PixelKind::alias : PixelKind::exact;
+        // Right column (the cache's) xi + 1 and bottom row yi + 1 inside the image.
+        const bool inside = unsigned(xi + 1) <= wmax && unsigned(yi) < hmax;
+        if (steady && dy == 0 && unsigned(dx) <= 1 && inside) {
+          const int col = xi + 1;
+          if constexpr (!kTwoRows) {
+            // cache1: the y-offset bit has the parity of yi -> top-right, else bottom-right.
+            Slot& s = slots[col];
+            if (dx <= s.valid) {
+              const int odd = (s.tag ^ yi) & 1;  // the slot holds row yi + 1: it gives D
+              const Word v = load_pixel(read(col, yi + 1 - (dx & odd)));
+              const bool wrong = (dx != 0) & (yi + odd != s.row);
+              const bool right = dx != 0;
+              const Word top = odd ? v : s.pix, bottom = odd ? s.pix : v;  // on a step right
+              a = right ? b : a;
+              c = right ? d : c;
+              b = right ? top : b;
+              d = right ? bottom : v;
+              if (wrong) {
+                ++cnt.alias;  // the hardware takes a pixel of another row
+                taint = odd ? bit(kD) : bit(kB);
+                steady = false;
+              }
+              put(s, d, yi + 1, 1);
+              if (!kPriming) {
+                blend(a, b, c, d, q[j].x & fmask, q[j].y & fmask, f, obuf + j * C);
+                if (kinds) kbuf[j] = std::uint8_t(steady ? PixelKind::exact : PixelKind::alias);
+              }
+              continue;
+            }
           } else {
-            kind = estimate(px, par, held, target, xf, yf, o);
-            if (kind == PixelKind::three_point) {
-              ++n_.three_point_pixels;
-              ++n_.three_point_by_scenario[std::size_t(scen)];
-            } else {
-              ++n_.degraded_pixels;
+            // cache2: the 2-bit tag tells rows yi-1 .. yi+2 apart; the slot of yi's parity
+            // can only offer row yi (top-right), the other only row yi+1 (bottom-right).
+            Slot& sb = slots[2 * col + (yi & 1)];
+            Slot& sd = slots[2 * col + ((yi + 1) & 1)];
+            const bool offer_b = sb.valid && sb.tag == (yi & 3);
+            const bool offer_d = sd.valid && sd.tag == ((yi + 1) & 3);
+            if (unsigned(dx) <= unsigned(offer_b || offer_d)) {
+              const bool take_b = dx && offer_b, take_d = dx && offer_d;
+              const bool read_b = take_d && !take_b;
+              const Word v = load_pixel(read(col, yi + int(!read_b)));
+              const bool wrong_b = take_b & (sb.row != yi), wrong_d = take_d & (sd.row != yi + 1);
+              const bool right = dx != 0;
+              a = right ? b : a;
+              c = right ? d : c;
+              b = read_b ? v : take_b ? sb.pix : b;
+              d = read_b ? sd.pix : v;
+              if (wrong_b | wrong_d) {
+                cnt.alias += unsigned(wrong_b) + unsigned(wrong_d);
+                taint = ((wrong_b ? bit(kB) : 0u) | (wrong_d ? bit(kD) : 0u)) & ~bit(read_b ? kB : kD);
+                steady = taint == 0;
+              }
+              put(sb, b, yi, 3);
+              put(sd, d, yi + 1, 3);
+              if (!kPriming) {
+                blend(a, b, c, d, q[j].x & fmask, q[j].y & fmask, f, obuf + j * C);
+                if (kinds) kbuf[j] = std::uint8_t(steady ? PixelKind::exact : PixelKind::alias);
+              }
+              continue;
             }
           }
-          if (kinds) kinds[i] = std::uint8_t(kind);
         }
-
-        // Write back: cache1 keeps the bottom-right pixel (the paper's choice: the likeliest
-        // to be needed by the next line); cache2 keeps both right-column pixels, each in the
-        // slot of its row parity.
-        auto put = [&](int si, int corner, int row, int tag_mask) {
-          std::memcpy(slots[si].pix, px[unsigned(corner) ^ par], C);
-          slots[si].tag = std::uint8_t(row & tag_mask);
-          slots[si].valid = 1;
-          slot_rows[si] = row;
-        };
-        if constexpr (!kTwoRows) {
-          if (held & bit(kD)) put(col, kD, yi + 1, 1);
-          writes += (held >> kD) & 1u;
-        } else {
-          if (held & bit(kB)) put(2 * col + (yi & 1), kB, yi, 3);
-          if (held & bit(kD)) put(2 * col + ((yi + 1) & 1), kD, yi + 1, 3);
-          writes += (held & (bit(kB) | bit(kD))) != 0;
-        }
+        nb[kA] = a, nb[kB] = b, nb[kC] = c, nb[kD] = d;
+        const PixelKind kind = slow_step<kPriming, kTwoRows>(nb, held, taint, cnt, q[j], xi, yi, dx, dy,
+                                                               obuf + j * C, read);
+        kbuf[j] = std::uint8_t(kind);
+        steady = held == kAll && taint == 0;
+        a = nb[kA], b = nb[kB], c = nb[kC], d = nb[kD];
       }
-      if (!kPriming)
-        for (int s = 1; s < kScenarioSlots; ++s)
-          n_.scenario[std::size_t(s)] += ((s <= 4 ? scen_lo : scen_hi) >> (16 * ((s - 1) % 4))) & 0xFFFFu;
+      if (!kPriming) {
+        std::memcpy(out + std::size_t(b0) * C, obuf, std::size_t(len) * C);
+        if (kinds) std::memcpy(kinds + b0, kbuf, std::size_t(len));
+      }
     }
 
+    // The fast pixels step 0 or 1 to the right: those steps are the line's x travel less
+    // the slow pixels' steps, and every fast pixel writes back.
+    std::uint64_t slow = 0;
+    for (auto s : cnt.scenario) slow += s;
+    const std::uint64_t fast = std::uint64_t(n) - slow;
+    const std::uint64_t fast_right = std::uint64_t(std::int64_t(xp) - x0 - cnt.slow_dx);
     // One active read a pixel and one cache read a pixel, by construction.
     (kPriming ? n_.priming_reads : n_.blanking_reads) += 4;
     (kPriming ? n_.priming_reads : n_.framestore_reads) += std::uint64_t(n);
     n_.cache_reads += std::uint64_t(n);
-    n_.cache_writes += writes;
-    n_.cache_alias_errors += alias;
+    n_.cache_writes += fast + cnt.writes;
+    n_.cache_alias_errors += cnt.alias;
     if (!kPriming) {
       n_.output_pixels += std::uint64_t(n);
-      n_.scenario[kScenarioLineStart] += 1;
+      for (int s = 0; s < kScenarioSlots; ++s) {
+        n_.scenario[std::size_t(s)] += cnt.scenario[s];
+        n_.three_point_by_scenario[std::size_t(s)] += cnt.three_point_by_scenario[s];
+      }
+      n_.scenario[2] += fast_right;
+      n_.scenario[1] += fast - fast_right;
+      n_.scenario[1] -= 1;                    // the line start ran as scenario 1 (fast or slow) ...
+      n_.scenario[kScenarioLineStart] += 1;   // ... and is counted here
+      n_.three_point_pixels += cnt.three_point;
+      n_.degraded_pixels += cnt.degraded;
     }
   }
 
-  // The rare pixel with corners missing: one is estimated by the planar patch
-  // (three-point interpolation), more are replaced by the one just read (degraded).
-  // Writes the C output bytes; the estimates are not kept (the corners stay unheld).
-  PixelKind estimate(const std::uint8_t (*px)[4], unsigned par, unsigned held, int target, int xf, int yf,
-                     std::uint8_t* o) const {
+  // Which previous corner becomes which current corner, per scenario: kMoves[s][to] is the
+  // previous corner that lands on `to`, or -1.  (The line start never moves: see run_line.)
+  static constexpr int kMoves[kScenarioSlots][4] = {
+      {-1, -1, -1, -1}, {kA, kB, kC, kD}, {kB, -1, kD, -1}, {kC, kD, -1, -1},
+      {-1, -1, kA, kB}, {kD, -1, -1, -1}, {-1, -1, kB, -1}, {-1, -1, -1, -1}};
+
+  // A corner mask after a scenario's move, for every scenario and mask.
+  struct MoveTable {
+    std::uint8_t moved[kScenarioSlots][16];
+    constexpr MoveTable() : moved() {
+      for (int s = 0; s < kScenarioSlots; ++s)
+        for (unsigned mask = 0; mask < 16; ++mask)
+          for (int to = 0; to < 4; ++to)
+            if (kMoves[s][to] >= 0 && (mask >> kMoves[s][to]) & 1u)
+              moved[s][mask] = std::uint8_t(moved[s][mask] | (1u << to));
+    }
+  };
+  static constexpr MoveTable kMoveTable{};
+
+  // Scenario from the step (dx, dy) of the integer position: dx in {0, 1} and dy in
+  // {-1, 0, 1} are the six of Fig. 3, anything else a jump.  Indexed [min(dx, 2)][min(dy+1, 3)]
+  // (as unsigned, so a negative step lands on 2 or 3 too).
+  static constexpr std::uint8_t kScenarioOf[3][4] = {{4, 1, 3, kScenarioJump},
+                                                     {6, 2, 5, kScenarioJump},
+                                                     {kScenarioJump, kScenarioJump, kScenarioJump, kScenarioJump}};
+  static int scenario_of(int dx, int dy) {
+    return kScenarioOf[std::min(unsigned(dx), 2u)][std::min(unsigned(dy) + 1u, 3u)];
+  }
+
+  // The frame-buffer read's target, by the corners held: a missing right-column pixel
+  // first, bottom-right before top-right (the bottom-right is what the cache keeps for the
+  // next line), then the left column; with nothing missing, the bottom-right is read again.
+  static constexpr int fetch_target(unsigned held) {
+    constexpr int order[4] = {kD, kB, kA, kC};
+    for (int c : order)
+      if (!(held & bit(c))) return c;
+    return kD;
+  }
+
+  // The general machine, for one pixel outside the steady state (never the first of a
+  // line), on the neighbourhood nb (corners A..D; a corner not held has no meaningful
+  // value).  Writes the C output bytes to o and returns the pixel's kind.
+  template <bool kPriming, bool kTwoRows, class Reader>
+  [[gnu::always_inline]] inline PixelKind slow_step(Word (&nb)[4], unsigned& held, unsigned& taint, LineCounts& cnt,
+                                                    const Coord& q, int xi, int yi, int dx, int dy, std::uint8_t* o,
+                                                    Reader& read) {
+    Slot* const slots = slot_.data();
+    const int col = std::clamp(xi + 1, 0, w_ - 1);  // the cache is read at the right column
+    const int scen = scenario_of(dx, dy);
+    ++cnt.scenario[scen];
+    cnt.slow_dx += dx;
+    {
+      Word moved[4] = {};
+      for (int to = 0; to < 4; ++to)
+        if (kMoves[scen][to] >= 0) moved[to] = nb[kMoves[scen][to]];
+      for (int to = 0; to < 4; ++to) nb[to] = moved[to];
+    }
+    held = kMoveTable.moved[scen][held];
+    taint = kMoveTable.moved[scen][taint];
+
+    // Cache read: a slot offers its pixel for one corner; it is taken if that corner is not
+    // held.  A taken pixel whose true row differs is an alias (counted, and the corner
+    // tainted until it is read again).
+    auto offer = [&](const Slot& s, int corner, int row, bool offered) {
+      if (!offered || (held & bit(corner))) return;
+      if (row != s.row) {
+        ++cnt.alias;  // the hardware takes a pixel of another row
+        taint |= bit(corner);
+      }
+      nb[corner] = s.pix;
+      held |= bit(corner);
+    };
+    if constexpr (!kTwoRows) {
+      const Slot& s = slots[col];
+      const int odd = (s.tag ^ yi) & 1;
+      offer(s, kB + 2 * odd, yi + odd, s.valid);
+    } else {
+      const Slot& sb = slots[2 * col + (yi & 1)];
+      const Slot& sd = slots[2 * col + ((yi + 1) & 1)];
+      offer(sb, kB, yi, sb.valid && sb.tag == (yi & 3));
+      offer(sd, kD, yi + 1, sd.valid && sd.tag == ((yi + 1) & 3));
+    }
+
+    // The one frame-buffer read.
+    const int target = fetch_target(held);
+    held |= bit(target);
+    taint &= ~bit(target);
+    nb[target] = load_pixel(
+        read(std::clamp(xi + (target & 1), 0, w_ - 1), std::clamp(yi + (target >> 1), 0, h_ - 1)));
+
+    PixelKind kind = taint ? PixelKind::alias : PixelKind::exact;
+    if (!kPriming) {
+      const int fmask = (1 << f_) - 1, xf = q.x & fmask, yf = q.y & fmask;
+      if (held == kAll) {
+        blend(nb[kA], nb[kB], nb[kC], nb[kD], xf, yf, f_, o);
+      } else {
+        kind = estimate(nb, held, target, xf, yf, o);
+        if (kind == PixelKind::three_point) {
+          ++cnt.three_point;
+          ++cnt.three_point_by_scenario[scen];
+        } else {
+          ++cnt.degraded;
+        }
+      }
+    }
+
+    // Write back: cache1 keeps the bottom-right pixel (the paper's choice: the likeliest
+    // to be needed by the next line); cache2 keeps both right-column pixels, each in the
+    // slot of its row parity.
+    bool wrote = false;
+    if constexpr (!kTwoRows) {
+      if (held & bit(kD)) put(slots[col], nb[kD], yi + 1, 1), wrote = true;
+    } else {
+      if (held & bit(kB)) put(slots[2 * col + (yi & 1)], nb[kB], yi, 3), wrote = true;
+      if (held & bit(kD)) put(slots[2 * col + ((yi + 1) & 1)], nb[kD], yi + 1, 3), wrote = true;
+    }
+    cnt.writes += wrote;
+    return kind;
+  }
+
+  // A pixel with corners missing: one is estimated by the planar patch (three-point
+  // interpolation), more are replaced by the one just read (degraded).  Writes the C
+  // output bytes; the estimates are not kept (the corners stay unheld).
+  PixelKind estimate(const Word (&nb)[4], unsigned held, int target, int xf, int yf, std::uint8_t* o) const {
     const unsigned missing = ~held & kAll;
     const bool three_point = (missing & (missing - 1)) == 0;
     for (int ch = 0; ch < C; ++ch) {
       int v[4];
-      for (int c = 0; c < 4; ++c) v[c] = px[unsigned(c) ^ par][ch];
+      for (int c = 0; c < 4; ++c) v[c] = channel(nb[c], ch);
       if (three_point) {
         const int m = __builtin_ctz(missing);
         v[m] = planar_estimate(m, v);
@@ -405,10 +531,25 @@ class Interpolator {
     return three_point ? PixelKind::three_point : PixelKind::degraded;
   }
 
+  // cache2's counters in the common form: fetches in the lead are the blanking reads.
+  void sync_lookahead() {
+    const auto& st = la_->stats();
+    n_.output_pixels = st.pixels;
+    n_.framestore_reads = st.fetches - st.lead_fetches;
+    n_.blanking_reads = st.lead_fetches;
+    n_.priming_reads = st.priming_fetches;
+    n_.cache_reads = st.cache_reads;
+    n_.cache_writes = st.cache_writes;
+    n_.cache_alias_errors = st.alias_errors;
+    n_.lookahead_stalls = st.stalls;
+    for (std::size_t i = 0; i < n_.scenario.size(); ++i) n_.scenario[i] = st.scenario[i];
+  }
+
+  std::unique_ptr<LookaheadInterpolator<C>> la_;  // cache2
+  LineTiming line_;
   InterpVariant variant_;
   int w_, h_, f_;
   std::vector<Slot> slot_;
-  std::vector<std::int32_t> slot_row_;  // checker: the true row of each slot
   InterpCounters n_;
 };
 

@@ -108,27 +108,40 @@ void incremental_squares(std::int64_t a0, std::int64_t step, int n, std::int64_t
 }
 
 void DistortionPipeline::scanline(int y, Coord* out) const {
-  const int F = p_.frac_bits;
+  // Everything the loop needs, in locals: the coordinate stores could otherwise alias p_.
+  const int F = p_.frac_bits, width = p_.width, cx2 = p_.cx2;
   const int shift = 18 - F;  // Q.1 × Q1.17 = Q.18 -> Q.F
+  const int norm_shift = p_.norm_shift;
+  const std::uint64_t norm = p_.norm, k = p_.k_q16;
+  const std::uint16_t* const lut = lut_;
   const std::int64_t yu = 2 * std::int64_t(y) - p_.cy2;
-  const std::uint64_t yu_sq = std::uint64_t(yu * yu);
-  const std::int64_t cxF = std::int64_t(p_.cx2) << (F - 1);
+  const std::int64_t cxF = std::int64_t(cx2) << (F - 1);
   const std::int64_t cyF = std::int64_t(p_.cy2) << (F - 1);
-  const std::int64_t xmax = std::int64_t(p_.width - 1) << F;
+  const std::int64_t xmax = std::int64_t(width - 1) << F;
   const std::int64_t ymax = std::int64_t(p_.height - 1) << F;
-  // The y term of stage 5 is the same multiplier input for the whole line.
-  std::int64_t xu = -std::int64_t(p_.cx2);
-  std::uint64_t xu_sq = std::uint64_t(xu * xu);
-  for (int x = 0; x < p_.width; ++x) {
-    const std::uint64_t s = kr2_q16(p_, xu_sq + yu_sq);
+  // M depends on x_u² only, and y_d on M only: pixel x and its mirror about the centre,
+  // cx2 - x (x_u2 = ±a), share both.  So the line is walked outward from the centre,
+  // a = |x_u2| = a0, a0 + 2, ..., with one M for the pair.  Stage 2's product r2q·norm
+  // is stepped like stage 1's square: r2q grows by 4a + 4 from one a to the next, and
+  // that step by 8 (the same integers, mod 2^64, as the multiply).
+  std::int64_t a = cx2 & 1;                   // the pixel(s) nearest the centre
+  int xr = (cx2 + 1) / 2, xl = cx2 / 2;       // x_u2 = a and -a
+  std::uint64_t prod = (std::uint64_t(a * a) + std::uint64_t(yu * yu)) * norm;
+  std::uint64_t step = std::uint64_t(4 * a + 4) * norm;
+  const std::uint64_t step2 = 8 * norm;
+  for (;; a += 2, ++xr, --xl) {
+    const bool right = xr < width, left = xl >= 0;
+    if (!right && !left) break;
+    const std::uint64_t s = ((prod >> norm_shift) * k) >> 16;  // stages 2 and 3
+    prod += step;
+    step += step2;
     // Configuration was validated (max over corners < 1), so s < 1 here.
-    const std::int64_t m = MagnificationLut::interpolate(lut_, static_cast<KR2Q16>(s));
-    const std::int64_t xd = cxF + ((xu * m) >> shift);
-    const std::int64_t yd = cyF + ((yu * m) >> shift);
-    out[x].x = static_cast<std::int32_t>(std::clamp<std::int64_t>(xd, 0, xmax));
-    out[x].y = static_cast<std::int32_t>(std::clamp<std::int64_t>(yd, 0, ymax));
-    xu_sq += std::uint64_t(4 * xu + 4);  // (a+2)² = a² + 4a + 4, a in half pixels
-    xu += 2;
+    const std::int64_t m = MagnificationLut::interpolate(lut, static_cast<KR2Q16>(s));
+    const std::int64_t xm = a * m;
+    const auto yd = static_cast<std::int32_t>(std::clamp<std::int64_t>(cyF + ((yu * m) >> shift), 0, ymax));
+    if (right) out[xr] = {static_cast<std::int32_t>(std::clamp<std::int64_t>(cxF + (xm >> shift), 0, xmax)), yd};
+    if (left && xl != xr)
+      out[xl] = {static_cast<std::int32_t>(std::clamp<std::int64_t>(cxF + ((-xm) >> shift), 0, xmax)), yd};
   }
 }
 

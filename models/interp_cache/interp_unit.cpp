@@ -98,28 +98,31 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
       interp_->scanline(coords, w, pixels_.data(), reader);
     }
     const core::InterpCounters& after = interp_->counters();
-    const std::uint64_t loads = (after.blanking_reads - before.blanking_reads) + (after.priming_reads - before.priming_reads);
-    const std::uint64_t reads = after.framestore_reads - before.framestore_reads;
-    const std::uint64_t cycles = loads + reads;
+    // Port cycles: every frame-store read of the line (loads in blanking, fetches, priming).
+    const std::uint64_t reads = (after.blanking_reads - before.blanking_reads) +
+                                (after.priming_reads - before.priming_reads) +
+                                (after.framestore_reads - before.framestore_reads);
+    // Clocks: the core's schedule of the line (lead before pixel 0, then the pixels).
+    const core::LineTiming lt = interp_->last_line();
     const sc_time start = std::max(earliest, free_at_);
-    const sc_time end = book_reads(ext->bank, start, cycles);
-    const std::uint64_t waited = clk_.cycles_in(end - start) - std::min(clk_.cycles_in(end - start), cycles);
-    free_at_ = end;
-    busy_cycles_ += cycles;
+    const sc_time booked = book_reads(ext->bank, start, reads);
+    const std::uint64_t waited = clk_.cycles_in(booked - start) - std::min(clk_.cycles_in(booked - start), reads);
+    const std::uint64_t cycles = lt.cycles + waited;
+    free_at_ = start + tclk * double(cycles);
+    busy_cycles_ += reads;
     wait_cycles_ += waited;
-    frame_cycles_ += cycles + waited;
+    frame_cycles_ += cycles;
     if (!rams_.empty()) {
       const std::uint64_t cr = after.cache_reads - before.cache_reads, cw = after.cache_writes - before.cache_writes;
       for (auto& ram : rams_) ram->account(0, cr, 0), ram->account(1, 0, cw);
     }
     if (ext->row >= 0) {
-      const double per_pixel = double(reads) / w;
-      ext->first_ready = start + tclk * (double(loads) + per_pixel + kLatencyClocks);
-      ext->pixel_interval = (end - start - tclk * double(loads)) / double(w);
+      ext->first_ready = start + tclk * double(lt.lead + 1 + kLatencyClocks);
+      ext->pixel_interval = tclk * (double(cycles - lt.lead) / double(w));
       // The clock this line needs: every pixel by its display time, from the row's h-blank.
       const double avail_last = (vga_.pixel_time(ext->frame, ext->row, w - 1) - ext->start).to_seconds();
       // (its own work; waiting behind a lagging earlier line is not this line's demand)
-      const double need = double(DistortionUnit::kLatencyClocks + kLatencyClocks + cycles);
+      const double need = double(DistortionUnit::kLatencyClocks + kLatencyClocks + lt.cycles);
       required_mhz_ = std::max(required_mhz_, need / avail_last / 1e6);
       // Which input frame the pixels came from: the rows the line touched.
       int ymin = store_.height(), ymax = 0;

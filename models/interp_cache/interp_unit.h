@@ -7,11 +7,14 @@
 // row cache in block RAM (reads on port A, writes on port B, booked per line) and sends the
 // pixel line to the DAC with the time its first pixel is ready and the pixel interval.
 //
-// Timing, in cycles of the core clock (the frame store's SRAM clock):
+// Timing, in cycles of the core clock (the frame store's SRAM clock), from the core's
+// schedule of the line (core::LineTiming):
 //   line start  = max(start of the row's horizontal blanking + 5 pipeline stages, unit free)
-//   SRAM cycles = the line-start neighbourhood loads (4) + the reads of the active pixels
-//                 (1 per pixel for cache1/cache2, 4 for four) + any wait for the bank port
-//   pixel 0     ready after the loads, its own reads and the 4 interpolation stages.
+//   lead        = clocks before pixel 0: the line-start loads (cache1: 4 reads), the
+//                 look-ahead fetches (cache2: 16 clocks), or pixel 0's own reads (four: 3)
+//   line clocks = lead + the pixels (1 clock each; 4 for four; + look-ahead stalls)
+//                 + any wait for the bank port (all the line's reads booked as one burst)
+//   pixel 0     ready after the lead and the 4 interpolation stages; the rest evenly after.
 // The unit is re-synchronised at every frame (priming); lag never carries into the next frame.
 #pragma once
 

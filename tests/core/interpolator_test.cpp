@@ -50,13 +50,13 @@ cv::Mat noise(int w, int h, int type) {
 
 }  // namespace
 
-class StreamingVsReference : public ::testing::TestWithParam<std::tuple<InterpVariant, double>> {};
+class OneRowCache : public ::testing::TestWithParam<double> {};
 
-TEST_P(StreamingVsReference, BitIdenticalWhereAllFourPointsWereHad) {
-  const auto [variant, k] = GetParam();
+TEST_P(OneRowCache, BitIdenticalWhereAllFourPointsWereHad) {
+  const double k = GetParam();
   const cv::Mat img = noise(640, 480, CV_8UC1);
   const auto ref = run<1>(img, k, InterpVariant::four);
-  const auto got = run<1>(img, k, variant);
+  const auto got = run<1>(img, k, InterpVariant::cache1);
   std::size_t exact = 0;
   for (int y = 0; y < img.rows; ++y)
     for (int x = 0; x < img.cols; ++x) {
@@ -65,15 +65,13 @@ TEST_P(StreamingVsReference, BitIdenticalWhereAllFourPointsWereHad) {
       ASSERT_EQ(got.out.at<std::uint8_t>(y, x), ref.out.at<std::uint8_t>(y, x)) << "pixel " << x << "," << y;
     }
   // The one-bit y-offset aliases now and then (and the wrong pixel is carried on).
-  const std::size_t percent = variant == InterpVariant::cache1 ? 90 : 95;
-  EXPECT_GT(exact, img.total() * percent / 100) << "almost every pixel has all four points";
+  EXPECT_GT(exact, img.total() * 90 / 100) << "almost every pixel has all four points";
   const auto three = std::count(got.kinds.begin(), got.kinds.end(), std::uint8_t(PixelKind::three_point));
   EXPECT_EQ(std::uint64_t(three), got.n.three_point_pixels);
 }
 
-TEST_P(StreamingVsReference, ExactlyOneFrameBufferReadPerOutputPixel) {
-  const auto [variant, k] = GetParam();
-  const auto got = run<1>(noise(640, 480, CV_8UC1), k, variant);
+TEST_P(OneRowCache, ExactlyOneFrameBufferReadPerOutputPixel) {
+  const auto got = run<1>(noise(640, 480, CV_8UC1), GetParam(), InterpVariant::cache1);
   EXPECT_EQ(got.n.output_pixels, 640u * 480u);
   EXPECT_EQ(got.n.framestore_reads, got.n.output_pixels);
   EXPECT_EQ(got.n.cache_reads, got.n.output_pixels + 640u);  // + the priming pass
@@ -81,9 +79,8 @@ TEST_P(StreamingVsReference, ExactlyOneFrameBufferReadPerOutputPixel) {
   EXPECT_EQ(got.n.priming_reads, 4u + 640u);   // the first row sent twice
 }
 
-TEST_P(StreamingVsReference, ThreePointOnlyWhereThePreviousNeighbourhoodCannotHelp) {
-  const auto [variant, k] = GetParam();
-  const auto got = run<1>(noise(640, 480, CV_8UC1), k, variant);
+TEST_P(OneRowCache, ThreePointOnlyWhereThePreviousNeighbourhoodCannotHelp) {
+  const auto got = run<1>(noise(640, 480, CV_8UC1), GetParam(), InterpVariant::cache1);
   // Scenario 1 (same neighbourhood) and the line start never need an estimate.
   EXPECT_EQ(got.n.three_point_by_scenario[1], 0u);
   EXPECT_EQ(got.n.three_point_by_scenario[kScenarioLineStart], 0u);
@@ -94,16 +91,52 @@ TEST_P(StreamingVsReference, ThreePointOnlyWhereThePreviousNeighbourhoodCannotHe
   // In scenario 2 (move right) the cache supplies one right-column pixel and the read the
   // other: an estimate there only follows an estimated corner carried over.
   EXPECT_LT(got.n.three_point_by_scenario[2], got.n.scenario[2] / 1000 + 1);
+  // Scenarios 5 and 6 (diagonal) have one pixel in common: always three-point, as the paper
+  // says.  Scenario 3 (straight down) needs row yi+1 at both columns, never fetched on this
+  // line: it is three-point too, which the paper does not say.
+  EXPECT_EQ(got.n.three_point_by_scenario[5], got.n.scenario[5]);
+  EXPECT_EQ(got.n.three_point_by_scenario[6], got.n.scenario[6]);
+  EXPECT_EQ(got.n.three_point_by_scenario[3], got.n.scenario[3]);
   // Two corners missing at once is the rare case of an estimate carried into a move.
   EXPECT_LE(got.n.degraded_pixels, got.n.output_pixels / 100000);
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, StreamingVsReference,
-                         ::testing::Combine(::testing::Values(InterpVariant::cache1, InterpVariant::cache2),
-                                            ::testing::Values(0.05, 0.2, 0.7)),
+INSTANTIATE_TEST_SUITE_P(K, OneRowCache, ::testing::Values(0.05, 0.2, 0.7),
+                         [](const auto& info) { return "k" + std::to_string(int(info.param * 100)); });
+
+class TwoRowCache : public ::testing::TestWithParam<std::tuple<double, int>> {};
+
+TEST_P(TwoRowCache, NoThreePointPixelAndBitIdenticalToTheReference) {
+  const auto [k, w] = GetParam();
+  const cv::Mat img = noise(w, w * 3 / 4, CV_8UC3);
+  const auto ref = run<3>(img, k, InterpVariant::four);
+  const auto got = run<3>(img, k, InterpVariant::cache2);
+  EXPECT_EQ(cv::norm(got.out, ref.out, cv::NORM_INF), 0.0);
+  EXPECT_EQ(got.n.three_point_pixels, 0u);
+  EXPECT_EQ(got.n.degraded_pixels, 0u);
+  EXPECT_EQ(got.n.cache_alias_errors, 0u) << "the 2-bit row tag";
+  EXPECT_EQ(std::count(got.kinds.begin(), got.kinds.end(), std::uint8_t(PixelKind::exact)),
+            std::ptrdiff_t(img.total()));
+}
+
+TEST_P(TwoRowCache, LookaheadFetchesFitOneReadPerClockWithoutStalls) {
+  const auto [k, w] = GetParam();
+  const int h = w * 3 / 4;
+  const auto got = run<1>(noise(w, h, CV_8UC1), k, InterpVariant::cache2);
+  EXPECT_EQ(got.n.lookahead_stalls, 0u);
+  // At most one read a clock: the active pixels' clocks plus the lead in h-blanking.
+  const LookaheadSchedule s;
+  EXPECT_LE(got.n.framestore_reads, got.n.output_pixels);
+  EXPECT_LE(got.n.blanking_reads, std::uint64_t(s.lead_clocks) * std::uint64_t(h));
+  // Fewer reads than pixels: the two rows hold what the next line needs.
+  EXPECT_LT(got.n.framestore_reads + got.n.blanking_reads, got.n.output_pixels + std::uint64_t(h));
+}
+
+INSTANTIATE_TEST_SUITE_P(KAndWidth, TwoRowCache,
+                         ::testing::Combine(::testing::Values(0.0, 0.05, 0.3, 0.7, 0.95), ::testing::Values(640, 1280)),
                          [](const auto& info) {
-                           return std::string(to_string(std::get<0>(info.param))) + "_k" +
-                                  std::to_string(int(std::get<1>(info.param) * 100));
+                           return "k" + std::to_string(int(std::get<0>(info.param) * 100)) + "_w" +
+                                  std::to_string(std::get<1>(info.param));
                          });
 
 TEST(Interpolator, FourPointReadsFourTimesPerPixel) {
@@ -112,16 +145,37 @@ TEST(Interpolator, FourPointReadsFourTimesPerPixel) {
   EXPECT_EQ(got.n.cache_reads, 0u);
 }
 
-TEST(Interpolator, TwoRowCacheRemovesAliasingAndMostThreePointPixels) {
+TEST(Interpolator, OneReadPerPixelWithoutLookaheadCannotAvoidThreePoint) {
+  // Why cache2 looks ahead: even a cache that keeps every pixel ever fetched in the frame
+  // leaves pixels needing two never-fetched pixels in one read slot.
+  CorrectionConfig cfg;
+  cfg.k = 0.3;
+  const MagnificationLut lut;
+  const auto c = DistortionPipeline(make_pipeline_params(cfg), lut.table().data()).frame();
+  std::vector<std::uint8_t> have(std::size_t(cfg.width + 1) * std::size_t(cfg.height + 1), 0);
+  std::uint64_t two_new = 0;
+  for (int y = 0; y < cfg.height; ++y)
+    for (int x = 0; x < cfg.width; ++x) {
+      const Coord q = c[std::size_t(y * cfg.width + x)];
+      const int xi = q.x >> 8, yi = q.y >> 8;
+      int fresh = 0;
+      for (int corner = 0; corner < 4; ++corner) {
+        auto& h = have[std::size_t(yi + (corner >> 1)) * std::size_t(cfg.width + 1) + std::size_t(xi + (corner & 1))];
+        if (!h) ++fresh, h = 1;  // (at x = 0 the neighbourhood is loaded in blanking)
+      }
+      two_new += x > 0 && fresh >= 2;
+    }
+  EXPECT_GT(two_new, 1000u);
+}
+
+TEST(Interpolator, TwoRowCacheBeatsOneRowCache) {
   const cv::Mat img = noise(640, 480, CV_8UC1);
   for (double k : {0.2, 0.7}) {
     const auto one = run<1>(img, k, InterpVariant::cache1);
     const auto two = run<1>(img, k, InterpVariant::cache2);
     EXPECT_GT(one.n.cache_alias_errors, 0u) << "the one-bit y-offset aliases at k=" << k;
-    EXPECT_EQ(two.n.cache_alias_errors, 0u);
-    EXPECT_LT(two.n.three_point_pixels, one.n.three_point_pixels);
-    // Up-right moves (scenario 6) find the top-left pixel in the second row.
-    EXPECT_LT(two.n.three_point_by_scenario[6], one.n.three_point_by_scenario[6] / 50);
+    EXPECT_GT(one.n.three_point_pixels, 1000u);
+    EXPECT_EQ(two.n.three_point_pixels, 0u);
     const auto ref = run<1>(img, k, InterpVariant::four);
     EXPECT_GT(compare(two.out, ref.out).psnr_db, compare(one.out, ref.out).psnr_db);
   }

@@ -166,7 +166,12 @@ TEST(InterpolationUnit, TwoRowCacheMatchesTheCore) {
   EXPECT_EQ(tb.dac.frames()[0].checksum, tb.expected(core::InterpVariant::cache2));
   EXPECT_EQ(tb.dac.underruns(), 0u);
   EXPECT_EQ(tb.interp.cache_rams().size(), 2u) << "even and odd rows";
-  EXPECT_EQ(tb.interp.counters().framestore_reads, kPixels);
+  // The look-ahead fetch unit reads only what neither the neighbourhood nor the two rows
+  // hold: fewer reads than pixels, never an estimate, never a stall.
+  const auto n = tb.interp.counters();
+  EXPECT_LT(n.framestore_reads, kPixels);
+  EXPECT_EQ(n.three_point_pixels, 0u);
+  EXPECT_EQ(n.lookahead_stalls, 0u);
 }
 
 TEST(InterpolationUnit, FourReadsPerPixelUnderrunAtThePixelClock) {

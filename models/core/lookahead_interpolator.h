@@ -1,0 +1,202 @@
+// cache2: the two-row cache the 2004 paper proposes, made to remove every three-point case
+// by a look-ahead fetch unit (decoupled access / execute).
+//
+// Why look-ahead: with one frame-buffer read per pixel and no look-ahead, some pixels need
+// two pixels never fetched before (a move down or diagonally across a row boundary); not even
+// an unbounded cache helps there (measured: an ideal cache of every fetched pixel still leaves
+// thousands of three-point pixels a VGA frame).  But pixels that need nothing leave their read
+// slot free, and over any prefix of a scanline the fetches needed stay within the slots
+// available.  So the fetch unit runs ahead of the interpolator on the coordinate stream:
+//
+//   distortion pipeline -> coordinate FIFO (depth D) -> interpolator
+//                              \-> fetch unit (shadow of the cache tags) -> pixel FIFO -/
+//
+// The fetch unit sees which corners of each coming neighbourhood will be neither in the held
+// neighbourhood nor in the cache when the interpolator gets there (that depends on the
+// coordinates only), and reads them, at most one a clock, in that order; the interpolator
+// takes them from the pixel FIFO.  Every pixel then has its four neighbours: the result is
+// the four-point reference's, bit for bit.  The fetch unit starts `lead` clocks before the
+// first active pixel (horizontal blanking); a pixel whose fetches are not done by its clock
+// stalls the interpolator (counted; the line finishes that much later).
+//
+// The cache: per input column two slots, one per row parity (two block RAMs, read and written
+// once a clock each), each with the pixel and a 2-bit row tag (rows yi-1 .. yi+2 told apart).
+// After each pixel both right-column pixels are written back.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "bilinear.h"
+#include "mapping.h"
+
+namespace lensvp::core {
+
+struct LookaheadSchedule {
+  int lead_clocks = 16;  // fetch clocks before the first active pixel (horizontal blanking)
+  int coord_fifo = 8;    // how far ahead of the interpolator the fetch unit can see
+};
+
+// What one scanline took, in clocks from the start of its lead.
+struct LineTiming {
+  std::uint64_t lead = 0;    // clocks before pixel 0 (fetches only)
+  std::uint64_t cycles = 0;  // clocks until the last pixel is out of the interpolator's input
+  std::uint64_t stalls = 0;  // clocks the interpolator waited for a fetch
+};
+
+template <int C>
+class LookaheadInterpolator {
+ public:
+  struct Stats {
+    std::uint64_t fetches = 0, lead_fetches = 0, priming_fetches = 0;
+    std::uint64_t cache_reads = 0, cache_writes = 0, alias_errors = 0, stalls = 0, pixels = 0;
+    std::array<std::uint64_t, 8> scenario{};
+  };
+
+  LookaheadInterpolator(int width, int height, int frac_bits, LookaheadSchedule s = {})
+      : w_(width), h_(height), f_(frac_bits), s_(s), slots_(std::size_t(width) * 2), need_(std::size_t(width)) {}
+
+  void begin_frame() {
+    for (auto& sl : slots_) sl.valid = 0;
+  }
+
+  template <class Reader>
+  void prime(const Coord* coords, int n, Reader& read) {
+    const std::uint64_t before = fetched_;
+    run<true>(coords, n, nullptr, read);
+    st_.priming_fetches += fetched_ - before;
+  }
+
+  template <class Reader>
+  void scanline(const Coord* coords, int n, std::uint8_t* out, Reader& read) {
+    run<false>(coords, n, out, read);
+    schedule(n);
+  }
+
+  const Stats& stats() const { return st_; }
+  const LineTiming& last_line() const { return line_; }
+
+ private:
+  struct Slot {
+    std::uint8_t pix[C];
+    std::uint8_t valid = 0;
+    std::uint8_t tag = 0;  // row & 3
+    std::int32_t row = 0;  // checker: the true row
+  };
+
+  static int scenario_of(int dx, int dy) {
+    if (dx == 0) return dy == 0 ? 1 : dy == 1 ? 3 : dy == -1 ? 4 : 7;
+    if (dx == 1) return dy == 0 ? 2 : dy == 1 ? 5 : dy == -1 ? 6 : 7;
+    return 7;
+  }
+
+  template <bool kPriming, class Reader>
+  void run(const Coord* coords, int n, std::uint8_t* out, Reader& read) {
+    const int wmax = w_ - 1, hmax = h_ - 1, fmask = (1 << f_) - 1;
+    std::uint8_t nb[4][C];
+    unsigned held = 0;
+    int xp = 0, yp = 0;
+    std::uint64_t fetched = 0;
+    for (int i = 0; i < n; ++i) {
+      const int xi = coords[i].x >> f_, yi = coords[i].y >> f_;
+      // The held neighbourhood moves with the coordinate (scenarios of the 2004 paper).
+      const int scen = i == 0 ? 0 : scenario_of(xi - xp, yi - yp);
+      if (i > 0 && scen != 1) {
+        std::uint8_t moved[4][C];
+        unsigned mh = 0;
+        for (int to = 0; to < 4; ++to) {
+          const int fx = xi + (to & 1) - xp, fy = yi + (to >> 1) - yp;  // same pixel in the old frame
+          if (fx < 0 || fx > 1 || fy < 0 || fy > 1) continue;
+          const int from = fy * 2 + fx;
+          if (!(held >> from & 1u)) continue;
+          std::memcpy(moved[to], nb[from], C);
+          mh |= 1u << to;
+        }
+        std::memcpy(nb, moved, sizeof nb);
+        held = mh;
+      }
+      if (i == 0) held = 0;
+      xp = xi;
+      yp = yi;
+      // Cache: both parity slots of the right column.
+      const int col = std::min(xi + 1, wmax);
+      Slot* pair = &slots_[std::size_t(col) * 2];
+      ++st_.cache_reads;
+      for (int r = 0; r < 2; ++r) {
+        const int corner = r ? kD : kB, row = yi + r;
+        if (held >> corner & 1u) continue;
+        const Slot& sl = pair[row & 1];
+        if (!sl.valid || ((sl.tag - row) & 3) != 0) continue;  // 2-bit tag: this row or not
+        if (sl.row != row) ++st_.alias_errors;
+        std::memcpy(nb[corner], sl.pix, C);
+        held |= 1u << corner;
+      }
+      // The fetch unit's work for this pixel: every corner still missing.
+      for (int c = 0; c < 4; ++c)
+        if (!(held >> c & 1u)) {
+          std::memcpy(nb[c], read(std::clamp(xi + (c & 1), 0, wmax), std::clamp(yi + (c >> 1), 0, hmax)), C);
+          ++fetched;
+        }
+      held = 0xF;
+      if (!kPriming) {
+        need_[std::size_t(i)] = fetched;
+        const int xf = coords[i].x & fmask, yf = coords[i].y & fmask;
+        for (int ch = 0; ch < C; ++ch)
+          out[std::size_t(i) * C + std::size_t(ch)] = bilinear(nb[kA][ch], nb[kB][ch], nb[kC][ch], nb[kD][ch], xf, yf, f_);
+        ++st_.scenario[std::size_t(scen)];
+      }
+      // Write back the right column, each pixel in the slot of its row's parity.
+      for (int r = 0; r < 2; ++r) {
+        Slot& sl = pair[(yi + r) & 1];
+        std::memcpy(sl.pix, nb[r ? kD : kB], C);
+        sl.tag = std::uint8_t((yi + r) & 3);
+        sl.row = yi + r;
+        sl.valid = 1;
+      }
+      ++st_.cache_writes;
+    }
+    fetched_ += fetched;
+    if (!kPriming) {
+      st_.fetches += fetched;
+      st_.pixels += std::uint64_t(n);
+    }
+  }
+
+  // Replays the line's fetch list through the (lead, FIFO depth) schedule: one fetch a clock,
+  // for pixels at most coord_fifo ahead of the one being interpolated.
+  void schedule(int n) {
+    const std::uint64_t total = n ? need_[std::size_t(n - 1)] : 0;
+    const std::uint64_t lead = std::uint64_t(s_.lead_clocks);
+    std::uint64_t issued = 0, lead_issued = 0, stalls = 0, t = 0;
+    int p = 0, owner = 0;  // pixel being interpolated; pixel owning the next fetch
+    while (p < n) {
+      // Interpolator: from clock `lead` on, pixel p goes once its fetches are in.
+      if (t >= lead) {
+        if (need_[std::size_t(p)] <= issued) ++p;
+        else ++stalls;
+      }
+      // Fetch unit.
+      while (owner < n && need_[std::size_t(owner)] <= issued) ++owner;
+      if (issued < total && owner <= p + s_.coord_fifo) {
+        ++issued;
+        if (t < lead) ++lead_issued;
+      }
+      ++t;
+    }
+    line_ = {lead, t, stalls};
+    st_.stalls += stalls;
+    st_.lead_fetches += lead_issued;
+  }
+
+  int w_, h_, f_;
+  LookaheadSchedule s_;
+  std::vector<Slot> slots_;
+  std::vector<std::uint64_t> need_;  // fetches needed up to and including pixel i
+  std::uint64_t fetched_ = 0;
+  Stats st_;
+  LineTiming line_;
+};
+
+}  // namespace lensvp::core
