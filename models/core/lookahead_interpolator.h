@@ -80,11 +80,13 @@ class LookaheadInterpolator {
 
  private:
   struct Slot {
-    std::uint8_t pix[C];
+    std::uint32_t pix = 0;    // C bytes packed
     std::uint8_t valid = 0;
-    std::uint8_t tag = 0;  // row & 3
-    std::int32_t row = 0;  // checker: the true row
+    std::uint8_t tag = 0;     // row & 3
+    std::int32_t row = 0;     // checker: the true row
   };
+
+  static_assert(C >= 1 && C <= 4, "1..4 channels of 8 bits");
 
   static int scenario_of(int dx, int dy) {
     if (dx == 0) return dy == 0 ? 1 : dy == 1 ? 3 : dy == -1 ? 4 : 7;
@@ -92,72 +94,73 @@ class LookaheadInterpolator {
     return 7;
   }
 
+  static std::uint32_t load(const std::uint8_t* p) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, p, C);
+    return v;
+  }
+
   template <bool kPriming, class Reader>
   void run(const Coord* coords, int n, std::uint8_t* out, Reader& read) {
     const int wmax = w_ - 1, hmax = h_ - 1, fmask = (1 << f_) - 1;
-    std::uint8_t nb[4][C];
+    std::uint32_t nb[4] = {0, 0, 0, 0};  // held neighbourhood A, B, C, D (C bytes packed)
     unsigned held = 0;
     int xp = 0, yp = 0;
-    std::uint64_t fetched = 0;
+    std::uint64_t fetched = 0, alias = 0;
     for (int i = 0; i < n; ++i) {
       const int xi = coords[i].x >> f_, yi = coords[i].y >> f_;
       // The held neighbourhood moves with the coordinate (scenarios of the 2004 paper).
-      const int scen = i == 0 ? 0 : scenario_of(xi - xp, yi - yp);
-      if (i > 0 && scen != 1) {
-        std::uint8_t moved[4][C];
-        unsigned mh = 0;
-        for (int to = 0; to < 4; ++to) {
-          const int fx = xi + (to & 1) - xp, fy = yi + (to >> 1) - yp;  // same pixel in the old frame
-          if (fx < 0 || fx > 1 || fy < 0 || fy > 1) continue;
-          const int from = fy * 2 + fx;
-          if (!(held >> from & 1u)) continue;
-          std::memcpy(moved[to], nb[from], C);
-          mh |= 1u << to;
+      int scen = 0;
+      if (i > 0) {
+        scen = scenario_of(xi - xp, yi - yp);
+        switch (scen) {
+          case 1: break;
+          case 2: nb[kA] = nb[kB], nb[kC] = nb[kD], held = 0x5; break;    // right
+          case 3: nb[kA] = nb[kC], nb[kB] = nb[kD], held = 0x3; break;    // down
+          case 4: nb[kC] = nb[kA], nb[kD] = nb[kB], held = 0xC; break;    // up
+          case 5: nb[kA] = nb[kD], held = 0x1; break;                     // right-down
+          case 6: nb[kC] = nb[kB], held = 0x4; break;                     // right-up
+          default: held = 0;
         }
-        std::memcpy(nb, moved, sizeof nb);
-        held = mh;
       }
-      if (i == 0) held = 0;
       xp = xi;
       yp = yi;
       // Cache: both parity slots of the right column.
       const int col = std::min(xi + 1, wmax);
       Slot* pair = &slots_[std::size_t(col) * 2];
-      ++st_.cache_reads;
       for (int r = 0; r < 2; ++r) {
         const int corner = r ? kD : kB, row = yi + r;
         if (held >> corner & 1u) continue;
         const Slot& sl = pair[row & 1];
         if (!sl.valid || ((sl.tag - row) & 3) != 0) continue;  // 2-bit tag: this row or not
-        if (sl.row != row) ++st_.alias_errors;
-        std::memcpy(nb[corner], sl.pix, C);
+        alias += sl.row != row;
+        nb[corner] = sl.pix;
         held |= 1u << corner;
       }
       // The fetch unit's work for this pixel: every corner still missing.
-      for (int c = 0; c < 4; ++c)
-        if (!(held >> c & 1u)) {
-          std::memcpy(nb[c], read(std::clamp(xi + (c & 1), 0, wmax), std::clamp(yi + (c >> 1), 0, hmax)), C);
-          ++fetched;
-        }
+      if (held != 0xF)
+        for (int c = 0; c < 4; ++c)
+          if (!(held >> c & 1u)) {
+            nb[c] = load(read(std::clamp(xi + (c & 1), 0, wmax), std::clamp(yi + (c >> 1), 0, hmax)));
+            ++fetched;
+          }
       held = 0xF;
       if (!kPriming) {
         need_[std::size_t(i)] = fetched;
-        const int xf = coords[i].x & fmask, yf = coords[i].y & fmask;
-        for (int ch = 0; ch < C; ++ch)
-          out[std::size_t(i) * C + std::size_t(ch)] = bilinear(nb[kA][ch], nb[kB][ch], nb[kC][ch], nb[kD][ch], xf, yf, f_);
+        bilinear_genuine_px<C>(nb[kA], nb[kB], nb[kC], nb[kD], coords[i].x & fmask, coords[i].y & fmask, f_,
+                               out + std::size_t(i) * C);
         ++st_.scenario[std::size_t(scen)];
       }
       // Write back the right column, each pixel in the slot of its row's parity.
-      for (int r = 0; r < 2; ++r) {
-        Slot& sl = pair[(yi + r) & 1];
-        std::memcpy(sl.pix, nb[r ? kD : kB], C);
-        sl.tag = std::uint8_t((yi + r) & 3);
-        sl.row = yi + r;
-        sl.valid = 1;
-      }
-      ++st_.cache_writes;
+      Slot& top = pair[yi & 1];
+      Slot& bottom = pair[(yi + 1) & 1];
+      top = {nb[kB], 1, std::uint8_t(yi & 3), yi};
+      bottom = {nb[kD], 1, std::uint8_t((yi + 1) & 3), yi + 1};
     }
     fetched_ += fetched;
+    st_.alias_errors += alias;
+    st_.cache_reads += std::uint64_t(std::max(n, 0));
+    st_.cache_writes += std::uint64_t(std::max(n, 0));
     if (!kPriming) {
       st_.fetches += fetched;
       st_.pixels += std::uint64_t(n);
