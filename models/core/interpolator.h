@@ -6,8 +6,13 @@
 //           pixel + y-offset bit).  The bottom-right pixel of each neighbourhood is written
 //           back.  A corner that cannot be had is estimated by the planar patch
 //           (three-point interpolation).
-//   cache2  the two-row cache the paper proposes: per column the pixel of each of two
-//           consecutive rows and a 2-bit row tag.
+//   cache2  the two-row cache the paper proposes (per column one slot per row parity, a
+//           2-bit row tag) with a look-ahead fetch unit: every neighbour is fetched before it
+//           is needed, so no pixel is ever estimated (LookaheadInterpolator,
+//           lookahead_interpolator.h, explains why look-ahead is needed).
+//
+// What follows about scan order describes four and cache1; cache2's fetches run on its own
+// schedule (a 16-clock lead in horizontal blanking, then at most one read a clock).
 //
 // Scan order and what the hardware does outside the active line (all counted):
 //   - frame start: the cache's valid bits are cleared and the first row of coordinates is
