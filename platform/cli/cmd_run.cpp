@@ -113,6 +113,8 @@ int run_rc100(const RunOptions& o) {
   j["bram_blocks"] = {{"correction", b.lut_ram.blocks()},
                       {"interpolation", b.interp.bram_blocks()},
                       {"total", b.lut_ram.blocks() + b.interp.bram_blocks()},
+                      // with the paper's decoder/VGA (4) and keyboard (1) blocks beside them
+                      {"fits_device", b.lut_ram.blocks() + b.interp.bram_blocks() + 5 <= b.fpga.blocks},
                       {"device", b.fpga.blocks},
                       {"paper_table1", {{"correction", 1}, {"interpolation", 3}, {"video_decoder_vga", 4}, {"keyboard", 1}, {"total", 9}}}};
   j["latency_clocks"] = models::DistortionUnit::kLatencyClocks + models::InterpolationUnit::kLatencyClocks;

@@ -28,6 +28,7 @@ inline nlohmann::json interp_counters_json(const core::InterpCounters& n) {
   j["three_point_by_scenario"] = scenario_json(n.three_point_by_scenario);
   j["degraded_pixels"] = n.degraded_pixels;
   j["cache_alias_errors"] = n.cache_alias_errors;
+  j["lookahead_stalls"] = n.lookahead_stalls;
   j["scenario_histogram"] = scenario_json(n.scenario);
   return j;
 }
