@@ -10,7 +10,7 @@ using sc_core::sc_time;
 
 DistortionUnit::DistortionUnit(sc_core::sc_module_name name, Clock core_clock, ControlRegs& regs, BlockRam& lut,
                                FrameStore& store, VgaDac& dac, int frames)
-    : sc_module(name), coords_out("coords_out"), clk_(core_clock), regs_(regs), lut_(lut), store_(store), dac_(dac),
+    : sc_module(name), coords_out("coords_out"), lut_port("lut_port"), clk_(core_clock), regs_(regs), lut_(lut), store_(store), dac_(dac),
       frames_(frames), lut_latch_(core::MagnificationLut::kEntries, 0) {
   SC_HAS_PROCESS(DistortionUnit);
   SC_THREAD(scan);
@@ -21,8 +21,19 @@ std::optional<core::PipelineParams> DistortionUnit::latch_config() {
   regs_.set_status_bits(LENSVP_STATUS_RUNNING, c.enable);
   if (!c.enable) return std::nullopt;
   if (on_latch) on_latch(c);
-  for (int i = 0; i < core::MagnificationLut::kEntries; ++i)
-    lut_latch_[std::size_t(i)] = static_cast<std::uint16_t>(lut_.data()[i]);
+  {
+    // The table as the block RAM holds it (bus view: 4-byte words), read over the port.
+    std::uint32_t words[core::MagnificationLut::kEntries];
+    tlm::tlm_generic_payload gp;
+    gp.set_command(tlm::TLM_READ_COMMAND);
+    gp.set_address(0);
+    gp.set_data_ptr(reinterpret_cast<unsigned char*>(words));
+    gp.set_data_length(sizeof words);
+    gp.set_streaming_width(sizeof words);
+    if (lut_port->transport_dbg(gp) != sizeof words) SC_REPORT_ERROR("lensvp/distortion", "LUT block RAM read failed");
+    for (int i = 0; i < core::MagnificationLut::kEntries; ++i)
+      lut_latch_[std::size_t(i)] = static_cast<std::uint16_t>(words[i]);
+  }
   core::PipelineParams p;
   p.width = store_.width();
   p.height = store_.height();

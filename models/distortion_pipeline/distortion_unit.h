@@ -1,7 +1,8 @@
 // The 5-stage distortion pipeline of the 2003 paper as a SystemC module, driven by the VGA
 // scan position: it is the scan master of the correction path.  For each output frame it
 // latches the configuration registers and the magnification LUT at vsync (so a change takes
-// effect on the next whole frame), sends the first row twice (priming, in vertical blanking),
+// effect on the next whole frame; the table is latched through `lut_port` with a debug
+// read, untimed), sends the first row twice (priming, in vertical blanking),
 // then for every active row computes the distorted coordinates with the core's
 // DistortionPipeline and sends them as one scanline transaction to the interpolator, timed to
 // start in that row's horizontal blanking.  Each coordinate reads two LUT words (the block
@@ -29,6 +30,7 @@ class DistortionUnit : public sc_core::sc_module {
   static constexpr int kLatencyClocks = core::DistortionPipeline::kStages;
 
   tlm_utils::simple_initiator_socket<DistortionUnit> coords_out;
+  tlm_utils::simple_initiator_socket<DistortionUnit> lut_port;  // the LUT block RAM's port B
 
   DistortionUnit(sc_core::sc_module_name name, Clock core_clock, ControlRegs& regs, BlockRam& lut, FrameStore& store,
                  VgaDac& dac, int frames);

@@ -46,7 +46,7 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
     tie_offs.push_back(std::make_unique<models::TieOff>(sc_core::sc_gen_unique_name("tie_off")));
     tie_offs.back()->socket.bind(port);
   };
-  tie(lut_ram.port_b);  // the pipeline's second LUT read is by DMI, booked per line
+  pipeline.lut_port.bind(lut_ram.port_b);
   for (std::size_t i = 0; i < interp.cache_rams().size(); ++i) {
     auto& ram = *interp.cache_rams()[i];
     if (i == 0) {  // debug window onto the (first) row cache

@@ -89,7 +89,7 @@ struct Bench {
     dist.coords_out.bind(interp.coords_in);
     interp.pixels_out.bind(dac.in);
     tie(lut.port_a);
-    tie(lut.port_b);
+    dist.lut_port.bind(lut.port_b);
     for (auto& ram : interp.cache_rams()) {
       tie(ram->port_a);
       tie(ram->port_b);
