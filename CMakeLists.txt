@@ -33,6 +33,7 @@ endif()
 enable_testing()
 include(GoogleTest)
 
+add_subdirectory(sw)
 add_subdirectory(models)
 add_subdirectory(platform)
 add_subdirectory(tests)

@@ -1,7 +1,7 @@
 # The boards: what is instantiated and how it is wired.
-add_library(lensvp_rc100 STATIC rc100/rc100.cpp rc100/boot_master.cpp)
+add_library(lensvp_rc100 STATIC rc100/rc100.cpp rc100/boot_master.cpp rc100/fw_cpu.cpp rc100/keyboard.cpp)
 target_include_directories(lensvp_rc100 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lensvp_rc100 PUBLIC lensvp_models)
+target_link_libraries(lensvp_rc100 PUBLIC lensvp_models lensvp_fw)
 
 # The simulator's entry point: the `lensvp` command.
 add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/image_io.cpp)

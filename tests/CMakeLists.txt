@@ -45,3 +45,13 @@ lensvp_add_sc_test(video_decoder_tests SOURCES models/video_decoder/video_decode
 lensvp_add_sc_test(vga_dac_tests SOURCES models/vga_dac/vga_dac_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(distortion_pipeline_tests SOURCES models/distortion_pipeline/distortion_pipeline_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(interp_cache_tests SOURCES models/interp_cache/interp_cache_test.cpp LIBS lensvp_models)
+
+# Firmware (sw/): its integer arithmetic against the core, and whole simulations of the
+# firmware on the RC100 CPU model.  Suites are named Firmware*: ctest -R Firmware.
+add_executable(firmware_unit_tests firmware/firmware_unit_test.cpp)
+target_link_libraries(firmware_unit_tests PRIVATE lensvp_core lensvp_fw GTest::gtest GTest::gtest_main)
+gtest_discover_tests(firmware_unit_tests DISCOVERY_TIMEOUT 60)
+lensvp_add_sc_test(firmware_tests SOURCES firmware/firmware_platform_test.cpp LIBS lensvp_rc100)
+add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
+         COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_cli_test.cmake)

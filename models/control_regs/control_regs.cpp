@@ -43,6 +43,8 @@ bool ControlRegs::decode(std::uint32_t offset, std::uint32_t& value) const {
     case LENSVP_REG_IRQ_MASK: value = irq_mask_; return true;
     case LENSVP_REG_TORN_FRAMES: value = torn_; return true;
     case LENSVP_REG_DROPPED_FRAMES: value = dropped_; return true;
+    case LENSVP_REG_KEY: value = keys_.empty() ? 0u : (LENSVP_KEY_VALID | keys_.front()); return true;
+    case LENSVP_REG_FW_STATUS: value = fw_status_; return true;
     default: return false;
   }
 }
@@ -76,6 +78,7 @@ void ControlRegs::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time&
   const auto offset = static_cast<std::uint32_t>(addr);
   if (trans.is_read()) {
     store_le32(trans.get_data_ptr(), value);
+    if (offset == LENSVP_REG_KEY && !keys_.empty()) keys_.pop_front();  // the read pops
   } else if (trans.is_write()) {
     write_reg(offset, load_le32(trans.get_data_ptr()));
   }
@@ -120,6 +123,7 @@ void ControlRegs::write_reg(std::uint32_t offset, std::uint32_t value) {
       irq_mask_ = value & LENSVP_IRQ_ALL;
       update_irq();
       break;
+    case LENSVP_REG_FW_STATUS: fw_status_ = value; break;
     default: {
       // Read-only: ignored, answered OK (firmware writing a whole struct must not fault),
       // but said once per register so that a wrong driver is visible.
@@ -186,6 +190,16 @@ void ControlRegs::count_out_frame() { ++out_frames_; }
 void ControlRegs::add_underruns(std::uint32_t n) { underruns_ += n; }
 void ControlRegs::count_torn() { ++torn_; }
 void ControlRegs::count_dropped() { ++dropped_; }
+
+bool ControlRegs::push_key(std::uint8_t code) {
+  if (keys_.size() >= LENSVP_KEY_FIFO_DEPTH) {
+    ++keys_dropped_;
+    return false;
+  }
+  keys_.push_back(code);
+  raise(LENSVP_IRQ_KEY);
+  return true;
+}
 
 void ControlRegs::raise(std::uint32_t irq_bits) {
   irq_status_ |= irq_bits & LENSVP_IRQ_ALL;

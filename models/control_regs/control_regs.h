@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 
 #include <systemc>
 #include <tlm>
@@ -50,6 +51,11 @@ class ControlRegs : public sc_core::sc_module {
   void add_underruns(std::uint32_t n);
   void count_torn();
   void count_dropped();
+  // A key event from the keyboard: queued (LENSVP_KEY_FIFO_DEPTH; a full FIFO drops it and
+  // returns false) and IRQ KEY raised.  Bus reads of KEY pop the FIFO.
+  bool push_key(std::uint8_t code);
+  std::size_t keys_queued() const { return keys_.size(); }
+  std::uint64_t keys_dropped() const { return keys_dropped_; }
   // Sets IRQ_STATUS bits (LENSVP_IRQ_*) and updates irq.
   void raise(std::uint32_t irq_bits);
 
@@ -69,7 +75,9 @@ class ControlRegs : public sc_core::sc_module {
   Clock clk_;
   std::uint32_t ctrl_ = 0, status_ = 0, k_ = 0, centre_ = 0, norm_ = 0, norm_shift_ = 0, lut_ctrl_ = 0;
   std::uint32_t in_frames_ = 0, out_frames_ = 0, underruns_ = 0, torn_ = 0, dropped_ = 0;
-  std::uint32_t irq_status_ = 0, irq_mask_ = 0;
+  std::uint32_t irq_status_ = 0, irq_mask_ = 0, fw_status_ = 0;
+  std::deque<std::uint8_t> keys_;
+  std::uint64_t keys_dropped_ = 0;
   std::array<bool, LENSVP_REG_COUNT> ro_write_warned_{};
   bool irq_level_ = false;
   sc_core::sc_event irq_changed_;

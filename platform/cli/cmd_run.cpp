@@ -23,6 +23,9 @@ struct RunOptions {
   int frames = 60;
   double k = 0.3, clock_mhz = 25.175;
   bool force = false, quiet = false;
+  bool firmware = false;  // boot with the firmware on the CPU model
+  std::string keys, trace_bus;
+  double k_step = 0.05;
 };
 
 std::string hex64(std::uint64_t v) {
@@ -44,6 +47,18 @@ int run_rc100(const RunOptions& o) {
   cfg.interp = core::interp_variant_from_string(o.interp);
   cfg.swap = models::swap_policy_from_string(o.swap);
   cfg.clock_mhz = o.clock_mhz;
+  if ((!o.keys.empty() || !o.trace_bus.empty()) && !o.firmware)
+    throw UsageError("--keys and --trace-bus need --firmware (the CPU model runs the firmware)");
+  cfg.firmware = o.firmware;
+  cfg.k_step = o.k_step;
+  cfg.trace_bus = o.trace_bus;
+  if (!o.keys.empty()) {
+    try {
+      cfg.keys = platform::read_key_script(o.keys);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     if (!o.force && std::filesystem::exists(o.out + "/frame_00000.png"))
@@ -130,6 +145,18 @@ int run_rc100(const RunOptions& o) {
   j["interp"] = o.interp;
   j["swap"] = o.swap;
   j["k"] = o.k;
+  if (b.cpu) {
+    j["firmware"] = {{"boot_us", b.cpu->boot_done_time().to_seconds() * 1e6},
+                     {"bus_accesses", b.cpu->accesses()},
+                     {"interrupts", b.cpu->interrupts()},
+                     {"vsyncs", lensvp_fw.vsyncs},
+                     {"input_frames", lensvp_fw.in_frames},
+                     {"keys", lensvp_fw.keys},
+                     {"k_refused", lensvp_fw.k_refused},
+                     {"k_final", lensvp_fw.k_q16 / 65536.0},
+                     {"fw_status", b.regs.peek(LENSVP_REG_FW_STATUS)},
+                     {"status", b.regs.peek(LENSVP_REG_STATUS)}};
+  }
 
   if (!o.stats.empty()) {
     std::ofstream f(o.stats);
@@ -150,6 +177,11 @@ int run_rc100(const RunOptions& o) {
               << o.clock_mhz << ")\n"
               << "  block RAMs: correction " << b.lut_ram.blocks() << ", interpolation " << b.interp.bram_blocks()
               << " of " << b.fpga.blocks << " (paper: 1 and 3)\n";
+    if (b.cpu)
+      std::cout << "  firmware: booted in " << std::setprecision(1) << b.cpu->boot_done_time().to_seconds() * 1e6
+                << " us (" << b.cpu->accesses() << " bus accesses in all), " << b.cpu->interrupts()
+                << " interrupts, " << lensvp_fw.keys << " keys, " << lensvp_fw.k_refused << " k refused, k now "
+                << std::setprecision(4) << lensvp_fw.k_q16 / 65536.0 << "\n";
   }
   return 0;
 }
@@ -173,6 +205,10 @@ Runner add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"immediate", "vsync"}))->capture_default_str();
   cmd->add_option("--out", o->out, "directory for the displayed frames (PNG)");
   cmd->add_option("--stats", o->stats, "write the figures as one JSON object to this file");
+  cmd->add_flag("--firmware", o->firmware, "boot with the firmware (sw/) on the CPU model instead of the boot master");
+  cmd->add_option("--keys", o->keys, "keyboard script: 'time_ms key' lines, keys + and - step k (with --firmware)");
+  cmd->add_option("--k-step", o->k_step, "k change per key press (with --firmware)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  cmd->add_option("--trace-bus", o->trace_bus, "log the firmware's bus accesses with simulated times to FILE ('-': stderr)");
   cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar");
   return [o] { return run_rc100(*o); };

@@ -2,6 +2,10 @@
 
 #include "lensvp_regs.h"
 
+#include <cmath>
+#include <iostream>
+#include <stdexcept>
+
 namespace lensvp::platform {
 
 namespace {
@@ -11,6 +15,25 @@ core::CorrectionConfig sized(core::CorrectionConfig c) {
   return c;
 }
 }  // namespace
+
+lensvp_fw_config firmware_config(const Rc100Config& c) {
+  const core::PipelineParams p = core::make_pipeline_params(sized(c.correction));  // validates
+  lensvp_fw_config f;
+  lensvp_fw_default_config(&f);
+  f.width = Rc100::kWidth;
+  f.height = Rc100::kHeight;
+  f.norm_mode = c.correction.norm == core::Normalisation::edge ? LENSVP_FW_NORM_EDGE : LENSVP_FW_NORM_CORNER;
+  f.cx2 = p.cx2;
+  f.cy2 = p.cy2;
+  f.k_q16 = p.k_q16;
+  f.k_step_q16 = static_cast<std::uint32_t>(std::lround(c.k_step * 65536.0));
+  f.interp = c.interp == core::InterpVariant::four     ? LENSVP_INTERP_FOUR
+             : c.interp == core::InterpVariant::cache2 ? LENSVP_INTERP_CACHE2
+                                                       : LENSVP_INTERP_CACHE1;
+  f.swap_vsync = c.swap == models::SwapPolicy::vsync;
+  f.fault_enable_before_lut = c.fw_fault_enable_before_lut;
+  return f;
+}
 
 Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
     : sc_module(name),
@@ -25,8 +48,6 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
       interp("interp", core_clock, vga, frame_store, c.interp, fpga),
       pipeline("pipeline", core_clock, regs, lut_ram, frame_store, dac, c.frames),
       bus("bus"),
-      boot("boot", BootMaster::Settings{core::make_pipeline_params(sized(c.correction)), c.interp,
-                                        c.swap == models::SwapPolicy::vsync}),
       irq("irq") {
   // Video path.
   if (!c.out_dir.empty()) dac.set_output_dir(c.out_dir);
@@ -36,8 +57,26 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
   interp.pixels_out.bind(dac.in);
   regs.irq.bind(irq);
 
-  // Control bus: the boot master (later the firmware CPU) reaches registers and block RAMs.
-  boot.bus.bind(bus.target);
+  // Control bus: the boot master or the firmware CPU reaches registers and block RAMs.
+  if (c.firmware) {
+    std::ostream* trace = nullptr;
+    if (c.trace_bus == "-") {
+      trace = &std::cerr;
+    } else if (!c.trace_bus.empty()) {
+      trace_file = std::make_unique<std::ofstream>(c.trace_bus);
+      if (!*trace_file) throw std::invalid_argument("cannot write the bus trace '" + c.trace_bus + "'");
+      trace = trace_file.get();
+    }
+    cpu = std::make_unique<FirmwareCpu>("cpu", core_clock, firmware_config(c), trace);
+    cpu->bus.bind(bus.target);
+    cpu->irq.bind(irq);
+    keyboard = std::make_unique<Keyboard>("keyboard", regs, c.keys);
+  } else {
+    boot = std::make_unique<BootMaster>(
+        "boot", BootMaster::Settings{core::make_pipeline_params(sized(c.correction)), c.interp,
+                                     c.swap == models::SwapPolicy::vsync});
+    boot->bus.bind(bus.target);
+  }
   bus.initiator.bind(regs.bus);
   bus.initiator.bind(lut_ram.port_a);
   bus.map(0, LENSVP_REGS_BASE, 4u * LENSVP_REG_COUNT, "regs");

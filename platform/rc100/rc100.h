@@ -4,13 +4,14 @@
 //   PAL decoder --(write port)--> frame store (2 single-port SRAM banks) --(read port)-->
 //   interpolation unit <--(scanlines of coordinates)-- distortion pipeline (scan master)
 //   interpolation unit --(scanlines of pixels)--> VGA DAC
-//   boot master --> router --> control registers | LUT block RAM | row-cache block RAM
+//   boot master or firmware CPU --> router --> control registers | LUT block RAM | row-cache block RAM
 //
 // Clocks: the FPGA core clock (default 25.175 MHz, the VGA pixel clock, as on the board)
 // drives the SRAM banks, the pipeline and the interpolator; the DAC runs at 25.175 MHz;
 // the decoder delivers samples at 13.5 MHz.
 #pragma once
 
+#include <fstream>
 #include <memory>
 #include <string>
 
@@ -21,6 +22,8 @@
 #include "frame_store/frame_store.h"
 #include "interp_cache/interp_unit.h"
 #include "rc100/boot_master.h"
+#include "rc100/fw_cpu.h"
+#include "rc100/keyboard.h"
 #include "router/router.h"
 #include "vga_dac/vga_dac.h"
 #include "video_decoder/video_decoder.h"
@@ -35,7 +38,18 @@ struct Rc100Config {
   double clock_mhz = 25.175;
   models::SwapPolicy swap = models::SwapPolicy::immediate;
   std::string out_dir;  // PNG per displayed frame when set
+
+  // Boot: false - the BootMaster pokes the registers itself; true - the firmware CPU runs
+  // the C firmware (sw/), which boots the hardware and serves its interrupts.
+  bool firmware = false;
+  double k_step = 0.05;               // firmware: k change per '+' / '-' key press
+  std::vector<KeyEvent> keys;         // keyboard input (firmware mode)
+  std::string trace_bus;              // firmware: log every bus access here ("-": stderr)
+  bool fw_fault_enable_before_lut = false;  // test: firmware enables before loading the LUT
 };
+
+// The firmware's boot configuration for a board configuration (k, centre, interpolator...).
+lensvp_fw_config firmware_config(const Rc100Config& c);
 
 class Rc100 : public sc_core::sc_module {
  public:
@@ -56,7 +70,10 @@ class Rc100 : public sc_core::sc_module {
   models::InterpolationUnit interp;
   models::DistortionUnit pipeline;
   models::Router bus;
-  BootMaster boot;
+  std::unique_ptr<BootMaster> boot;  // without firmware
+  std::unique_ptr<std::ofstream> trace_file;
+  std::unique_ptr<FirmwareCpu> cpu;  // with firmware
+  std::unique_ptr<Keyboard> keyboard;
   sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> irq;  // written from whichever process raises it
   std::vector<std::unique_ptr<models::TieOff>> tie_offs;  // unused block-RAM ports
 };

@@ -38,7 +38,9 @@
 #define LENSVP_REG_IRQ_MASK       UINT32_C(0x30) /* RW   interrupt enables               */
 #define LENSVP_REG_TORN_FRAMES    UINT32_C(0x34) /* RO   frames shown torn               */
 #define LENSVP_REG_DROPPED_FRAMES UINT32_C(0x38) /* RO   frames dropped                  */
-#define LENSVP_REG_COUNT          15u            /* registers at 0x00 .. 0x38            */
+#define LENSVP_REG_KEY            UINT32_C(0x3C) /* RO   keyboard FIFO: a read pops      */
+#define LENSVP_REG_FW_STATUS      UINT32_C(0x40) /* RW   firmware's own status word      */
+#define LENSVP_REG_COUNT          17u            /* registers at 0x00 .. 0x40            */
 
 /* ---- ID ------------------------------------------------------------------------------ */
 #define LENSVP_ID_VALUE           UINT32_C(0x4C565031) /* "LVP1" */
@@ -90,6 +92,17 @@
 #define LENSVP_IRQ_IN_FRAME_END     UINT32_C(0x00000001) /* bit 0                         */
 #define LENSVP_IRQ_VSYNC            UINT32_C(0x00000002) /* bit 1                         */
 #define LENSVP_IRQ_ERROR            UINT32_C(0x00000004) /* bit 2                         */
-#define LENSVP_IRQ_ALL              UINT32_C(0x00000007)
+#define LENSVP_IRQ_KEY              UINT32_C(0x00000008) /* bit 3: key FIFO not empty     */
+#define LENSVP_IRQ_ALL              UINT32_C(0x0000000F)
+
+/* ---- KEY (RO; a read pops the PS/2-style keyboard's FIFO) ------------------------------ */
+#define LENSVP_KEY_CODE_MASK        UINT32_C(0x000000FF) /* [7:0] ASCII of the key        */
+#define LENSVP_KEY_VALID            UINT32_C(0x00000100) /* [8] an event was popped        */
+#define LENSVP_KEY_FIFO_DEPTH       16u                  /* events; more are dropped       */
+
+/* ---- FW_STATUS (RW, written by the firmware, read by the host/debugger) ---------------- */
+#define LENSVP_FW_STATUS_BOOTED     UINT32_C(0x00000001) /* boot sequence done            */
+#define LENSVP_FW_STATUS_K_REFUSED  UINT32_C(0x00000002) /* last requested k refused       */
+#define LENSVP_FW_STATUS_HW_ERROR   UINT32_C(0x00000004) /* STATUS showed an error        */
 
 #endif /* LENSVP_REGS_H */

@@ -206,7 +206,7 @@ TEST(ControlRegs, ErrorResponses) {
   Bench tb;
   tb.cpu.body = [&](Cpu& c) {
     std::uint32_t v = 0;
-    EXPECT_EQ(c.access(tlm::TLM_READ_COMMAND, 0x3C, v), tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    EXPECT_EQ(c.access(tlm::TLM_READ_COMMAND, 4 * LENSVP_REG_COUNT, v), tlm::TLM_ADDRESS_ERROR_RESPONSE);
     EXPECT_EQ(c.access(tlm::TLM_WRITE_COMMAND, 0xFFC, v), tlm::TLM_ADDRESS_ERROR_RESPONSE);
     EXPECT_EQ(c.access(tlm::TLM_READ_COMMAND, 0x100000000ull, v), tlm::TLM_ADDRESS_ERROR_RESPONSE);
     EXPECT_EQ(c.last_delay, sc_core::SC_ZERO_TIME);
@@ -362,6 +362,34 @@ TEST(ControlRegs, DebugReadsHaveNoSideEffects) {
   EXPECT_EQ(n_write, 0u);
   EXPECT_EQ(tb.regs.peek(LENSVP_REG_IRQ_STATUS), LENSVP_IRQ_VSYNC);
   EXPECT_EQ(sc_core::sc_time_stamp(), sc_core::SC_ZERO_TIME);
+}
+
+TEST(ControlRegs, KeyFifoPopsOnReadAndRaisesKeyIrq) {
+  Bench tb;
+  std::uint32_t first = 0, second = 0, empty = 0, irq_st = 0, fw = 0;
+  bool dropped_on_full = false;
+  tb.cpu.body = [&](Cpu& c) {
+    c.wr(LENSVP_REG_IRQ_MASK, LENSVP_IRQ_KEY);
+    tb.regs.push_key('+');
+    tb.regs.push_key('-');
+    irq_st = c.rd(LENSVP_REG_IRQ_STATUS);
+    first = c.rd(LENSVP_REG_KEY);
+    second = c.rd(LENSVP_REG_KEY);
+    empty = c.rd(LENSVP_REG_KEY);
+    for (unsigned i = 0; i < LENSVP_KEY_FIFO_DEPTH; ++i) tb.regs.push_key('+');
+    dropped_on_full = !tb.regs.push_key('-');
+    c.wr(LENSVP_REG_FW_STATUS, 0x5);
+    fw = c.rd(LENSVP_REG_FW_STATUS);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(irq_st & LENSVP_IRQ_KEY, LENSVP_IRQ_KEY);
+  EXPECT_EQ(first, LENSVP_KEY_VALID | '+');
+  EXPECT_EQ(second, LENSVP_KEY_VALID | '-');
+  EXPECT_EQ(empty, 0u);
+  EXPECT_TRUE(dropped_on_full);
+  EXPECT_EQ(tb.regs.keys_dropped(), 1u);
+  EXPECT_EQ(tb.regs.keys_queued(), std::size_t(LENSVP_KEY_FIFO_DEPTH));
+  EXPECT_EQ(fw, 0x5u);
 }
 
 }  // namespace

@@ -1,0 +1,46 @@
+#include "rc100/keyboard.h"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace lensvp::platform {
+
+std::vector<KeyEvent> read_key_script(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read key script '" + path + "'");
+  std::vector<KeyEvent> ev;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    std::istringstream ls(line);
+    double t;
+    std::string key, extra;
+    if (!(ls >> t)) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank
+      throw std::invalid_argument(path + ":" + std::to_string(n) + ": expected 'time_ms key'");
+    }
+    if (!(ls >> key) || key.size() != 1 || (ls >> extra) || t < 0)
+      throw std::invalid_argument(path + ":" + std::to_string(n) + ": expected 'time_ms key' (time >= 0, one character)");
+    ev.push_back({t, key[0]});
+  }
+  std::stable_sort(ev.begin(), ev.end(), [](const KeyEvent& a, const KeyEvent& b) { return a.time_ms < b.time_ms; });
+  return ev;
+}
+
+Keyboard::Keyboard(sc_core::sc_module_name name, models::ControlRegs& regs, std::vector<KeyEvent> events)
+    : sc_module(name), regs_(regs), events_(std::move(events)) {
+  SC_THREAD(run);
+}
+
+void Keyboard::run() {
+  for (const KeyEvent& e : events_) {
+    const sc_core::sc_time at(e.time_ms, sc_core::SC_MS);
+    if (at > sc_core::sc_time_stamp()) wait(at - sc_core::sc_time_stamp());
+    if (regs_.push_key(static_cast<std::uint8_t>(e.key))) ++delivered_;
+  }
+}
+
+}  // namespace lensvp::platform

@@ -1,0 +1,223 @@
+// The firmware (sw/) running on the RC100 platform's CPU model: whole simulations.  Each test
+// builds its own board and so runs in its own process (ctest; directly:
+// --gtest_filter=FirmwareBoot.<Test>).
+#include <gtest/gtest.h>
+
+#include <map>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/correction.h"
+#include "lensvp_fw.h"
+#include "lensvp_regs.h"
+#include "rc100/rc100.h"
+
+using namespace lensvp;
+
+namespace {
+
+constexpr std::uint32_t kK030 = 19661;  // round(0.3 * 2^16)
+constexpr std::uint32_t kStep = 3277;   // round(0.05 * 2^16)
+
+platform::Rc100Config config(int frames, models::SwapPolicy swap = models::SwapPolicy::vsync) {
+  platform::Rc100Config c;
+  c.frames = frames;
+  c.swap = swap;
+  c.correction.k = 0.3;
+  c.firmware = true;
+  c.k_step = 0.05;
+  return c;
+}
+
+struct Sim {
+  std::unique_ptr<platform::Rc100> board;
+  std::vector<std::uint32_t> latched_k;  // per output frame the pipeline ran with a config
+  std::vector<int> latched_frame;
+};
+
+// Builds the board and simulates it to the end; r must outlive the run (it is recorded into).
+void run(const platform::Rc100Config& c, Sim& r) {
+  sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+  r.board = std::make_unique<platform::Rc100>("rc100", c);
+  auto& b = *r.board;
+  tlm::tlm_global_quantum::instance().set(b.vga.line_period());
+  auto on_latch = b.pipeline.on_latch;
+  b.pipeline.on_latch = [&r, &b, on_latch](const models::ControlRegs::Config& cfg) {
+    on_latch(cfg);
+    r.latched_k.push_back(cfg.k_q16);
+    r.latched_frame.push_back(int(b.regs.peek(LENSVP_REG_OUT_FRAMES)));
+  };
+  sc_core::sc_start();
+}
+
+// Checksum of the core's correction of input frame `src` with k (Q16.16).
+std::uint64_t expected_checksum(int src, std::uint32_t k_q16) {
+  models::FrameSource source("@pattern");
+  const core::MagnificationLut lut;
+  core::CorrectionConfig cfg;
+  cfg.k = k_q16 / 65536.0;
+  const cv::Mat in = source.pal_frame(src)(models::capture_window(640, 480)).clone();
+  const auto want = core::correct_image(in, cfg, core::InterpVariant::cache1, lut);
+  return models::fnv1a64(want.image.data, want.image.total() * want.image.elemSize());
+}
+
+}  // namespace
+
+// Stated bound: the boot (LUT computed and loaded, registers, enable) is done within 100 us of
+// reset, so the second vsync (16.7 ms) latches the firmware's configuration; the first frame
+// showing decoded video is on the DAC by 4 output frames (66.7 ms; the PAL decoder needs
+// two fields before it has a frame).
+TEST(FirmwareBoot, FirstCorrectedFrameOnTheDacWithinStatedTime) {
+  Sim r;
+  run(config(6), r);
+  const auto& b = *r.board;
+  ASSERT_TRUE(b.cpu->booted());
+  EXPECT_EQ(b.cpu->boot_result(), 0);
+  EXPECT_LT(b.cpu->boot_done_time(), sc_core::sc_time(100, sc_core::SC_US));
+  EXPECT_GT(b.cpu->boot_done_time(), sc_core::SC_ZERO_TIME) << "every access takes time";
+  // The boot takes longer than the time to the first vsync: output frame 0 is black, frame 1
+  // is the first that runs the firmware's configuration.
+  ASSERT_EQ(r.latched_frame.size(), 5u);
+  EXPECT_EQ(r.latched_frame.front(), 1);
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_STATUS) & (LENSVP_STATUS_RUNNING | LENSVP_STATUS_ERR_MASK),
+            LENSVP_STATUS_RUNNING);
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_FW_STATUS), LENSVP_FW_STATUS_BOOTED);
+  const models::DisplayedFrame* first = nullptr;
+  for (const auto& f : b.dac.frames())
+    if (f.source_frame >= 0) {
+      first = &f;
+      break;
+    }
+  ASSERT_NE(first, nullptr);
+  const sc_core::sc_time shown = b.vga.frame_start(first->frame + 1);
+  EXPECT_LE(shown, sc_core::sc_time(66.8, sc_core::SC_MS));
+  EXPECT_EQ(first->checksum, expected_checksum(first->source_frame, kK030)) << "corrected, bit for bit";
+  std::cout << "[ figures  ] boot done at " << b.cpu->boot_done_time() << " after " << b.cpu->accesses()
+            << " accesses so far; first corrected frame (output " << first->frame << ", input " << first->source_frame
+            << ") complete on the DAC at " << shown << "\n";
+  // Frame counting from the interrupts.
+  EXPECT_GE(lensvp_fw.vsyncs + 1, b.regs.peek(LENSVP_REG_OUT_FRAMES));
+  EXPECT_GE(lensvp_fw.vsyncs, b.regs.peek(LENSVP_REG_OUT_FRAMES) - 1);
+  EXPECT_GE(lensvp_fw.in_frames + 1, b.regs.peek(LENSVP_REG_IN_FRAMES));
+  EXPECT_GT(lensvp_fw.in_frames, 0u);
+}
+
+TEST(FirmwareLut, BlockRamHoldsTheCoresTable) {
+  Sim r;
+  run(config(1), r);
+  const core::MagnificationLut lut;
+  for (int i = 0; i < core::MagnificationLut::kEntries; ++i)
+    EXPECT_EQ(r.board->lut_ram.data()[i], lut.stored(i)) << "entry " << i;
+  EXPECT_EQ(r.board->regs.peek(LENSVP_REG_LUT_CTRL), LENSVP_LUT_CTRL_VALID);
+}
+
+TEST(FirmwareKeys, KeyStepTakesEffectOnTheNextWholeOutputFrame) {
+  auto c = config(6);
+  c.keys = {{40.0, '+'}};  // mid output frame 2 (33.4 .. 50.0 ms)
+  Sim r;
+  run(c, r);
+  const auto& b = *r.board;
+  EXPECT_EQ(lensvp_fw.keys, 1u);
+  EXPECT_EQ(lensvp_fw.k_q16, kK030 + kStep);
+  ASSERT_EQ(r.latched_k.size(), 5u);  // frames 1..5 (frame 0 is over before the boot)
+  for (std::size_t i = 0; i < r.latched_k.size(); ++i)
+    EXPECT_EQ(r.latched_k[i], r.latched_frame[i] < 3 ? kK030 : kK030 + kStep) << "output frame " << r.latched_frame[i];
+  // Each whole frame is the core's correction with one k: the change never lands mid-frame.
+  int compared = 0;
+  for (const auto& f : b.dac.frames()) {
+    if (f.source_frame < 0) continue;
+    ASSERT_FALSE(f.torn);
+    EXPECT_EQ(f.checksum, expected_checksum(f.source_frame, f.frame < 3 ? kK030 : kK030 + kStep))
+        << "output frame " << f.frame;
+    ++compared;
+  }
+  EXPECT_GE(compared, 3);
+}
+
+TEST(FirmwareBanks, VsyncHandOverNeverTears) {
+  auto c = config(16);
+  c.keys = {{30.0, '+'}, {110.0, '-'}, {170.0, '+'}};
+  Sim r;
+  run(c, r);
+  const auto& b = *r.board;
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_TORN_FRAMES), 0u);
+  int shown = 0;
+  for (const auto& f : b.dac.frames()) {
+    EXPECT_FALSE(f.torn) << "output frame " << f.frame;
+    shown += f.source_frame >= 0;
+  }
+  EXPECT_GE(shown, 12);
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_CTRL) & LENSVP_CTRL_SWAP, LENSVP_CTRL_SWAP) << "the firmware chose vsync swap";
+}
+
+TEST(FirmwareKeys, OutOfRangeKIsRefusedThePreviousKeepsRunningAndTheErrorIsVisible) {
+  auto c = config(6);
+  c.correction.k = 0.9;
+  // 0.95 and 1.0 fit (the corner pixels' r_u^2 is 0.997), 1.05 does not.
+  c.keys = {{20.0, '+'}, {25.0, '+'}, {40.0, '+'}};
+  Sim r;
+  run(c, r);
+  const auto& b = *r.board;
+  const std::uint32_t k090 = 58982, k100 = k090 + 2 * kStep;
+  EXPECT_EQ(lensvp_fw.k_refused, 1u);
+  EXPECT_EQ(lensvp_fw.k_q16, k100);
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_K), k100) << "the refused k never reached the hardware";
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_FW_STATUS) & LENSVP_FW_STATUS_K_REFUSED, LENSVP_FW_STATUS_K_REFUSED);
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_STATUS) & LENSVP_STATUS_RUNNING, LENSVP_STATUS_RUNNING);
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_STATUS) & LENSVP_STATUS_ERR_MASK, 0u) << "the hardware never saw it";
+  ASSERT_EQ(r.latched_k.size(), 5u);
+  for (std::size_t i = 0; i < r.latched_k.size(); ++i)
+    if (r.latched_frame[i] >= 2) {
+      EXPECT_EQ(r.latched_k[i], k100) << "the previous good configuration keeps running";
+    }
+  for (const auto& f : b.dac.frames()) {
+    if (f.source_frame >= 0 && f.frame >= 2) {
+      EXPECT_EQ(f.checksum, expected_checksum(f.source_frame, k100)) << "output frame " << f.frame;
+    }
+  }
+}
+
+TEST(FirmwareKeys, MinusStepsDownAndStopsAtZero) {
+  auto c = config(4);
+  c.correction.k = 0.05;
+  c.keys = {{10.0, '-'}, {12.0, '-'}, {14.0, 'x'}, {30.0, '+'}};
+  Sim r;
+  run(c, r);
+  EXPECT_EQ(lensvp_fw.keys, 4u);
+  EXPECT_EQ(lensvp_fw.k_refused, 0u);
+  EXPECT_EQ(lensvp_fw.k_q16, kStep);
+  ASSERT_EQ(r.latched_k.size(), 3u);  // frames 1..3
+  EXPECT_EQ(r.latched_k[0], 0u) << "k = 0 (identity) in frame 1";
+  EXPECT_EQ(r.latched_k[1], kStep);
+  EXPECT_EQ(r.latched_k[2], kStep);
+}
+
+TEST(FirmwareFaults, EnableBeforeLutIsCaughtNotSilentlyWrong) {
+  auto c = config(3);
+  c.fw_fault_enable_before_lut = true;
+  Sim r;
+  run(c, r);
+  const auto& b = *r.board;
+  const std::uint32_t status = b.regs.peek(LENSVP_REG_STATUS);
+  EXPECT_EQ(status & LENSVP_STATUS_ERR_NO_LUT, LENSVP_STATUS_ERR_NO_LUT);
+  EXPECT_EQ(status & LENSVP_STATUS_RUNNING, 0u) << "the hardware refused to run on an empty table";
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_CTRL) & LENSVP_CTRL_ENABLE, 0u);
+  EXPECT_TRUE(r.latched_k.empty()) << "no frame ran";
+  EXPECT_GE(lensvp_fw.errors, 1u) << "the firmware saw the error";
+  EXPECT_EQ(b.regs.peek(LENSVP_REG_FW_STATUS) & LENSVP_FW_STATUS_HW_ERROR, LENSVP_FW_STATUS_HW_ERROR);
+}
+
+TEST(FirmwareTrace, BusTraceLogsEveryAccessWithItsTime) {
+  auto c = config(1);
+  c.trace_bus = "firmware_trace_test.log";
+  Sim r;
+  run(c, r);
+  r.board->trace_file->flush();
+  std::ifstream in("firmware_trace_test.log");
+  std::string line;
+  std::size_t n = 0;
+  std::getline(in, line);
+  EXPECT_NE(line.find(" R 0x40000000 0x4c565031"), std::string::npos) << line;  // probe: ID
+  for (n = 1; std::getline(in, line);) ++n;
+  EXPECT_EQ(n, r.board->cpu->accesses());
+}
