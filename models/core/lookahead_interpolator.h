@@ -126,7 +126,8 @@ class LookaheadInterpolator {
       xp = xi;
       yp = yi;
       // Cache: both parity slots of the right column.
-      const int col = std::min(xi + 1, wmax);
+      // (clamped both ways: a coordinate off the image's left edge must not index outside)
+      const int col = std::clamp(xi + 1, 0, wmax);
       Slot* pair = &slots_[std::size_t(col) * 2];
       for (int r = 0; r < 2; ++r) {
         const int corner = r ? kD : kB, row = yi + r;
