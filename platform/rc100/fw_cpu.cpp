@@ -27,6 +27,7 @@ void FirmwareCpu::run() {
   qk_.reset();
   boot_result_ = lensvp_fw_boot(&cfg_);
   booted_ = true;
+  boot_accesses_ = accesses_;
   boot_done_ = qk_.get_current_time();
   for (;;) {
     wait_for_interrupt();

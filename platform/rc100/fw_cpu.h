@@ -32,6 +32,7 @@ class FirmwareCpu : public sc_core::sc_module {
 
   std::uint64_t accesses() const { return accesses_; }
   std::uint64_t interrupts() const { return interrupts_; }
+  std::uint64_t boot_accesses() const { return boot_accesses_; }  // bus accesses of the boot
   int boot_result() const { return boot_result_; }
   bool booted() const { return booted_; }
   sc_core::sc_time boot_done_time() const { return boot_done_; }  // simulated time the boot finished
@@ -49,7 +50,7 @@ class FirmwareCpu : public sc_core::sc_module {
   lensvp_fw_config cfg_;
   std::ostream* trace_;
   tlm_utils::tlm_quantumkeeper qk_;
-  std::uint64_t accesses_ = 0, interrupts_ = 0;
+  std::uint64_t accesses_ = 0, interrupts_ = 0, boot_accesses_ = 0;
   int boot_result_ = 0;
   bool booted_ = false;
   sc_core::sc_time boot_done_;

@@ -25,6 +25,17 @@ if(NOT first MATCHES "^[0-9.]+ us R 0x40000000 0x4c565031$")
   message(FATAL_ERROR "trace starts with '${first}'")
 endif()
 
+# Booted by the firmware or by the boot master: the same displayed frames.
+run(0 run --firmware --frames 6 --quiet --stats ${WORK}/fw.json)
+run(0 run --frames 6 --quiet --stats ${WORK}/bm.json)
+file(READ ${WORK}/fw.json fw)
+file(READ ${WORK}/bm.json bm)
+string(JSON fw_sums GET "${fw}" output_checksums)
+string(JSON bm_sums GET "${bm}" output_checksums)
+if(NOT fw_sums STREQUAL bm_sums)
+  message(FATAL_ERROR "firmware boot shows other frames than the boot master: ${fw_sums} vs ${bm_sums}")
+endif()
+
 file(WRITE ${WORK}/bad.txt "10 ++\n")
 run(2 run --firmware --frames 1 --keys ${WORK}/bad.txt)
 run(2 run --firmware --frames 1 --keys ${WORK}/missing.txt)

@@ -92,8 +92,11 @@ TEST(FirmwareBoot, FirstCorrectedFrameOnTheDacWithinStatedTime) {
   const sc_core::sc_time shown = b.vga.frame_start(first->frame + 1);
   EXPECT_LE(shown, sc_core::sc_time(66.8, sc_core::SC_MS));
   EXPECT_EQ(first->checksum, expected_checksum(first->source_frame, kK030)) << "corrected, bit for bit";
-  std::cout << "[ figures  ] boot done at " << b.cpu->boot_done_time() << " after " << b.cpu->accesses()
-            << " accesses so far; first corrected frame (output " << first->frame << ", input " << first->source_frame
+  // ID, IRQ_MASK, 256 LUT words, LUT_CTRL, CENTRE, NORM, NORM_SHIFT, K, FW_STATUS, CTRL,
+  // STATUS, FW_STATUS.
+  EXPECT_EQ(b.cpu->boot_accesses(), 267u);
+  std::cout << "[ figures  ] boot done at " << b.cpu->boot_done_time() << " after " << b.cpu->boot_accesses()
+            << " bus accesses; first corrected frame (output " << first->frame << ", input " << first->source_frame
             << ") complete on the DAC at " << shown << "\n";
   // Frame counting from the interrupts.
   EXPECT_GE(lensvp_fw.vsyncs + 1, b.regs.peek(LENSVP_REG_OUT_FRAMES));
