@@ -97,9 +97,7 @@ class Interpolator {
       : variant_(variant), w_(width), h_(height), f_(frac_bits) {
     if (width < 2 || height < 2) throw std::invalid_argument("interpolator needs an image of at least 2x2");
     if (frac_bits < 1 || frac_bits > 10) throw std::invalid_argument("fraction bits must be 1..10");
-    const std::size_t slots = variant == InterpVariant::four ? 0
-                              : std::size_t(width) * (variant == InterpVariant::cache2 ? 2 : 1);
-    slot_.resize(slots);
+    if (variant == InterpVariant::cache1) slot_.resize(std::size_t(width));
     if (variant == InterpVariant::cache2) la_ = std::make_unique<LookaheadInterpolator<C>>(width, height, frac_bits);
   }
 
@@ -181,9 +179,8 @@ class Interpolator {
   // One cache slot: what the hardware holds (the pixel, the tag, the valid bit) and the
   // checker's record of the true row, which is not hardware and only decides whether a
   // taken pixel was an alias.
-  //   cache1: one slot per input column, tag = row & 1 (the y-offset bit).
-  //   cache2: two slots per column, one per row parity (two block RAMs, even and odd input
-  //           rows, each read and written once a clock), tag = row & 3.
+  // One slot per input column, tag = row & 1 (the y-offset bit).  (cache2 has its own
+  // engine, LookaheadInterpolator.)
   struct Slot {
     Word pix = 0;
     std::uint16_t tag = 0;
@@ -226,14 +223,8 @@ class Interpolator {
 
   template <bool kPriming, class Reader>
   void cache_line(const Coord* coords, int n, std::uint8_t* out, Reader& read, std::uint8_t* kinds) {
-    const bool two = variant_ == InterpVariant::cache2;
-    if (f_ == kCommonF) {
-      if (two) run_line<kPriming, true, kCommonF>(coords, n, out, read, kinds);
-      else run_line<kPriming, false, kCommonF>(coords, n, out, read, kinds);
-    } else {
-      if (two) run_line<kPriming, true, 0>(coords, n, out, read, kinds);
-      else run_line<kPriming, false, 0>(coords, n, out, read, kinds);
-    }
+    if (f_ == kCommonF) run_line<kPriming, kCommonF>(coords, n, out, read, kinds);
+    else run_line<kPriming, 0>(coords, n, out, read, kinds);
   }
 
   // Output pixel from the four corners (genuine pixels).
@@ -258,7 +249,7 @@ class Interpolator {
   // collected per block in local buffers (their byte stores then cannot alias the reader's
   // state).
   static constexpr int kBlock = 128;
-  template <bool kPriming, bool kTwoRows, int kF, class Reader>
+  template <bool kPriming, int kF, class Reader>
   void run_line(const Coord* coords, int n, std::uint8_t* out, Reader& read, std::uint8_t* kinds) {
     if (n <= 0) return;
     const int f = kF ? kF : f_, fmask = (1 << f) - 1;
@@ -298,65 +289,33 @@ class Interpolator {
         const bool inside = unsigned(xi + 1) <= wmax && unsigned(yi) < hmax;
         if (steady && dy == 0 && unsigned(dx) <= 1 && inside) {
           const int col = xi + 1;
-          if constexpr (!kTwoRows) {
-            // cache1: the y-offset bit has the parity of yi -> top-right, else bottom-right.
-            Slot& s = slots[col];
-            if (dx <= s.valid) {
-              const int odd = (s.tag ^ yi) & 1;  // the slot holds row yi + 1: it gives D
-              const Word v = load_pixel(read(col, yi + 1 - (dx & odd)));
-              const bool wrong = (dx != 0) & (yi + odd != s.row);
-              const bool right = dx != 0;
-              const Word top = odd ? v : s.pix, bottom = odd ? s.pix : v;  // on a step right
-              a = right ? b : a;
-              c = right ? d : c;
-              b = right ? top : b;
-              d = right ? bottom : v;
-              if (wrong) {
-                ++cnt.alias;  // the hardware takes a pixel of another row
-                taint = odd ? bit(kD) : bit(kB);
-                steady = false;
-              }
-              put(s, d, yi + 1, 1);
-              if (!kPriming) {
-                blend(a, b, c, d, q[j].x & fmask, q[j].y & fmask, f, obuf + j * C);
-                if (kinds) kbuf[j] = std::uint8_t(steady ? PixelKind::exact : PixelKind::alias);
-              }
-              continue;
+          // cache1: the y-offset bit has the parity of yi -> top-right, else bottom-right.
+          Slot& s = slots[col];
+          if (dx <= s.valid) {
+            const int odd = (s.tag ^ yi) & 1;  // the slot holds row yi + 1: it gives D
+            const Word v = load_pixel(read(col, yi + 1 - (dx & odd)));
+            const bool wrong = (dx != 0) & (yi + odd != s.row);
+            const bool right = dx != 0;
+            const Word top = odd ? v : s.pix, bottom = odd ? s.pix : v;  // on a step right
+            a = right ? b : a;
+            c = right ? d : c;
+            b = right ? top : b;
+            d = right ? bottom : v;
+            if (wrong) {
+              ++cnt.alias;  // the hardware takes a pixel of another row
+              taint = odd ? bit(kD) : bit(kB);
+              steady = false;
             }
-          } else {
-            // cache2: the 2-bit tag tells rows yi-1 .. yi+2 apart; the slot of yi's parity
-            // can only offer row yi (top-right), the other only row yi+1 (bottom-right).
-            Slot& sb = slots[2 * col + (yi & 1)];
-            Slot& sd = slots[2 * col + ((yi + 1) & 1)];
-            const bool offer_b = sb.valid && sb.tag == (yi & 3);
-            const bool offer_d = sd.valid && sd.tag == ((yi + 1) & 3);
-            if (unsigned(dx) <= unsigned(offer_b || offer_d)) {
-              const bool take_b = dx && offer_b, take_d = dx && offer_d;
-              const bool read_b = take_d && !take_b;
-              const Word v = load_pixel(read(col, yi + int(!read_b)));
-              const bool wrong_b = take_b & (sb.row != yi), wrong_d = take_d & (sd.row != yi + 1);
-              const bool right = dx != 0;
-              a = right ? b : a;
-              c = right ? d : c;
-              b = read_b ? v : take_b ? sb.pix : b;
-              d = read_b ? sd.pix : v;
-              if (wrong_b | wrong_d) {
-                cnt.alias += unsigned(wrong_b) + unsigned(wrong_d);
-                taint = ((wrong_b ? bit(kB) : 0u) | (wrong_d ? bit(kD) : 0u)) & ~bit(read_b ? kB : kD);
-                steady = taint == 0;
-              }
-              put(sb, b, yi, 3);
-              put(sd, d, yi + 1, 3);
-              if (!kPriming) {
-                blend(a, b, c, d, q[j].x & fmask, q[j].y & fmask, f, obuf + j * C);
-                if (kinds) kbuf[j] = std::uint8_t(steady ? PixelKind::exact : PixelKind::alias);
-              }
-              continue;
+            put(s, d, yi + 1, 1);
+            if (!kPriming) {
+              blend(a, b, c, d, q[j].x & fmask, q[j].y & fmask, f, obuf + j * C);
+              if (kinds) kbuf[j] = std::uint8_t(steady ? PixelKind::exact : PixelKind::alias);
             }
+            continue;
           }
         }
         nb[kA] = a, nb[kB] = b, nb[kC] = c, nb[kD] = d;
-        const PixelKind kind = slow_step<kPriming, kTwoRows>(nb, held, taint, cnt, q[j], xi, yi, dx, dy,
+        const PixelKind kind = slow_step<kPriming>(nb, held, taint, cnt, q[j], xi, yi, dx, dy,
                                                                obuf + j * C, read);
         kbuf[j] = std::uint8_t(kind);
         steady = held == kAll && taint == 0;
@@ -437,7 +396,7 @@ class Interpolator {
   // The general machine, for one pixel outside the steady state (never the first of a
   // line), on the neighbourhood nb (corners A..D; a corner not held has no meaningful
   // value).  Writes the C output bytes to o and returns the pixel's kind.
-  template <bool kPriming, bool kTwoRows, class Reader>
+  template <bool kPriming, class Reader>
   [[gnu::always_inline]] inline PixelKind slow_step(Word (&nb)[4], unsigned& held, unsigned& taint, LineCounts& cnt,
                                                     const Coord& q, int xi, int yi, int dx, int dy, std::uint8_t* o,
                                                     Reader& read) {
@@ -467,16 +426,10 @@ class Interpolator {
       nb[corner] = s.pix;
       held |= bit(corner);
     };
-    if constexpr (!kTwoRows) {
-      const Slot& s = slots[col];
-      const int odd = (s.tag ^ yi) & 1;
-      offer(s, kB + 2 * odd, yi + odd, s.valid);
-    } else {
-      const Slot& sb = slots[2 * col + (yi & 1)];
-      const Slot& sd = slots[2 * col + ((yi + 1) & 1)];
-      offer(sb, kB, yi, sb.valid && sb.tag == (yi & 3));
-      offer(sd, kD, yi + 1, sd.valid && sd.tag == ((yi + 1) & 3));
-    }
+    // cache1: the y-offset bit has the parity of yi -> top-right, else bottom-right.
+    const Slot& s = slots[col];
+    const int odd = (s.tag ^ yi) & 1;
+    offer(s, kB + 2 * odd, yi + odd, s.valid);
 
     // The one frame-buffer read.
     const int target = fetch_target(held);
@@ -501,16 +454,10 @@ class Interpolator {
       }
     }
 
-    // Write back: cache1 keeps the bottom-right pixel (the paper's choice: the likeliest
-    // to be needed by the next line); cache2 keeps both right-column pixels, each in the
-    // slot of its row parity.
-    bool wrote = false;
-    if constexpr (!kTwoRows) {
-      if (held & bit(kD)) put(slots[col], nb[kD], yi + 1, 1), wrote = true;
-    } else {
-      if (held & bit(kB)) put(slots[2 * col + (yi & 1)], nb[kB], yi, 3), wrote = true;
-      if (held & bit(kD)) put(slots[2 * col + ((yi + 1) & 1)], nb[kD], yi + 1, 3), wrote = true;
-    }
+    // Write back the bottom-right pixel (the paper's choice: the likeliest to be needed by
+    // the next line).
+    const bool wrote = held & bit(kD);
+    if (wrote) put(slots[col], nb[kD], yi + 1, 1);
     cnt.writes += wrote;
     return kind;
   }
