@@ -100,6 +100,9 @@ BENCHMARK_CAPTURE(interp_grey, cache2_vga_grey, InterpVariant::cache2, 640, 480)
 BENCHMARK_CAPTURE(interp_grey, four_vga_grey, InterpVariant::four, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_grey, pipeline_cache1_vga_grey, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pipeline_frame, vga, 640, 480)->Unit(benchmark::kMillisecond);
+// The RC100 board's own frames (VGA, colour): what the platform's speed is set against.
+BENCHMARK_CAPTURE(core_rgb, pipeline_cache1_vga_rgb, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(core_rgb, pipeline_cache2_vga_rgb, InterpVariant::cache2, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(opencv_remap, hd720_rgb, 1280, 720, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache2_hd720_rgb, InterpVariant::cache2, 1280, 720)->Unit(benchmark::kMillisecond);
