@@ -94,9 +94,12 @@ class LookaheadInterpolator {
     return 7;
   }
 
+  // Built with shifts: a C-byte memcpy into a word stalls the load that follows it.
   static std::uint32_t load(const std::uint8_t* p) {
-    std::uint32_t v = 0;
-    std::memcpy(&v, p, C);
+    std::uint32_t v = p[0];
+    if constexpr (C > 1) v |= std::uint32_t(p[1]) << 8;
+    if constexpr (C > 2) v |= std::uint32_t(p[2]) << 16;
+    if constexpr (C > 3) v |= std::uint32_t(p[3]) << 24;
     return v;
   }
 
