@@ -116,7 +116,7 @@ int run_rc100(const RunOptions& o) {
   j["framestore_reads_per_pixel"] = n.framestore_reads_per_pixel();
   j["interpolator"] = interp_counters_json(n);
   j["three_point_pixels"] = n.three_point_pixels;
-  nlohmann::json util = nlohmann::json::array(), conflicts = 0;
+  nlohmann::json util = nlohmann::json::array();
   std::uint64_t conflict_total = 0;
   for (int bank = 0; bank < 2; ++bank) {
     const auto s = b.frame_store.bank_stats(bank);
