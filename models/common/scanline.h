@@ -9,6 +9,9 @@
 
 namespace lensvp::models {
 
+// Fraction bits F of the distorted coordinates on the board (Q.F), pipeline to interpolator.
+constexpr int kCoordFracBits = 8;
+
 struct ScanlineExt : tlm::tlm_extension<ScanlineExt> {
   int frame = 0;              // output frame number
   int row = 0;                // output row, 0..height-1; -1 = the priming pass (no output)

@@ -42,7 +42,7 @@ std::optional<core::PipelineParams> DistortionUnit::latch_config() {
   p.k_q16 = c.k_q16;
   p.norm = c.norm;
   p.norm_shift = c.norm_shift;
-  p.frac_bits = 8;
+  p.frac_bits = kCoordFracBits;
   const bool centre_ok = p.cx2 >= 0 && p.cx2 <= 2 * (p.width - 1) && p.cy2 >= 0 && p.cy2 <= 2 * (p.height - 1);
   if (!centre_ok || p.max_kr2_q16() >= core::kKR2One) {
     // Refused: the previous good configuration keeps running, the error is visible.

@@ -18,6 +18,7 @@
 
 #include "block_ram/block_ram.h"
 #include "common/clock.h"
+#include "common/scanline.h"
 #include "control_regs/control_regs.h"
 #include "core/mapping.h"
 #include "frame_store/frame_store.h"

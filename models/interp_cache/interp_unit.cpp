@@ -32,7 +32,7 @@ void InterpolationUnit::set_variant(core::InterpVariant v) {
   if (interp_ && v == variant_) return;
   if (interp_) retired_ += interp_->counters();
   variant_ = v;
-  interp_ = std::make_unique<core::Interpolator<kChannels>>(v, store_.width(), store_.height(), 8);
+  interp_ = std::make_unique<core::Interpolator<kChannels>>(v, store_.width(), store_.height(), kCoordFracBits);
   if (sc_core::sc_get_status() == sc_core::SC_ELABORATION) make_rams(device_);
 }
 
@@ -127,8 +127,8 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
       // Which input frame the pixels came from: the rows the line touched.
       int ymin = store_.height(), ymax = 0;
       for (int x = 0; x < w; x += 8) {
-        ymin = std::min(ymin, coords[x].y >> 8);
-        ymax = std::max(ymax, (coords[x].y >> 8) + 1);
+        ymin = std::min(ymin, coords[x].y >> kCoordFracBits);
+        ymax = std::max(ymax, (coords[x].y >> kCoordFracBits) + 1);
       }
       ymax = std::min(ymax, store_.height() - 1);
       const int src = store_.row_frame(ext->bank, ymin);

@@ -18,6 +18,7 @@
 // The unit is re-synchronised at every frame (priming); lag never carries into the next frame.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
@@ -60,7 +61,8 @@ class InterpolationUnit : public sc_core::sc_module {
   double required_clock_mhz() const { return required_mhz_; }
   std::uint64_t busy_cycles() const { return busy_cycles_; }
   std::uint64_t wait_cycles() const { return wait_cycles_; }
-  std::uint64_t max_frame_cycles() const { return max_frame_cycles_; }
+  // (the frame in progress included: the last frame is never closed by a priming pass)
+  std::uint64_t max_frame_cycles() const { return std::max(max_frame_cycles_, frame_cycles_); }
 
  private:
   struct BankReader {
