@@ -28,7 +28,8 @@
 // start and 7 any other jump (a step of more than one pixel, outside the method's premise).
 //
 // The frame buffer is a Reader: `const std::uint8_t* operator()(int x, int y)` returning the
-// C bytes of pixel (x, y), coordinates already clamped to the image.
+// C bytes of pixel (x, y), coordinates already clamped to the image; a row's pixels are
+// contiguous (pixel (x, y) at read(0, y) + x·C).
 #pragma once
 
 #include <algorithm>
@@ -113,7 +114,7 @@ class Interpolator {
   // Vertical blanking: invalidate the cache.
   void begin_frame() {
     if (la_) return la_->begin_frame();
-    for (auto& s : slot_) s.valid = 0;
+    for (auto& s : slot_) s.rowv = 0;
   }
 
   // First row of coordinates sent once more before the frame (outputs dropped).
@@ -159,6 +160,11 @@ class Interpolator {
   // Clocks of the last scanline (or priming pass): lead before pixel 0, total, stalls.
   const LineTiming& last_line() const { return line_; }
 
+  // cache1 runs its steady pixels in a loop of their own (steady_run); off, every pixel
+  // goes through the one general loop.  The results are the same bit for bit (a test
+  // holds the two against each other); only the speed differs.
+  void set_steady_loop(bool on) { steady_loop_ = on; }
+
  private:
   // The hot loops are compiled once more for the default 8 fraction bits (shifts by a
   // constant); kF = 0 takes f_ at run time.
@@ -181,11 +187,15 @@ class Interpolator {
   // taken pixel was an alias.
   // One slot per input column, tag = row & 1 (the y-offset bit).  (cache2 has its own
   // engine, LookaheadInterpolator.)
+  // Packed as two words (two stores a write-back, not four): rowv = 2·row + valid, so
+  // valid = rowv & 1 and the tag, row & 1, is bit 1 (the hardware's two bits are the low
+  // bits of the checker's row).
   struct Slot {
     Word pix = 0;
-    std::uint16_t tag = 0;
-    std::uint16_t valid = 0;
-    std::int32_t row = 0;  // checker
+    std::int32_t rowv = 0;  // 2·row + valid; row is the checker's
+    int valid() const { return rowv & 1; }
+    int tag() const { return (rowv >> 1) & 1; }
+    int row() const { return rowv >> 1; }
   };
 
   static constexpr unsigned kAll = 0xFu;  // corner masks: bit c for corner c (A..D)
@@ -232,11 +242,9 @@ class Interpolator {
     bilinear_genuine_px<C>(a, b, c, d, xf, yf, f, o);
   }
 
-  static void put(Slot& s, Word pix, int row, int tag_mask) {
+  static void put(Slot& s, Word pix, int row) {
     s.pix = pix;
-    s.tag = std::uint16_t(row & tag_mask);
-    s.valid = 1;
-    s.row = row;
+    s.rowv = row * 2 + 1;
   }
 
   // One line through the streaming interpolator.  The loop is the steady state: all four
@@ -281,6 +289,14 @@ class Interpolator {
       const int len = std::min(kBlock, n - b0);
       const Coord* const q = coords + b0;
       for (int j = 0; j < len; ++j) {
+        if (steady && !kPriming && steady_loop_) {
+          // Steady pixels in a tight loop of their own (few live values, no bookkeeping
+          // but the slot), up to the first pixel that needs the general machine.
+          const int run = steady_run<kF>(q + j, len - j, a, b, c, d, xp, yp, obuf + j * C, read);
+          if (kinds) std::memset(kbuf + j, std::uint8_t(PixelKind::exact), std::size_t(run));
+          j += run;
+          if (j == len) break;
+        }
         const int xi = q[j].x >> f, yi = q[j].y >> f;
         const int dx = xi - xp, dy = yi - yp;
         xp = xi;
@@ -291,10 +307,11 @@ class Interpolator {
           const int col = xi + 1;
           // cache1: the y-offset bit has the parity of yi -> top-right, else bottom-right.
           Slot& s = slots[col];
-          if (dx <= s.valid) {
-            const int odd = (s.tag ^ yi) & 1;  // the slot holds row yi + 1: it gives D
+          const int rowv = s.rowv;
+          if (dx <= (rowv & 1)) {
+            const int odd = ((rowv >> 1) ^ yi) & 1;  // the slot holds row yi + 1: it gives D
             const Word v = load_pixel(read(col, yi + 1 - (dx & odd)));
-            const bool wrong = (dx != 0) & (yi + odd != s.row);
+            const bool wrong = (dx != 0) & (yi + odd != (rowv >> 1));
             const bool right = dx != 0;
             const Word top = odd ? v : s.pix, bottom = odd ? s.pix : v;  // on a step right
             a = right ? b : a;
@@ -306,7 +323,7 @@ class Interpolator {
               taint = odd ? bit(kD) : bit(kB);
               steady = false;
             }
-            put(s, d, yi + 1, 1);
+            put(s, d, yi + 1);
             if (!kPriming) {
               blend(a, b, c, d, q[j].x & fmask, q[j].y & fmask, f, obuf + j * C);
               if (kinds) kbuf[j] = std::uint8_t(steady ? PixelKind::exact : PixelKind::alias);
@@ -352,6 +369,52 @@ class Interpolator {
       n_.three_point_pixels += cnt.three_point;
       n_.degraded_pixels += cnt.degraded;
     }
+  }
+
+  // The steady state's loop (what the first branch of run_line's pixel loop does, for
+  // every pixel it would take without an alias): on the row yp of the held neighbourhood
+  // a..d, steps of 0 or 1 to the right, inside the image, a valid slot of the right row on
+  // every step right.  Consumes pixels from q while they qualify and returns how many,
+  // having written their outputs to o.  The first that does not qualify is left to the
+  // caller (a slot of the wrong row included: the caller counts the alias).
+  template <int kF, class Reader>
+  int steady_run(const Coord* q, int len, Word& a, Word& b, Word& c, Word& d, int& xp, int yp, std::uint8_t* o,
+                 Reader& read) {
+    const int f = kF ? kF : f_, fmask = (1 << f) - 1;
+    const unsigned wmax = unsigned(w_ - 1);
+    if (unsigned(yp) >= unsigned(h_ - 1)) return 0;
+    Slot* const slots = slot_.data();
+    const int row_rowv = 2 * (yp + 1) + 1;  // a slot written back on this row: row yp + 1, valid
+    // The run stays on rows yp and yp + 1: their pixels addressed from the row starts (a
+    // Reader's rows are contiguous), so the loop holds two pointers, not the reader.
+    const std::uint8_t* const row_top = read(0, yp);
+    const std::uint8_t* const row_bottom = read(0, yp + 1);
+    Word wa = a, wb = b, wc = c, wd = d;
+    int x = xp, j = 0;
+    for (; j < len; ++j) {
+      const int xi = q[j].x >> f, dx = xi - x;
+      if ((q[j].y >> f) != yp || unsigned(dx) > 1 || unsigned(xi + 1) > wmax) break;
+      Slot& s = slots[xi + 1];
+      if (dx) {
+        const int rowv = s.rowv, odd = ((rowv >> 1) ^ yp) & 1;
+        // Valid, and its row is the one its tag claims (yp + odd): no alias.
+        if (!(rowv & 1) || (rowv >> 1) != yp + odd) break;
+        const Word v = load_pixel((odd ? row_top : row_bottom) + std::size_t(xi + 1) * C);
+        wa = wb;
+        wc = wd;
+        wb = odd ? v : s.pix;
+        wd = odd ? s.pix : v;
+      } else {
+        wd = load_pixel(row_bottom + std::size_t(xi + 1) * C);
+      }
+      s.pix = wd;
+      s.rowv = row_rowv;
+      x = xi;
+      blend(wa, wb, wc, wd, q[j].x & fmask, q[j].y & fmask, f, o + j * C);
+    }
+    a = wa, b = wb, c = wc, d = wd;
+    xp = x;
+    return j;
   }
 
   // Which previous corner becomes which current corner, per scenario: kMoves[s][to] is the
@@ -419,7 +482,7 @@ class Interpolator {
     // tainted until it is read again).
     auto offer = [&](const Slot& s, int corner, int row, bool offered) {
       if (!offered || (held & bit(corner))) return;
-      if (row != s.row) {
+      if (row != s.row()) {
         ++cnt.alias;  // the hardware takes a pixel of another row
         taint |= bit(corner);
       }
@@ -428,8 +491,8 @@ class Interpolator {
     };
     // cache1: the y-offset bit has the parity of yi -> top-right, else bottom-right.
     const Slot& s = slots[col];
-    const int odd = (s.tag ^ yi) & 1;
-    offer(s, kB + 2 * odd, yi + odd, s.valid);
+    const int odd = (s.tag() ^ yi) & 1;
+    offer(s, kB + 2 * odd, yi + odd, s.valid());
 
     // The one frame-buffer read.
     const int target = fetch_target(held);
@@ -457,7 +520,7 @@ class Interpolator {
     // Write back the bottom-right pixel (the paper's choice: the likeliest to be needed by
     // the next line).
     const bool wrote = held & bit(kD);
-    if (wrote) put(slots[col], nb[kD], yi + 1, 1);
+    if (wrote) put(slots[col], nb[kD], yi + 1);
     cnt.writes += wrote;
     return kind;
   }
@@ -501,6 +564,7 @@ class Interpolator {
   LineTiming line_;
   InterpVariant variant_;
   int w_, h_, f_;
+  bool steady_loop_ = true;
   std::vector<Slot> slot_;
   InterpCounters n_;
 };

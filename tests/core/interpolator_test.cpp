@@ -104,6 +104,53 @@ TEST_P(OneRowCache, ThreePointOnlyWhereThePreviousNeighbourhoodCannotHelp) {
 INSTANTIATE_TEST_SUITE_P(K, OneRowCache, ::testing::Values(0.05, 0.2, 0.7),
                          [](const auto& info) { return "k" + std::to_string(int(info.param * 100)); });
 
+// The steady-state loop is a shortcut through the same machine: with it and without it,
+// every output byte, every pixel's kind and every counter agree - also when the frame
+// buffer changes under the cache between lines (a bank swap mid-frame, where the cache
+// still holds the old frame's pixels).
+template <int C>
+void expect_steady_loop_changes_nothing(double k, int w, int h) {
+  const cv::Mat a = test_pattern(w, h, C, 0), b = 255 - test_pattern(w, h, C, 7);  // another frame, inverted
+  CorrectionConfig cfg;
+  cfg.width = w;
+  cfg.height = h;
+  cfg.k = k;
+  static const MagnificationLut lut;
+  const auto coords = DistortionPipeline(make_pipeline_params(cfg), lut.table().data()).frame();
+  Frame<C> f[2];
+  for (int loop = 0; loop < 2; ++loop) {
+    Interpolator<C> it(InterpVariant::cache1, w, h, cfg.frac_bits);
+    it.set_steady_loop(loop == 1);
+    MatReader<C> ra{&a}, rb{&b};
+    f[loop].out.create(h, w, a.type());
+    f[loop].kinds.resize(coords.size());
+    for (int frame = 0; frame < 2; ++frame) {
+      it.begin_frame();
+      it.prime(coords.data(), w, ra);
+      for (int y = 0; y < h; ++y)
+        it.scanline(coords.data() + std::size_t(y * w), w, f[loop].out.template ptr<std::uint8_t>(y),
+                    (frame == 1 && y >= h / 3) ? rb : ra, f[loop].kinds.data() + std::size_t(y * w));
+    }
+    f[loop].n = it.counters();
+  }
+  EXPECT_EQ(cv::norm(f[0].out, f[1].out, cv::NORM_INF), 0.0) << "k=" << k;
+  EXPECT_EQ(f[0].kinds, f[1].kinds) << "k=" << k;
+  EXPECT_EQ(f[0].n.framestore_reads, f[1].n.framestore_reads);
+  EXPECT_EQ(f[0].n.cache_reads, f[1].n.cache_reads);
+  EXPECT_EQ(f[0].n.cache_writes, f[1].n.cache_writes);
+  EXPECT_EQ(f[0].n.cache_alias_errors, f[1].n.cache_alias_errors);
+  EXPECT_EQ(f[0].n.three_point_pixels, f[1].n.three_point_pixels);
+  EXPECT_EQ(f[0].n.scenario, f[1].n.scenario);
+}
+
+TEST(OneRowCacheSteadyLoop, SameBitsKindsAndCountersAsTheGeneralLoop) {
+  for (double k : {0.0, 0.05, 0.3, 0.6, 0.95}) {
+    expect_steady_loop_changes_nothing<1>(k, 640, 480);
+    expect_steady_loop_changes_nothing<3>(k, 320, 240);
+  }
+  expect_steady_loop_changes_nothing<1>(0.3, 1280, 720);
+}
+
 class TwoRowCache : public ::testing::TestWithParam<std::tuple<double, int>> {};
 
 TEST_P(TwoRowCache, NoThreePointPixelAndBitIdenticalToTheReference) {
