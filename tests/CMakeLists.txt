@@ -55,3 +55,8 @@ lensvp_add_sc_test(firmware_tests SOURCES firmware/firmware_platform_test.cpp LI
 add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
          COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_cli_test.cmake)
+
+# Calibration (models/calib): chessboards, straightness, the fit of k, OpenCV camera files.
+add_executable(calib_tests calib/calib_test.cpp)
+target_link_libraries(calib_tests PRIVATE lensvp_calib lensvp_fw GTest::gtest GTest::gtest_main)
+gtest_discover_tests(calib_tests DISCOVERY_TIMEOUT 60)

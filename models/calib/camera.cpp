@@ -1,0 +1,197 @@
+#include "calib/camera.h"
+
+#include <cmath>
+#include <filesystem>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <unsupported/Eigen/NonLinearOptimization>
+#include <unsupported/Eigen/NumericalDiff>
+
+#include "core/magnification.h"
+
+namespace lensvp::calib {
+
+CameraModel read_camera(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::invalid_argument("'" + path + "': no such file");
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception&) {
+  }
+  if (!fs.isOpened()) throw std::invalid_argument("'" + path + "' is not a cv::FileStorage file (YAML, XML or JSON)");
+  const auto need = [&](const char* node) {
+    const cv::FileNode n = fs[node];
+    if (n.empty()) throw std::invalid_argument("'" + path + "' has no node '" + node + "'");
+    return n;
+  };
+  CameraModel cam;
+  try {
+    need("camera_matrix") >> cam.camera_matrix;
+    need("distortion_coefficients") >> cam.dist_coeffs;
+    cam.size = {int(need("image_width")), int(need("image_height"))};
+  } catch (const cv::Exception&) {
+    throw std::invalid_argument("'" + path + "': camera_matrix / distortion_coefficients are not matrices");
+  }
+  if (cam.camera_matrix.rows != 3 || cam.camera_matrix.cols != 3)
+    throw std::invalid_argument("'" + path + "': camera_matrix is not 3x3");
+  cam.camera_matrix.convertTo(cam.camera_matrix, CV_64F);
+  const int n = int(cam.dist_coeffs.total());
+  if (!(n == 4 || n == 5 || n == 8 || n == 12 || n == 14))
+    throw std::invalid_argument("'" + path + "': distortion_coefficients has " + std::to_string(n) +
+                                " values; allowed 4, 5, 8, 12 or 14 (OpenCV's pin-hole model; not fisheye)");
+  cam.dist_coeffs = cam.dist_coeffs.reshape(1, 1);
+  cam.dist_coeffs.convertTo(cam.dist_coeffs, CV_64F);
+  if (cam.size.width < 2 || cam.size.height < 2)
+    throw std::invalid_argument("'" + path + "': image_width x image_height " + std::to_string(cam.size.width) + "x" +
+                                std::to_string(cam.size.height) + " is not an image size");
+  const double fx = cam.camera_matrix.at<double>(0, 0), fy = cam.camera_matrix.at<double>(1, 1);
+  if (!(fx > 0 && fy > 0)) throw std::invalid_argument("'" + path + "': camera_matrix has no positive fx, fy");
+  return cam;
+}
+
+void write_camera(const std::string& path, const CameraModel& cam) {
+  cv::FileStorage fs(path, cv::FileStorage::WRITE);
+  if (!fs.isOpened()) throw std::invalid_argument("cannot write '" + path + "'");
+  fs << "image_width" << cam.size.width << "image_height" << cam.size.height;
+  fs << "camera_matrix" << cam.camera_matrix << "distortion_coefficients" << cam.dist_coeffs;
+}
+
+void camera_maps(const CameraModel& cam, cv::Mat& map_x, cv::Mat& map_y) {
+  cv::initUndistortRectifyMap(cam.camera_matrix, cam.dist_coeffs, cv::noArray(), cam.camera_matrix, cam.size, CV_32FC1,
+                              map_x, map_y);
+}
+
+cv::Mat camera_distort(const cv::Mat& undistorted, const CameraModel& cam) {
+  if (undistorted.size() != cam.size) throw std::invalid_argument("scene size differs from the camera's image size");
+  std::vector<cv::Point2f> pd, pu;
+  pd.reserve(cam.size.area());
+  for (int y = 0; y < cam.size.height; ++y)
+    for (int x = 0; x < cam.size.width; ++x) pd.emplace_back(float(x), float(y));
+  cv::undistortPoints(pd, pu, cam.camera_matrix, cam.dist_coeffs, cv::noArray(), cam.camera_matrix,
+                      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10));
+  cv::Mat map(cam.size, CV_32FC2, pu.data());
+  cv::Mat out;
+  cv::remap(undistorted, out, map, cv::noArray(), cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+  return out;
+}
+
+namespace {
+
+struct Sample {
+  double xu, yu;  // output pixel
+  double xd, yd;  // the full model's input pixel
+};
+
+// Input pixel the one-parameter model reads for output pixel s, minus the full model's.
+struct CameraCost {
+  using Scalar = double;
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+  const std::vector<Sample>* samples;
+  core::CorrectionConfig base;
+  int n_params;
+  double r2;
+
+  int inputs() const { return n_params; }
+  int values() const { return 2 * int(samples->size()); }
+  core::CorrectionConfig config(const Eigen::VectorXd& x) const {
+    core::CorrectionConfig c = base;
+    c.k = x[0];
+    if (x.size() == 3) c.centre_x = base.centre_x + x[1] * std::sqrt(r2), c.centre_y = base.centre_y + x[2] * std::sqrt(r2);
+    return c;
+  }
+  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
+    const core::CorrectionConfig c = config(x);
+    f.resize(values());
+    for (std::size_t i = 0; i < samples->size(); ++i) {
+      const Sample& s = (*samples)[i];
+      const double xu = s.xu - c.centre_x, yu = s.yu - c.centre_y;
+      const double kr2 = c.k * (xu * xu + yu * yu) / r2;
+      // Outside M's convergence range the model has no inverse: a large, smooth penalty.
+      const double m = kr2 > core::kConvergenceMin * 0.99 && kr2 < core::kConvergenceMax * 0.99
+                           ? core::magnification_exact(kr2)
+                           : 10.0;
+      f[Eigen::Index(2 * i)] = c.centre_x + xu * m - s.xd;
+      f[Eigen::Index(2 * i + 1)] = c.centre_y + yu * m - s.yd;
+    }
+    return 0;
+  }
+};
+
+}  // namespace
+
+CameraFit fit_camera(const CameraModel& cam, core::Normalisation norm, bool fit_centre, int grid_step) {
+  cv::Mat mx, my;
+  camera_maps(cam, mx, my);
+  std::vector<Sample> samples;
+  for (int y = 0; y < cam.size.height; y += grid_step)
+    for (int x = 0; x < cam.size.width; x += grid_step) {
+      const double xd = mx.at<float>(y, x), yd = my.at<float>(y, x);
+      if (xd >= 0 && yd >= 0 && xd <= cam.size.width - 1 && yd <= cam.size.height - 1) samples.push_back({double(x), double(y), xd, yd});
+    }
+  if (samples.size() < 16) throw std::invalid_argument("the camera model maps almost no output pixel inside its image");
+
+  CameraCost cost{&samples, {}, 1, 0};
+  cost.base.width = cam.size.width;
+  cost.base.height = cam.size.height;
+  cost.base.norm = norm;
+  // The principal point, in half pixels, inside the image.
+  const auto half = [](double v, int n) { return std::clamp(std::round(2.0 * v) / 2.0, 0.0, double(n - 1)); };
+  cost.base.centre_x = half(cam.camera_matrix.at<double>(0, 2), cam.size.width);
+  cost.base.centre_y = half(cam.camera_matrix.at<double>(1, 2), cam.size.height);
+  cost.r2 = double(core::norm_radius2_q2(cam.size.width, cam.size.height, norm)) / 4.0;
+
+  // Start: k from the model's linear form (p_u - c) - (p_d - c) = k (p_d - c) r_d²/R².
+  double num = 0, den = 0;
+  for (const auto& s : samples) {
+    const double xd = s.xd - cost.base.centre_x, yd = s.yd - cost.base.centre_y;
+    const double b = (xd * xd + yd * yd) / cost.r2;
+    num += (s.xu - s.xd) * xd * b + (s.yu - s.yd) * yd * b;
+    den += (xd * b) * (xd * b) + (yd * b) * (yd * b);
+  }
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(fit_centre ? 3 : 1);
+  x[0] = den > 0 ? num / den : 0;
+  const auto minimise = [&](Eigen::VectorXd& p) {
+    Eigen::NumericalDiff<CameraCost> diff(cost);
+    Eigen::LevenbergMarquardt<Eigen::NumericalDiff<CameraCost>> lm(diff);
+    lm.parameters.xtol = 1e-12;
+    lm.parameters.ftol = 1e-12;
+    lm.minimize(p);
+  };
+  cost.n_params = int(x.size());
+  minimise(x);
+  core::CorrectionConfig cfg = cost.config(x);
+  if (fit_centre) {
+    cost.base.centre_x = half(cfg.centre_x, cam.size.width);
+    cost.base.centre_y = half(cfg.centre_y, cam.size.height);
+    cost.n_params = 1;
+    Eigen::VectorXd k = Eigen::VectorXd::Constant(1, cfg.k);
+    minimise(k);
+    cfg = cost.config(k);
+  }
+  if (cfg.k < 0) {
+    std::ostringstream e;
+    e << "the camera shows pincushion distortion (best k = " << cfg.k << "); the hardware corrects barrel only (k >= 0)";
+    throw std::invalid_argument(e.str());
+  }
+  core::make_pipeline_params(cfg);
+  CameraFit r;
+  r.cfg = cfg;
+  r.samples = int(samples.size());
+  Eigen::VectorXd f;
+  cost(Eigen::VectorXd::Constant(1, cfg.k), f);
+  double sum2 = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double d2 = f[Eigen::Index(2 * i)] * f[Eigen::Index(2 * i)] + f[Eigen::Index(2 * i + 1)] * f[Eigen::Index(2 * i + 1)];
+    sum2 += d2;
+    r.worst_px = std::max(r.worst_px, std::sqrt(d2));
+  }
+  r.rms_px = std::sqrt(sum2 / double(samples.size()));
+  return r;
+}
+
+}  // namespace lensvp::calib
