@@ -60,3 +60,8 @@ add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
 add_executable(calib_tests calib/calib_test.cpp)
 target_link_libraries(calib_tests PRIVATE lensvp_calib lensvp_fw GTest::gtest GTest::gtest_main)
 gtest_discover_tests(calib_tests DISCOVERY_TIMEOUT 60)
+add_executable(make_calib_images calib/make_calib_images.cpp)
+target_link_libraries(make_calib_images PRIVATE lensvp_calib)
+add_test(NAME cli.calibrate COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DMAKE_IMAGES=$<TARGET_FILE:make_calib_images>
+         -DCC=${CMAKE_C_COMPILER} -DSW_INCLUDE=${CMAKE_SOURCE_DIR}/sw/include -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_test.cmake)

@@ -74,7 +74,7 @@ BoardPose centred_pose(cv::Size image, BoardSize board, double fill, double angl
   return p;
 }
 
-CornerSearch find_corners(const cv::Mat& image, BoardSize board) {
+CornerSearch find_corners(const cv::Mat& image, BoardSize board, bool identify_other) {
   cv::Mat grey;
   if (image.channels() == 3)
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
@@ -84,6 +84,7 @@ CornerSearch find_corners(const cv::Mat& image, BoardSize board) {
   std::vector<cv::Point2f> pts;
   r.found = cv::findChessboardCorners(grey, board.cv(), pts, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
   if (!r.found) {
+    if (!identify_other) return r;
     cv::Mat meta;
     std::vector<cv::Point2f> any;
     if (cv::findChessboardCornersSB(grey, {3, 3}, any, cv::CALIB_CB_LARGER, meta) && !meta.empty())

@@ -44,7 +44,7 @@ struct CornerSearch {
 
 // findChessboardCorners then cornerSubPix.  When the board asked for is not there, looks
 // for a chessboard of any size (findChessboardCornersSB, CALIB_CB_LARGER) so that the
-// caller can say "shows a 7x5 board".
-CornerSearch find_corners(const cv::Mat& image, BoardSize board);
+// caller can say "shows a 7x5 board" (identify_other; costs a second search).
+CornerSearch find_corners(const cv::Mat& image, BoardSize board, bool identify_other = true);
 
 }  // namespace lensvp::calib

@@ -105,6 +105,9 @@ FitResult fit_barrel(const std::vector<std::vector<cv::Point2d>>& views, BoardSi
   }
   cfg = run_lm(cost, Eigen::VectorXd::Constant(1, fit_centre ? cfg.k : 0.0), r.iterations);
 
+  // Boards straight to within corner-finding noise: no distortion to correct, whatever sign
+  // the noise gives k.
+  if (cfg.k < 0 && r.before.rms_px < kStraightPx) cfg.k = 0;
   if (cfg.k < 0) {
     std::ostringstream e;
     e << "the boards show pincushion distortion (k = " << cfg.k

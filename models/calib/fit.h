@@ -23,6 +23,9 @@ namespace lensvp::calib {
 cv::Point2d undistort_point(const core::CorrectionConfig& cfg, cv::Point2d p_d);
 std::vector<Eigen::Vector2d> undistort_points(const core::CorrectionConfig& cfg, const std::vector<cv::Point2d>& p_d);
 
+// RMS straightness below which a view counts as straight (sub-pixel corner noise).
+constexpr double kStraightPx = 0.1;
+
 struct FitResult {
   core::CorrectionConfig cfg;  // fitted k and centre (centre in half pixels, as the core holds it)
   Straightness before;         // the views as found (k = 0)
@@ -35,7 +38,8 @@ struct FitResult {
 // squares line.  Fitted: k, and with fit_centre the centre of distortion too (then rounded
 // to the core's half pixels and k refitted for that centre).  The centre is otherwise the
 // image centre.  Throws std::invalid_argument when the views show pincushion distortion
-// (k < 0) or k leaves the LUT's range (the core's message).
+// (k < 0; but views straight to kStraightPx RMS as found give k = 0) or k leaves the LUT's
+// range (the core's message).
 FitResult fit_barrel(const std::vector<std::vector<cv::Point2d>>& views, BoardSize board, cv::Size image,
                      core::Normalisation norm, bool fit_centre);
 

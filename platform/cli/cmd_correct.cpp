@@ -4,6 +4,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli/calib_options.h"
 #include "cli/commands.h"
 #include "cli/image_io.h"
 #include "cli/options.h"
@@ -14,7 +15,7 @@ namespace lensvp::cli {
 
 namespace {
 struct CorrectOptions {
-  std::string in, out, interp = "cache1", centre, norm = "corner";
+  std::string in, out, interp = "cache1", centre, norm = "corner", config;
   double k = 0;
   int frac_bits = 8;
   bool json = false, force = false;
@@ -26,7 +27,7 @@ Runner add_correct_command(CLI::App& app) {
   auto o = std::make_shared<CorrectOptions>();
   cmd->add_option("IN", o->in, "input image (any format OpenCV reads), or @pattern for the built-in test pattern")->required();
   cmd->add_option("OUT", o->out, "corrected image to write (format from its extension)")->required();
-  cmd->add_option("--k", o->k, "normalised distortion parameter k (>= 0; k*r_u^2 < 1 over the image)")->required();
+  cmd->add_option("--k", o->k, "normalised distortion parameter k (>= 0; k*r_u^2 < 1 over the image); required without --config");
   cmd->add_option("--interp", o->interp, "interpolator: four | cache1 | cache2")
       ->check(CLI::IsMember({"four", "cache1", "cache2"}))->capture_default_str();
   cmd->add_option("--centre", o->centre, "centre of distortion X,Y in pixels (default: image centre)");
@@ -34,10 +35,14 @@ Runner add_correct_command(CLI::App& app) {
       ->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
   cmd->add_option("--frac-bits", o->frac_bits, "fraction bits of the distorted coordinates")
       ->check(CLI::Range(1, 10))->capture_default_str();
+  cmd->add_option("--config", o->config, "k, centre and norm from a lensvp calibrate file (--k/--centre/--norm override it)");
   cmd->add_flag("--json", o->json, "print the figures as one JSON object");
   cmd->add_flag("--force", o->force, "overwrite OUT if it exists");
-  return [o] {
+  return [o, cmd] {
+    if (o->config.empty() && cmd->get_option("--k")->count() == 0) throw UsageError("--k K is required (or --config FILE)");
     const cv::Mat in = read_image(o->in);
+    if (!o->config.empty())
+      check_config_size(apply_config_file(o->config, *cmd, o->k, o->centre, o->norm), o->config, in.cols, in.rows);
     core::CorrectionConfig cfg;
     cfg.k = o->k;
     cfg.norm = core::normalisation_from_string(o->norm);

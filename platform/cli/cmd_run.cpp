@@ -9,6 +9,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "cli/calib_options.h"
 #include "cli/commands.h"
 #include "cli/options.h"
 #include "cli/stats_json.h"
@@ -26,6 +27,7 @@ struct RunOptions {
   bool firmware = false;  // boot with the firmware on the CPU model
   std::string keys, trace_bus;
   double k_step = 0.05;
+  std::string config, board = "9x6";  // calibration file; chessboard whose straightness is measured
 };
 
 std::string hex64(std::uint64_t v) {
@@ -145,6 +147,7 @@ int run_rc100(const RunOptions& o) {
   j["interp"] = o.interp;
   j["swap"] = o.swap;
   j["k"] = o.k;
+  j["straightness"] = frame_straightness_json(b.dac.last_image(), o.board);
   if (b.cpu) {
     j["firmware"] = {{"boot_us", b.cpu->boot_done_time().to_seconds() * 1e6},
                      {"bus_accesses", b.cpu->accesses()},
@@ -176,7 +179,8 @@ int run_rc100(const RunOptions& o) {
               << std::setprecision(2) << sustainable << " fps, needs " << b.interp.required_clock_mhz() << " MHz (runs at "
               << o.clock_mhz << ")\n"
               << "  block RAMs: correction " << b.lut_ram.blocks() << ", interpolation " << b.interp.bram_blocks()
-              << " of " << b.fpga.blocks << " (paper: 1 and 3)\n";
+              << " of " << b.fpga.blocks << " (paper: 1 and 3)\n"
+              << straightness_line(j["straightness"]);
     if (b.cpu)
       std::cout << "  firmware: booted in " << std::setprecision(1) << b.cpu->boot_done_time().to_seconds() * 1e6
                 << " us (" << b.cpu->accesses() << " bus accesses in all), " << b.cpu->interrupts()
@@ -209,9 +213,18 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--keys", o->keys, "keyboard script: 'time_ms key' lines, keys + and - step k (with --firmware)");
   cmd->add_option("--k-step", o->k_step, "k change per key press (with --firmware)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--trace-bus", o->trace_bus, "log the firmware's bus accesses with simulated times to FILE ('-': stderr)");
+  cmd->add_option("--config", o->config, "k, centre and norm from a lensvp calibrate file (--k/--centre/--norm override it)");
+  cmd->add_option("--board", o->board, "chessboard (inner corners) whose straightness the last frame is measured for")
+      ->capture_default_str();
   cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar");
-  return [o] { return run_rc100(*o); };
+  return [o, cmd] {
+    board_option(o->board);
+    if (!o->config.empty())
+      check_config_size(apply_config_file(o->config, *cmd, o->k, o->centre, o->norm), o->config, platform::Rc100::kWidth,
+                        platform::Rc100::kHeight);
+    return run_rc100(*o);
+  };
 }
 
 }  // namespace lensvp::cli

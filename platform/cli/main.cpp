@@ -14,6 +14,7 @@ int sc_main(int argc, char** argv) {
   runners["lut"] = lensvp::cli::add_lut_command(app);
   runners["correct"] = lensvp::cli::add_correct_command(app);
   runners["run"] = lensvp::cli::add_run_command(app);
+  runners["calibrate"] = lensvp::cli::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

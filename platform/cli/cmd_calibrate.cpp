@@ -1,0 +1,256 @@
+// lensvp calibrate IMAGES... --board 9x6 | --opencv FILE.yaml [--compare [FRAMES...]]:
+// from a camera to a configuration file the platform and the firmware take.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "calib/camera.h"
+#include "calib/compare.h"
+#include "calib/config_file.h"
+#include "calib/fit.h"
+#include "cli/calib_options.h"
+#include "cli/commands.h"
+#include "cli/image_io.h"
+
+namespace lensvp::cli {
+
+namespace {
+
+struct CalibrateOptions {
+  std::vector<std::string> images;
+  std::string board = "9x6", norm = "corner", config, fw_header, opencv;
+  bool fit_centre = false, json = false, force = false, compare = false;
+};
+
+std::string size_str(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+nlohmann::json firmware_values(const core::CorrectionConfig& cfg) { return calib::config_json(cfg)["firmware"]; }
+
+// --config / --fw-header, once the correction is known.
+void write_outputs(const CalibrateOptions& o, const core::CorrectionConfig& cfg, const nlohmann::json& provenance,
+                   nlohmann::json& j) {
+  if (!o.config.empty()) {
+    calib::write_config(o.config, calib::config_json(cfg, provenance), o.force);
+    j["config"] = o.config;
+  }
+  if (!o.fw_header.empty()) {
+    calib::write_text_file(o.fw_header, calib::firmware_header(cfg, "from " + provenance.value("source", std::string())), o.force);
+    j["fw_header"] = o.fw_header;
+  }
+}
+
+void put_straightness(nlohmann::json& j, const calib::Straightness& before, const calib::Straightness& after) {
+  j["rms_before_px"] = before.rms_px;
+  j["worst_before_px"] = before.worst_px;
+  j["rms_after_px"] = after.rms_px;
+  j["worst_after_px"] = after.worst_px;
+}
+
+std::string px(double v) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(3) << v << " px";
+  return s.str();
+}
+
+void print_result(const nlohmann::json& j, const std::string& centre_how) {
+  std::cout << std::setprecision(6) << std::fixed << "  k = " << j["k"].get<double>() << " (" << j["norm"].get<std::string>()
+            << " normalisation; Q16.16 " << j["firmware"]["k_q16"].get<std::uint32_t>() << "), centre "
+            << std::setprecision(1) << j["centre"][0].get<double>() << "," << j["centre"][1].get<double>() << " ("
+            << centre_how << ")\n";
+}
+
+int calibrate_images(const CalibrateOptions& o) {
+  if (o.images.empty()) throw UsageError("give chessboard IMAGES (or --opencv FILE)");
+  if (o.compare) throw UsageError("--compare needs --opencv FILE (it compares with OpenCV's full model)");
+  const calib::BoardSize board = board_option(o.board);
+  std::vector<std::vector<cv::Point2d>> views;
+  nlohmann::json used = nlohmann::json::array(), skipped = nlohmann::json::array();
+  cv::Size size;
+  std::string first;
+  for (const auto& path : o.images) {
+    const cv::Mat img = read_image(path);
+    if (first.empty()) {
+      first = path;
+      size = img.size();
+    } else if (img.size() != size) {
+      throw UsageError("'" + path + "' is " + size_str(img.cols, img.rows) + ", '" + first + "' is " +
+                       size_str(size.width, size.height) + ": all images must come from one camera at one size");
+    }
+    const calib::CornerSearch s = calib::find_corners(img, board);
+    if (s.found) {
+      views.push_back(s.corners);
+      used.push_back(path);
+      continue;
+    }
+    const std::string reason = s.other_size ? "shows a " + s.other_size->str() + " chessboard, not " + board.str() +
+                                                  " (pass --board " + s.other_size->str() + ")"
+                                            : "no " + board.str() + " chessboard found";
+    skipped.push_back({{"image", path}, {"reason", reason}});
+    std::cerr << "lensvp calibrate: warning: '" << path << "': " << reason << "; skipped\n";
+  }
+  if (views.empty()) {
+    std::string why;
+    for (const auto& s : skipped) why += (why.empty() ? "" : "; ") + s["image"].get<std::string>() + ": " + s["reason"].get<std::string>();
+    throw UsageError("no " + board.str() + " chessboard in any of the " + std::to_string(o.images.size()) + " images (" + why + ")");
+  }
+  calib::FitResult fit;
+  try {
+    fit = calib::fit_barrel(views, board, size, core::normalisation_from_string(o.norm), o.fit_centre);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  nlohmann::json j;
+  j["source"] = "chessboard";
+  j["k"] = fit.cfg.k;
+  j["centre"] = {fit.cfg.centre_x < 0 ? (size.width - 1) / 2.0 : fit.cfg.centre_x,
+                 fit.cfg.centre_y < 0 ? (size.height - 1) / 2.0 : fit.cfg.centre_y};
+  j["centre_fitted"] = o.fit_centre;
+  j["norm"] = o.norm;
+  j["width"] = size.width;
+  j["height"] = size.height;
+  j["board"] = board.str();
+  j["images_used"] = views.size();
+  j["images_skipped"] = skipped.size();
+  j["used"] = used;
+  j["skipped"] = skipped;
+  put_straightness(j, fit.before, fit.after);
+  j["lm_evaluations"] = fit.iterations;
+  j["firmware"] = firmware_values(fit.cfg);
+  nlohmann::json provenance{{"source", "chessboard"}, {"images", used}, {"board", board.str()},
+                            {"rms_before_px", fit.before.rms_px}, {"rms_after_px", fit.after.rms_px}};
+  write_outputs(o, fit.cfg, provenance, j);
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "calibrated from " << views.size() << " of " << o.images.size() << " images (" << size_str(size.width, size.height)
+            << ", " << board.str() << " board, one k for all)\n";
+  print_result(j, o.fit_centre ? "fitted, to half pixels" : "image centre");
+  std::cout << "  straightness (corner distance from the rows' and columns' lines): before RMS " << px(fit.before.rms_px)
+            << ", worst " << px(fit.before.worst_px) << "; after RMS " << px(fit.after.rms_px) << ", worst "
+            << px(fit.after.worst_px) << "\n";
+  for (const auto& s : skipped)
+    std::cout << "  skipped " << s["image"].get<std::string>() << ": " << s["reason"].get<std::string>() << "\n";
+  if (j.contains("config")) std::cout << "  config written to " << o.config << "\n";
+  if (j.contains("fw_header")) std::cout << "  firmware header written to " << o.fw_header << "\n";
+  return 0;
+}
+
+std::string straight_str(const std::optional<calib::Straightness>& s) {
+  if (!s) return "no board found";
+  return "RMS " + px(s->rms_px) + ", worst " + px(s->worst_px);
+}
+
+nlohmann::json comparison_json(const calib::UndistortComparison& c, calib::BoardSize board) {
+  nlohmann::json j;
+  j["ground_truth"] = c.ground_truth;
+  if (c.ground_truth) {
+    j["psnr_core_db"] = c.psnr_core_db;
+    j["psnr_opencv_db"] = c.psnr_opencv_db;
+  }
+  j["psnr_core_vs_opencv_db"] = c.psnr_core_vs_opencv_db;
+  j["straightness"] = {{"camera", straightness_json(c.frame_straightness, board)},
+                       {"core", straightness_json(c.core_straightness, board)},
+                       {"opencv", straightness_json(c.opencv_straightness, board)}};
+  return j;
+}
+
+int calibrate_opencv(const CalibrateOptions& o) {
+  if (!o.images.empty() && !o.compare)
+    throw UsageError("IMAGES and --opencv exclude each other (with --compare, IMAGES are frames to compare)");
+  const calib::BoardSize board = board_option(o.board);
+  calib::CameraModel cam;
+  calib::CameraFit fit;
+  try {
+    cam = calib::read_camera(o.opencv);
+    fit = calib::fit_camera(cam, core::normalisation_from_string(o.norm), o.fit_centre);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  // The virtual board: what the camera sees of it, and that corrected by the core with k.
+  const calib::UndistortComparison virt = calib::compare_undistortion(cam, fit.cfg, board);
+  nlohmann::json j;
+  j["source"] = "opencv";
+  j["opencv_file"] = o.opencv;
+  j["distortion_coefficients"] = int(cam.dist_coeffs.total());
+  j["k"] = fit.cfg.k;
+  j["centre"] = {fit.cfg.centre_x, fit.cfg.centre_y};
+  j["centre_fitted"] = o.fit_centre;
+  j["norm"] = o.norm;
+  j["width"] = cam.size.width;
+  j["height"] = cam.size.height;
+  j["images_used"] = 0;
+  j["loss_rms_px"] = fit.rms_px;
+  j["loss_worst_px"] = fit.worst_px;
+  j["loss_samples"] = fit.samples;
+  j["board"] = board.str();
+  if (virt.frame_straightness && virt.core_straightness) put_straightness(j, *virt.frame_straightness, *virt.core_straightness);
+  j["firmware"] = firmware_values(fit.cfg);
+  if (o.compare) {
+    nlohmann::json cmp = nlohmann::json::array();
+    if (o.images.empty()) cmp.push_back(comparison_json(virt, board));
+    for (const auto& path : o.images) {
+      try {
+        cmp.push_back(comparison_json(calib::compare_undistortion(cam, fit.cfg, board, read_image(path)), board));
+      } catch (const std::invalid_argument& e) {
+        throw UsageError("'" + path + "': " + e.what());
+      }
+      cmp.back()["frame"] = path;
+    }
+    j["compare"] = cmp;
+  }
+  write_outputs(o, fit.cfg, {{"source", "opencv " + o.opencv}, {"loss_rms_px", fit.rms_px}, {"loss_worst_px", fit.worst_px}}, j);
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "converted " << o.opencv << " (" << size_str(cam.size.width, cam.size.height) << ", " << cam.dist_coeffs.total()
+            << " distortion coefficients) to the one-parameter model\n";
+  print_result(j, o.fit_centre ? "fitted, to half pixels" : "principal point, to half pixels");
+  std::cout << "  loss against the full model (input pixel the core reads vs OpenCV's, " << fit.samples
+            << " grid points): RMS " << px(fit.rms_px) << ", worst " << px(fit.worst_px) << "\n"
+            << "  virtual " << board.str() << " board: straightness as seen " << straight_str(virt.frame_straightness)
+            << "; corrected by the core " << straight_str(virt.core_straightness) << "\n";
+  if (j.contains("compare"))
+    for (const auto& c : j["compare"]) {
+      std::cout << "  compare on " << c.value("frame", std::string("the virtual board (ground truth: the undistorted board)"))
+                << ":\n" << std::fixed << std::setprecision(2);
+      if (c["ground_truth"].get<bool>())
+        std::cout << "    PSNR vs ground truth: core (one k) " << c["psnr_core_db"].get<double>() << " dB, cv::undistort (full model) "
+                  << c["psnr_opencv_db"].get<double>() << " dB\n";
+      std::cout << "    PSNR core vs cv::undistort: " << c["psnr_core_vs_opencv_db"].get<double>() << " dB\n";
+      for (const char* who : {"camera", "core", "opencv"}) {
+        const auto& s = c["straightness"][who];
+        std::cout << "    straightness " << std::left << std::setw(7) << who << std::right
+                  << (s["found"].get<bool>() ? "RMS " + px(s["rms_px"].get<double>()) + ", worst " + px(s["worst_px"].get<double>())
+                                             : std::string("no board found"))
+                  << "\n";
+      }
+    }
+  if (j.contains("config")) std::cout << "  config written to " << o.config << "\n";
+  if (j.contains("fw_header")) std::cout << "  firmware header written to " << o.fw_header << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Runner add_calibrate_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("calibrate", "fit k (and the centre) to chessboard photos or an OpenCV calibration");
+  auto o = std::make_shared<CalibrateOptions>();
+  cmd->add_option("IMAGES", o->images, "chessboard photos from one camera (with --opencv --compare: frames to compare)");
+  cmd->add_option("--board", o->board, "inner corners per row x per column, as OpenCV counts them")->capture_default_str();
+  cmd->add_flag("--fit-centre", o->fit_centre, "fit the centre of distortion too (default: image centre / principal point)");
+  cmd->add_option("--norm", o->norm, "normalisation of k, as for correct: corner | edge")
+      ->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
+  cmd->add_option("--config", o->config, "write the configuration file (read by correct/run --config)");
+  cmd->add_option("--fw-header", o->fw_header, "write a C header with a lensvp_fw_config initializer");
+  cmd->add_option("--opencv", o->opencv, "OpenCV calibration (cv::FileStorage YAML) to convert instead of IMAGES");
+  cmd->add_flag("--compare", o->compare, "with --opencv: the core's correction vs cv::undistort, PSNR and straightness");
+  cmd->add_flag("--json", o->json, "print the figures as one JSON object");
+  cmd->add_flag("--force", o->force, "overwrite existing --config / --fw-header files");
+  return [o] { return o->opencv.empty() ? calibrate_images(*o) : calibrate_opencv(*o); };
+}
+
+}  // namespace lensvp::cli
