@@ -64,4 +64,5 @@ add_executable(make_calib_images calib/make_calib_images.cpp)
 target_link_libraries(make_calib_images PRIVATE lensvp_calib)
 add_test(NAME cli.calibrate COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DMAKE_IMAGES=$<TARGET_FILE:make_calib_images>
          -DCC=${CMAKE_C_COMPILER} -DSW_INCLUDE=${CMAKE_SOURCE_DIR}/sw/include -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate
+         -DRV32_CC=${LENSVP_RV32_CC} -DSW_DIR=${CMAKE_SOURCE_DIR}/sw
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_test.cmake)

@@ -81,14 +81,20 @@ CornerSearch find_corners(const cv::Mat& image, BoardSize board, bool identify_o
   else
     grey = image;
   CornerSearch r;
+  // At least 4 px a square (OpenCV's detector asserts on tiny images).
+  if (grey.cols < 4 * (board.cols + 3) || grey.rows < 4 * (board.rows + 3)) return r;
   std::vector<cv::Point2f> pts;
   r.found = cv::findChessboardCorners(grey, board.cv(), pts, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
   if (!r.found) {
     if (!identify_other) return r;
     cv::Mat meta;
     std::vector<cv::Point2f> any;
-    if (cv::findChessboardCornersSB(grey, {3, 3}, any, cv::CALIB_CB_LARGER, meta) && !meta.empty())
-      r.other_size = BoardSize{meta.cols, meta.rows};
+    try {
+      if (cv::findChessboardCornersSB(grey, {3, 3}, any, cv::CALIB_CB_LARGER, meta) && !meta.empty())
+        r.other_size = BoardSize{meta.cols, meta.rows};
+    } catch (const cv::Exception&) {
+      // no board of any size to name
+    }
     return r;
   }
   // Refinement window: a quarter of the smallest corner spacing, 2..11 px.

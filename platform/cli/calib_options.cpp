@@ -59,10 +59,10 @@ nlohmann::json frame_straightness_json(const cv::Mat& frame, const std::string& 
   return straightness_json(s.found ? std::optional(calib::straightness(s.corners, b)) : std::nullopt, b);
 }
 
-std::string straightness_line(const nlohmann::json& s) {
+std::string straightness_line(const nlohmann::json& s, const std::string& where) {
   if (!s.at("found").get<bool>()) return "";
   std::ostringstream l;
-  l << std::fixed << std::setprecision(3) << "  straightness of the last frame's " << s["board"].get<std::string>()
+  l << std::fixed << std::setprecision(3) << "  straightness of " << where << "'s " << s["board"].get<std::string>()
     << " board: RMS " << s["rms_px"].get<double>() << " px, worst " << s["worst_px"].get<double>() << " px\n";
   return l.str();
 }

@@ -33,5 +33,5 @@ namespace lensvp::cli {
 // Straightness of the board in a displayed frame (straightness_json), and its summary line
 // ("" when no board is there).
 nlohmann::json frame_straightness_json(const cv::Mat& frame, const std::string& board);
-std::string straightness_line(const nlohmann::json& s);
+std::string straightness_line(const nlohmann::json& s, const std::string& where);
 }  // namespace lensvp::cli

@@ -15,7 +15,7 @@ namespace lensvp::cli {
 
 namespace {
 struct CorrectOptions {
-  std::string in, out, interp = "cache1", centre, norm = "corner", config;
+  std::string in, out, interp = "cache1", centre, norm = "corner", config, board = "9x6";
   double k = 0;
   int frac_bits = 8;
   bool json = false, force = false;
@@ -36,10 +36,12 @@ Runner add_correct_command(CLI::App& app) {
   cmd->add_option("--frac-bits", o->frac_bits, "fraction bits of the distorted coordinates")
       ->check(CLI::Range(1, 10))->capture_default_str();
   cmd->add_option("--config", o->config, "k, centre and norm from a lensvp calibrate file (--k/--centre/--norm override it)");
+  cmd->add_option("--board", o->board, "chessboard (inner corners) whose straightness is measured in OUT")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the figures as one JSON object");
   cmd->add_flag("--force", o->force, "overwrite OUT if it exists");
   return [o, cmd] {
     if (o->config.empty() && cmd->get_option("--k")->count() == 0) throw UsageError("--k K is required (or --config FILE)");
+    board_option(o->board);
     const cv::Mat in = read_image(o->in);
     if (!o->config.empty())
       check_config_size(apply_config_file(o->config, *cmd, o->k, o->centre, o->norm), o->config, in.cols, in.rows);
@@ -62,6 +64,7 @@ Runner add_correct_command(CLI::App& app) {
     j["width"] = in.cols;
     j["height"] = in.rows;
     j["channels"] = in.channels();
+    j["straightness"] = frame_straightness_json(result.image, o->board);
     if (o->json) {
       std::cout << j.dump(2) << "\n";
       return 0;
@@ -74,7 +77,7 @@ Runner add_correct_command(CLI::App& app) {
               << " (+" << n.blanking_reads << " in h-blanking, " << n.priming_reads << " priming)"
               << "\n  three-point pixels " << n.three_point_pixels << ", degraded " << n.degraded_pixels
               << ", cache alias errors " << n.cache_alias_errors << "\n  scenarios: " << j["scenario_histogram"].dump()
-              << "\n";
+              << "\n" << straightness_line(j["straightness"], "the corrected image");
     return 0;
   };
 }

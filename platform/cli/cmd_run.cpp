@@ -180,7 +180,7 @@ int run_rc100(const RunOptions& o) {
               << o.clock_mhz << ")\n"
               << "  block RAMs: correction " << b.lut_ram.blocks() << ", interpolation " << b.interp.bram_blocks()
               << " of " << b.fpga.blocks << " (paper: 1 and 3)\n"
-              << straightness_line(j["straightness"]);
+              << straightness_line(j["straightness"], "the last frame");
     if (b.cpu)
       std::cout << "  firmware: booted in " << std::setprecision(1) << b.cpu->boot_done_time().to_seconds() * 1e6
                 << " us (" << b.cpu->accesses() << " bus accesses in all), " << b.cpu->interrupts()

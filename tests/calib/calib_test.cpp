@@ -91,6 +91,7 @@ TEST(CalibFinder, NoBoardAndABoardOfAnotherSizeAreToldApart) {
   EXPECT_FALSE(other.found);
   ASSERT_TRUE(other.other_size.has_value());
   EXPECT_EQ(other.other_size->str(), "7x5");
+  EXPECT_FALSE(find_corners(cv::Mat(8, 8, CV_8UC1, cv::Scalar(90)), kBoard).found);  // too small: no board, no crash
   EXPECT_THROW(parse_board("9by6"), std::invalid_argument);
   EXPECT_THROW(parse_board("2x6"), std::invalid_argument);
   EXPECT_EQ(parse_board("11x8").str(), "11x8");

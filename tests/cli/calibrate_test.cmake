@@ -74,6 +74,9 @@ file(SHA256 ${WORK}/by_hand.png h2)
 if(NOT h1 STREQUAL h2)
   message(FATAL_ERROR "correct --config differs from correct --k ${k} --centre ${cx},${cy}")
 endif()
+run(TRUE correct view_b.png straight.png --config cal.json --json)  # the corrected board is straight
+string(JSON cs GET "${OUT}" straightness rms_px)
+expect_match("${cs}" "^0\\.0[0-9]" "straightness of the corrected board under 0.1 px RMS")
 run(TRUE correct view_a.png by_k0.png --config cal.json --k 0)  # explicit --k overrides the file
 file(SHA256 ${WORK}/by_k0.png h3)
 if(h3 STREQUAL h1)
@@ -150,3 +153,16 @@ expect_match("${ERR}" "320x240" "compare frame of another size")
 run(FALSE calibrate --opencv missing.yaml)
 expect_match("${ERR}" "no such file" "missing OpenCV file")
 run(FALSE calibrate view_a.png --compare)
+
+# A bare-metal firmware image built with the header (when the rv32 compiler is there).
+if(RV32_CC)
+  file(GLOB fw_srcs ${SW_DIR}/fw/*.c)
+  list(APPEND fw_srcs ${SW_DIR}/hal/hal_mmio.c ${SW_DIR}/hal/start_rv32.c)
+  execute_process(COMMAND ${RV32_CC} -std=c11 -Wall -Wextra -Werror -O2 -march=rv32imc -mabi=ilp32 -ffreestanding -nostdlib
+                          -I${SW_INCLUDE} -I${WORK} "-DLENSVP_FW_CALIBRATED=\"fw.h\"" -Wl,-e,lensvp_start -Wl,-Ttext=0x0
+                          ${fw_srcs} -o ${WORK}/fw_calibrated.elf
+                  RESULT_VARIABLE rc ERROR_VARIABLE cerr)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "rv32 firmware with fw.h does not build: ${cerr}")
+  endif()
+endif()
