@@ -6,9 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <unsupported/Eigen/NonLinearOptimization>
-#include <unsupported/Eigen/NumericalDiff>
-
+#include "calib/lm.h"
 #include "core/magnification.h"
 
 namespace lensvp::calib {
@@ -85,33 +83,19 @@ struct Sample {
 };
 
 // Input pixel the one-parameter model reads for output pixel s, minus the full model's.
-struct CameraCost {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-  const std::vector<Sample>* samples;
-  core::CorrectionConfig base;
-  int n_params;
-  double r2;
+struct CameraCost : detail::ModelCost {
+  const std::vector<Sample>* samples = nullptr;
 
-  int inputs() const { return n_params; }
   int values() const { return 2 * int(samples->size()); }
-  core::CorrectionConfig config(const Eigen::VectorXd& x) const {
-    core::CorrectionConfig c = base;
-    c.k = x[0];
-    if (x.size() == 3) c.centre_x = base.centre_x + x[1] * std::sqrt(r2), c.centre_y = base.centre_y + x[2] * std::sqrt(r2);
-    return c;
-  }
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
     const core::CorrectionConfig c = config(x);
+    const double r2 = radius2();
     f.resize(values());
     for (std::size_t i = 0; i < samples->size(); ++i) {
       const Sample& s = (*samples)[i];
       const double xu = s.xu - c.centre_x, yu = s.yu - c.centre_y;
       const double kr2 = c.k * (xu * xu + yu * yu) / r2;
-      // Outside M's convergence range the model has no inverse: a large, smooth penalty.
+      // Outside M's convergence range the model has no inverse: a large penalty.
       const double m = kr2 > core::kConvergenceMin * 0.99 && kr2 < core::kConvergenceMax * 0.99
                            ? core::magnification_exact(kr2)
                            : 10.0;
@@ -135,44 +119,26 @@ CameraFit fit_camera(const CameraModel& cam, core::Normalisation norm, bool fit_
     }
   if (samples.size() < 16) throw std::invalid_argument("the camera model maps almost no output pixel inside its image");
 
-  CameraCost cost{&samples, {}, 1, 0};
+  CameraCost cost;
+  cost.samples = &samples;
   cost.base.width = cam.size.width;
   cost.base.height = cam.size.height;
   cost.base.norm = norm;
   // The principal point, in half pixels, inside the image.
-  const auto half = [](double v, int n) { return std::clamp(std::round(2.0 * v) / 2.0, 0.0, double(n - 1)); };
-  cost.base.centre_x = half(cam.camera_matrix.at<double>(0, 2), cam.size.width);
-  cost.base.centre_y = half(cam.camera_matrix.at<double>(1, 2), cam.size.height);
-  cost.r2 = double(core::norm_radius2_q2(cam.size.width, cam.size.height, norm)) / 4.0;
+  cost.base.centre_x = detail::half_pixel(cam.camera_matrix.at<double>(0, 2), cam.size.width);
+  cost.base.centre_y = detail::half_pixel(cam.camera_matrix.at<double>(1, 2), cam.size.height);
+  const double r2 = cost.radius2();
 
   // Start: k from the model's linear form (p_u - c) - (p_d - c) = k (p_d - c) r_d²/R².
   double num = 0, den = 0;
   for (const auto& s : samples) {
     const double xd = s.xd - cost.base.centre_x, yd = s.yd - cost.base.centre_y;
-    const double b = (xd * xd + yd * yd) / cost.r2;
+    const double b = (xd * xd + yd * yd) / r2;
     num += (s.xu - s.xd) * xd * b + (s.yu - s.yd) * yd * b;
     den += (xd * b) * (xd * b) + (yd * b) * (yd * b);
   }
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(fit_centre ? 3 : 1);
-  x[0] = den > 0 ? num / den : 0;
-  const auto minimise = [&](Eigen::VectorXd& p) {
-    Eigen::NumericalDiff<CameraCost> diff(cost);
-    Eigen::LevenbergMarquardt<Eigen::NumericalDiff<CameraCost>> lm(diff);
-    lm.parameters.xtol = 1e-12;
-    lm.parameters.ftol = 1e-12;
-    lm.minimize(p);
-  };
-  cost.n_params = int(x.size());
-  minimise(x);
-  core::CorrectionConfig cfg = cost.config(x);
-  if (fit_centre) {
-    cost.base.centre_x = half(cfg.centre_x, cam.size.width);
-    cost.base.centre_y = half(cfg.centre_y, cam.size.height);
-    cost.n_params = 1;
-    Eigen::VectorXd k = Eigen::VectorXd::Constant(1, cfg.k);
-    minimise(k);
-    cfg = cost.config(k);
-  }
+  int evaluations = 0;
+  const core::CorrectionConfig cfg = detail::fit_k(cost, den > 0 ? num / den : 0.0, fit_centre, evaluations);
   if (cfg.k < 0) {
     std::ostringstream e;
     e << "the camera shows pincushion distortion (best k = " << cfg.k << "); the hardware corrects barrel only (k >= 0)";
@@ -182,6 +148,8 @@ CameraFit fit_camera(const CameraModel& cam, core::Normalisation norm, bool fit_
   CameraFit r;
   r.cfg = cfg;
   r.samples = int(samples.size());
+  cost.base = cfg;  // the loss at the result (fitted centre included)
+  cost.n_params = 1;
   Eigen::VectorXd f;
   cost(Eigen::VectorXd::Constant(1, cfg.k), f);
   double sum2 = 0;

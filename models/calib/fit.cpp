@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <unsupported/Eigen/NonLinearOptimization>
-#include <unsupported/Eigen/NumericalDiff>
+
+#include "calib/lm.h"
 
 namespace lensvp::calib {
 
@@ -14,32 +14,13 @@ double radius2(const core::CorrectionConfig& cfg) {
   return double(core::norm_radius2_q2(cfg.width, cfg.height, cfg.norm)) / 4.0;
 }
 
-// Straightness residuals as a function of the parameters, for Eigen's Levenberg-Marquardt.
-// Parameters: k, and (fit_centre) the centre's offset from the image centre in units of R
-// (all three then of order 0.1: a well-conditioned step for the numerical Jacobian).
-struct StraightnessCost {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-
-  const std::vector<std::vector<cv::Point2d>>* views;
+// Straightness residuals as a function of the parameters: every view's corner distances
+// from their rows' and columns' lines after the undistortion.
+struct StraightnessCost : detail::ModelCost {
+  const std::vector<std::vector<cv::Point2d>>* views = nullptr;
   BoardSize board;
-  core::CorrectionConfig base;  // size, norm; the centre when it is not fitted
-  int n_params, n_values;
+  int n_values = 0;
 
-  core::CorrectionConfig config(const Eigen::VectorXd& x) const {
-    core::CorrectionConfig c = base;
-    c.k = x[0];
-    if (x.size() == 3) {
-      const double r = std::sqrt(radius2(base));
-      c.centre_x = (base.width - 1) / 2.0 + x[1] * r;
-      c.centre_y = (base.height - 1) / 2.0 + x[2] * r;
-    }
-    return c;
-  }
-  int inputs() const { return n_params; }
   int values() const { return n_values; }
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
     const core::CorrectionConfig c = config(x);
@@ -50,17 +31,6 @@ struct StraightnessCost {
     return 0;
   }
 };
-
-core::CorrectionConfig run_lm(StraightnessCost cost, Eigen::VectorXd x, int& evaluations) {
-  Eigen::NumericalDiff<StraightnessCost> diff(cost);
-  Eigen::LevenbergMarquardt<Eigen::NumericalDiff<StraightnessCost>> lm(diff);
-  lm.parameters.xtol = 1e-12;
-  lm.parameters.ftol = 1e-12;
-  lm.parameters.maxfev = 2000;
-  lm.minimize(x);
-  evaluations += int(lm.nfev);
-  return cost.config(x);
-}
 
 }  // namespace
 
@@ -85,26 +55,18 @@ FitResult fit_barrel(const std::vector<std::vector<cv::Point2d>>& views, BoardSi
                      core::Normalisation norm, bool fit_centre) {
   if (views.empty()) throw std::invalid_argument("no chessboard views to fit");
   FitResult r;
-  StraightnessCost cost{&views, board, {}, 1, int(views.size()) * 2 * board.cols * board.rows};
+  StraightnessCost cost;
+  cost.views = &views;
+  cost.board = board;
+  cost.n_values = int(views.size()) * 2 * board.cols * board.rows;
   cost.base.width = image.width;
   cost.base.height = image.height;
   cost.base.norm = norm;
-  cost.base.k = 0;
   std::vector<std::vector<Eigen::Vector2d>> found;
   for (const auto& v : views) found.push_back(to_eigen(v));
   r.before = straightness(found, board);
 
-  core::CorrectionConfig cfg = cost.base;
-  if (fit_centre) {
-    cost.n_params = 3;
-    cfg = run_lm(cost, Eigen::Vector3d::Zero(), r.iterations);
-    // The core holds the centre in half pixels: round it, then fit k for that centre.
-    cost.base.centre_x = std::round(2.0 * cfg.centre_x) / 2.0;
-    cost.base.centre_y = std::round(2.0 * cfg.centre_y) / 2.0;
-    cost.n_params = 1;
-  }
-  cfg = run_lm(cost, Eigen::VectorXd::Constant(1, fit_centre ? cfg.k : 0.0), r.iterations);
-
+  core::CorrectionConfig cfg = detail::fit_k(cost, 0.0, fit_centre, r.iterations);
   // Boards straight to within corner-finding noise: no distortion to correct, whatever sign
   // the noise gives k.
   if (cfg.k < 0 && r.before.rms_px < kStraightPx) cfg.k = 0;
