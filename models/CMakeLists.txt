@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(resampler_core)
 
 # SystemC models: one folder each, one library for the lot (they are small).
 add_library(lensvp_models STATIC

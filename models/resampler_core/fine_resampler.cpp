@@ -1,0 +1,191 @@
+#include "resampler_core/fine_resampler.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace lensvp::resampler {
+
+namespace {
+
+inline std::uint16_t round_clamp(std::int32_t acc, int frac_bits) {
+  const std::int32_t v = (acc + (1 << (frac_bits - 1))) >> frac_bits;
+  return static_cast<std::uint16_t>(v < 0 ? 0 : (v > 65535 ? 65535 : v));
+}
+
+// One vertical run: n contiguous samples, taps rows, one phase.  T = 0: taps at run time.
+template <int T>
+void vertical_run(const std::uint16_t* const* rows, const std::int32_t* h, int taps, int frac_bits, int n,
+                  std::uint16_t* out) {
+  const int nt = T > 0 ? T : taps;
+  for (int c = 0; c < n; ++c) {
+    std::int32_t acc = 0;
+    for (int k = 0; k < nt; ++k) acc += h[k] * std::int32_t(rows[k][c]);
+    out[c] = round_clamp(acc, frac_bits);
+  }
+}
+
+// One horizontal row of C interleaved channels.  T = 0: taps at run time; C = 0: channels at run time.
+template <int T, int C>
+void horizontal_pixels(const std::int32_t* start, const std::uint8_t* phase, const FirBank& bank, int width,
+                       int channels, const std::uint16_t* vert, std::uint16_t* out) {
+  const int nt = T > 0 ? T : bank.taps, nc = C > 0 ? C : channels;
+  const int last = width - 1;
+  for (int x = 0; x < width; ++x) {
+    const std::int32_t* h = bank.phase(phase[x]);
+    const int s = start[x];
+    if (s >= 0 && s + nt - 1 <= last) {
+      const std::uint16_t* v = vert + std::ptrdiff_t(s) * nc;
+      for (int ch = 0; ch < nc; ++ch) {
+        std::int32_t acc = 0;
+        for (int k = 0; k < nt; ++k) acc += h[k] * std::int32_t(v[k * nc + ch]);
+        out[x * nc + ch] = round_clamp(acc, bank.frac_bits);
+      }
+    } else {  // the border column is replicated
+      for (int ch = 0; ch < nc; ++ch) {
+        std::int32_t acc = 0;
+        for (int k = 0; k < nt; ++k) {
+          const int col = std::clamp(s + k, 0, last);
+          acc += h[k] * std::int32_t(vert[std::ptrdiff_t(col) * nc + ch]);
+        }
+        out[x * nc + ch] = round_clamp(acc, bank.frac_bits);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+FineResampler::FineResampler(DisplacementMesh mesh, FirBank bank, ResamplerConfig cfg)
+    : mesh_(std::move(mesh)), bank_(std::move(bank)), cfg_(cfg) {
+  check_bank(bank_);
+  const int w = mesh_.width, h = mesh_.height, T = bank_.taps;
+  if (w < 1 || h < 1 || mesh_.coeff_x.size() != std::size_t(mesh_.cols) * mesh_.rows ||
+      mesh_.coeff_y.size() != mesh_.coeff_x.size())
+    throw std::invalid_argument("FineResampler: mesh is empty or its coefficients do not match its size");
+  if (cfg_.line_buffer_lines < T)
+    throw std::invalid_argument("line buffer of " + std::to_string(cfg_.line_buffer_lines) +
+                                " lines is shorter than the " + std::to_string(T) + "-tap vertical filter");
+  const int base_lo = bank_.first_tap(0), base_hi = base_lo + T - 1;  // the window with no displacement
+  std::vector<std::int32_t> d(static_cast<std::size_t>(w), 0);
+  vruns_.resize(static_cast<std::size_t>(h));
+  rows_.resize(static_cast<std::size_t>(h));
+  int reach = 0, worst_row = 0;
+  for (int y = 0; y < h; ++y) {
+    displacement_row(mesh_, Axis::y, y, d.data());
+    auto& runs = vruns_[std::size_t(y)];
+    int lo = INT32_MAX, hi = INT32_MIN;
+    for (int c = 0; c < w; ++c) {
+      int ip = 0, p = 0;
+      split_position(d[c], bank_.phases, ip, p);
+      const int first = ip + bank_.first_tap(p);  // relative to y
+      lo = std::min(lo, first);
+      hi = std::max(hi, first + T - 1);
+      const int r = std::max(base_lo - first, first + T - 1 - base_hi);
+      if (r > reach) {
+        reach = r;
+        worst_row = y;
+      }
+      if (!runs.empty() && runs.back().first_row == y + first && runs.back().phase == p)
+        runs.back().end = c + 1;
+      else
+        runs.push_back({c, c + 1, y + first, p});
+    }
+    rows_[std::size_t(y)] = {std::clamp(y + lo, 0, h - 1), std::clamp(y + hi, 0, h - 1)};
+  }
+  reach_ = reach;
+  lines_needed_ = 2 * reach + T;
+  if (lines_needed_ > cfg_.line_buffer_lines)
+    throw std::invalid_argument("mesh needs a line buffer of " + std::to_string(lines_needed_) + " lines (2 x " +
+                                std::to_string(reach) + " px vertical displacement, at output row " +
+                                std::to_string(worst_row) + ", + " + std::to_string(T) + " taps); the buffer holds " +
+                                std::to_string(cfg_.line_buffer_lines));
+  hstart_.resize(std::size_t(w) * h);
+  hphase_.resize(hstart_.size());
+  for (int y = 0; y < h; ++y) {
+    displacement_row(mesh_, Axis::x, y, d.data());
+    for (int x = 0; x < w; ++x) {
+      int ip = 0, p = 0;
+      split_position(d[x], bank_.phases, ip, p);
+      const std::size_t i = std::size_t(y) * w + x;
+      hstart_[i] = x + ip + bank_.first_tap(p);
+      hphase_[i] = static_cast<std::uint8_t>(p);
+    }
+  }
+}
+
+std::pair<int, int> FineResampler::input_rows(int y) const { return rows_.at(std::size_t(y)); }
+
+void FineResampler::vertical_row(int y, const std::uint16_t* const* rows, std::uint16_t* vert, int channels) const {
+  const int first = rows_.at(std::size_t(y)).first, T = bank_.taps, last_row = mesh_.height - 1;
+  const std::uint16_t* win[16];
+  for (const VerticalRun& r : vruns_[std::size_t(y)]) {
+    for (int k = 0; k < T; ++k) win[k] = rows[std::clamp(r.first_row + k, 0, last_row) - first] + std::ptrdiff_t(r.begin) * channels;
+    const int n = (r.end - r.begin) * channels;
+    std::uint16_t* out = vert + std::ptrdiff_t(r.begin) * channels;
+    if (T == 7)
+      vertical_run<7>(win, bank_.phase(r.phase), T, bank_.frac_bits, n, out);
+    else
+      vertical_run<0>(win, bank_.phase(r.phase), T, bank_.frac_bits, n, out);
+  }
+}
+
+void FineResampler::vertical_row(int y, const std::function<const std::uint16_t*(int)>& src_row,
+                                 std::uint16_t* vert) const {
+  const auto [first, last] = input_rows(y);
+  std::vector<const std::uint16_t*> rows;
+  for (int r = first; r <= last; ++r) rows.push_back(src_row(r));
+  vertical_row(y, rows.data(), vert, 1);
+}
+
+void FineResampler::horizontal_row(int y, const std::uint16_t* vert, std::uint16_t* out, int channels) const {
+  if (y < 0 || y >= mesh_.height) throw std::out_of_range("horizontal_row: row " + std::to_string(y));
+  const std::size_t i = std::size_t(y) * mesh_.width;
+  const std::int32_t* s = hstart_.data() + i;
+  const std::uint8_t* p = hphase_.data() + i;
+  const int w = mesh_.width;
+  if (bank_.taps == 7 && channels == 1)
+    horizontal_pixels<7, 1>(s, p, bank_, w, 1, vert, out);
+  else if (bank_.taps == 7 && channels == 3)
+    horizontal_pixels<7, 3>(s, p, bank_, w, 3, vert, out);
+  else
+    horizontal_pixels<0, 0>(s, p, bank_, w, channels, vert, out);
+}
+
+void FineResampler::horizontal_row(int y, const std::uint16_t* vert, std::uint16_t* out) const {
+  horizontal_row(y, vert, out, 1);
+}
+
+cv::Mat FineResampler::process(const cv::Mat& in) const {
+  const int depth = in.depth(), channels = in.channels();
+  if ((depth != CV_8U && depth != CV_16U) || (channels != 1 && channels != 3))
+    throw std::invalid_argument("FineResampler::process: image type must be 8- or 16-bit, 1 or 3 channels");
+  if (in.cols != mesh_.width || in.rows != mesh_.height)
+    throw std::invalid_argument("FineResampler::process: image is " + std::to_string(in.cols) + "x" +
+                                std::to_string(in.rows) + ", the mesh " + std::to_string(mesh_.width) + "x" +
+                                std::to_string(mesh_.height));
+  const int w = mesh_.width, h = mesh_.height, n = w * channels;
+  cv::Mat src16;
+  if (depth == CV_8U)
+    in.convertTo(src16, CV_16U, 256.0);  // v << 8, exact
+  else
+    src16 = in;
+  std::vector<const std::uint16_t*> rows(static_cast<std::size_t>(h));
+  for (int r = 0; r < h; ++r) rows[std::size_t(r)] = src16.ptr<std::uint16_t>(r);
+  std::vector<std::uint16_t> vert(static_cast<std::size_t>(n));
+  cv::Mat out16(h, w, CV_16UC(channels));
+  for (int y = 0; y < h; ++y) {
+    vertical_row(y, rows.data() + rows_[std::size_t(y)].first, vert.data(), channels);
+    horizontal_row(y, vert.data(), out16.ptr<std::uint16_t>(y), channels);
+  }
+  if (depth == CV_16U) return out16;
+  cv::Mat out8(h, w, CV_8UC(channels));
+  for (int y = 0; y < h; ++y) {
+    const std::uint16_t* s = out16.ptr<std::uint16_t>(y);
+    std::uint8_t* o = out8.ptr<std::uint8_t>(y);
+    for (int i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(std::min(255, (s[i] + 128) >> 8));
+  }
+  return out8;
+}
+
+}  // namespace lensvp::resampler

@@ -1,0 +1,85 @@
+// The fine resampling unit of Přibyl & Zemčík (2010): the displacement mesh drives a vertical
+// then a horizontal FIR resampler (eq. 3), on 16-bit samples in integer arithmetic.
+//
+// Positions: the running displacement D (s5.16) becomes q = round(D·P) in 1/P px (round half
+// up: q = (D·P + 2^15) >> 16), integer part floor(q/P), phase q mod P; a fraction rounding up
+// to 1 carries into the integer part.
+// Vertical unit: output row y, column c: the intermediate sample at column c filters input
+//   column c at rows y + ip(dy(c,y)) + first_tap(p) + k, k < taps, with phase p of dy(c,y).
+// Horizontal unit: out[x] filters the intermediate row at columns x + ip(dx(x,y)) + first_tap + k.
+// Each filter: acc = sum(coeff·sample) in 32-bit signed (Q1.14 · u16), out = (acc + 2^13) >> 14
+// clamped to [0, 65535].  Rows and columns outside the image are the border ones (replicated).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "resampler_core/fir_bank.h"
+#include "resampler_core/mesh.h"
+
+namespace lensvp::resampler {
+
+struct ResamplerConfig {
+  int line_buffer_lines = 31;  // input lines the line buffer holds (paper: 2 x 12 px + 7 taps)
+};
+
+class FineResampler {
+ public:
+  // Throws std::invalid_argument if the mesh's vertical displacement does not fit the line
+  // buffer; the message says the depth the mesh would need (2 * max|dy| + taps).
+  FineResampler(DisplacementMesh mesh, FirBank bank, ResamplerConfig cfg = {});
+
+  int width() const { return mesh_.width; }
+  int height() const { return mesh_.height; }
+  const DisplacementMesh& mesh() const { return mesh_; }
+  const FirBank& bank() const { return bank_; }
+  const ResamplerConfig& config() const { return cfg_; }
+
+  int lines_needed() const { return lines_needed_; }  // 2 * reach + taps
+  int max_row_reach() const { return reach_; }          // max |row offset of a filter's centre tap|
+  std::pair<int, int> input_rows(int y) const;          // input rows [first, last] row y reads (clamped)
+
+  // Vertical unit: the intermediate row of output row y, one sample per input column.
+  // src_row(r) gives input row r (16-bit samples) for r in input_rows(y).
+  void vertical_row(int y, const std::function<const std::uint16_t*(int)>& src_row, std::uint16_t* vert) const;
+  // The same from a table of row pointers: rows[r - input_rows(y).first] is input row r; samples
+  // of `channels` interleaved channels (vert likewise), each channel filtered independently.
+  void vertical_row(int y, const std::uint16_t* const* rows, std::uint16_t* vert, int channels = 1) const;
+  // Horizontal unit: output row y from the intermediate row.
+  void horizontal_row(int y, const std::uint16_t* vert, std::uint16_t* out) const;
+  void horizontal_row(int y, const std::uint16_t* vert, std::uint16_t* out, int channels) const;
+
+  // Whole frame, per channel: CV_8UC1/CV_8UC3 or CV_16UC1/CV_16UC3 in, same type out.  8-bit
+  // samples enter the datapath as v << 8 and leave as min(255, (s + 128) >> 8).
+  cv::Mat process(const cv::Mat& in) const;
+
+ private:
+  struct VerticalRun {     // columns [begin, end) share one row offset and phase
+    int begin, end;
+    int first_row;         // first input row of the window, unclamped, absolute
+    int phase;
+  };
+  DisplacementMesh mesh_;
+  FirBank bank_;
+  ResamplerConfig cfg_;
+  int reach_ = 0, lines_needed_ = 0;
+  std::vector<std::vector<VerticalRun>> vruns_;   // per output row
+  std::vector<std::int32_t> hstart_;              // per output pixel: first tap column, unclamped
+  std::vector<std::uint8_t> hphase_;              // per output pixel: phase (phases <= 256)
+  std::vector<std::pair<int, int>> hinner_;       // per row: pixels [a, b) whose window is inside
+  std::vector<std::pair<int, int>> rows_;         // per row: input_rows
+};
+
+// The position arithmetic: D (s5.16) -> integer part and phase of P.
+inline void split_position(std::int32_t d, int phases, int& ip, int& phase) {
+  const std::int64_t q = (std::int64_t(d) * phases + (1 << 15)) >> 16;
+  const std::int64_t i = q >= 0 ? q / phases : -((-q + phases - 1) / phases);
+  ip = int(i);
+  phase = int(q - i * phases);
+}
+
+}  // namespace lensvp::resampler
