@@ -165,27 +165,41 @@ cv::Mat FineResampler::process(const cv::Mat& in) const {
                                 std::to_string(in.rows) + ", the mesh " + std::to_string(mesh_.width) + "x" +
                                 std::to_string(mesh_.height));
   const int w = mesh_.width, h = mesh_.height, n = w * channels;
-  cv::Mat src16;
-  if (depth == CV_8U)
-    in.convertTo(src16, CV_16U, 256.0);  // v << 8, exact
-  else
-    src16 = in;
   std::vector<const std::uint16_t*> rows(static_cast<std::size_t>(h));
-  for (int r = 0; r < h; ++r) rows[std::size_t(r)] = src16.ptr<std::uint16_t>(r);
-  std::vector<std::uint16_t> vert(static_cast<std::size_t>(n));
-  cv::Mat out16(h, w, CV_16UC(channels));
-  for (int y = 0; y < h; ++y) {
-    vertical_row(y, rows.data() + rows_[std::size_t(y)].first, vert.data(), channels);
-    horizontal_row(y, vert.data(), out16.ptr<std::uint16_t>(y), channels);
+  std::vector<std::uint16_t> vert(static_cast<std::size_t>(n)), out_row(static_cast<std::size_t>(n));
+  if (depth == CV_16U) {
+    cv::Mat out(h, w, in.type());
+    for (int r = 0; r < h; ++r) rows[std::size_t(r)] = in.ptr<std::uint16_t>(r);
+    for (int y = 0; y < h; ++y) {
+      vertical_row(y, rows.data() + rows_[std::size_t(y)].first, vert.data(), channels);
+      horizontal_row(y, vert.data(), out.ptr<std::uint16_t>(y), channels);
+    }
+    return out;
   }
-  if (depth == CV_16U) return out16;
-  cv::Mat out8(h, w, CV_8UC(channels));
+  // 8-bit: input rows are widened into a ring of lines_needed() rows as they are first needed
+  // (the line buffer); a row's window never spans more than that, so its rows never collide.
+  const int depth_lines = lines_needed_;
+  std::vector<std::uint16_t> ring(std::size_t(depth_lines) * std::size_t(n));
+  std::vector<int> slot_row(std::size_t(depth_lines), -1);
+  cv::Mat out(h, w, in.type());
   for (int y = 0; y < h; ++y) {
-    const std::uint16_t* s = out16.ptr<std::uint16_t>(y);
-    std::uint8_t* o = out8.ptr<std::uint8_t>(y);
-    for (int i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(std::min(255, (s[i] + 128) >> 8));
+    const auto [first, last] = rows_[std::size_t(y)];
+    for (int r = first; r <= last; ++r) {
+      const std::size_t slot = std::size_t(r % depth_lines);
+      std::uint16_t* dst = ring.data() + slot * std::size_t(n);
+      if (slot_row[slot] != r) {
+        const std::uint8_t* src = in.ptr<std::uint8_t>(r);
+        for (int i = 0; i < n; ++i) dst[i] = static_cast<std::uint16_t>(src[i] << 8);
+        slot_row[slot] = r;
+      }
+      rows[std::size_t(r)] = dst;
+    }
+    vertical_row(y, rows.data() + first, vert.data(), channels);
+    horizontal_row(y, vert.data(), out_row.data(), channels);
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    for (int i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(std::min(255, (out_row[std::size_t(i)] + 128) >> 8));
   }
-  return out8;
+  return out;
 }
 
 }  // namespace lensvp::resampler

@@ -2,3 +2,8 @@
 add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE lensvp_core benchmark::benchmark)
 set_target_properties(bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The fine resampler against cv::remap (LANCZOS4, LINEAR): build/bench_resampler
+add_executable(bench_resampler bench_resampler.cpp)
+target_link_libraries(bench_resampler PRIVATE lensvp_resampler_core benchmark::benchmark)
+set_target_properties(bench_resampler PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
