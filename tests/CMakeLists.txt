@@ -55,3 +55,12 @@ lensvp_add_sc_test(firmware_tests SOURCES firmware/firmware_platform_test.cpp LI
 add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
          COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_cli_test.cmake)
+
+# The fine resampler core (plain C++): mesh, FIR bank, resampler, spectral measure.
+add_executable(resampler_core_tests
+  resampler_core/mesh_test.cpp
+  resampler_core/fir_bank_test.cpp
+  resampler_core/fine_resampler_test.cpp
+  resampler_core/spectral_test.cpp)
+target_link_libraries(resampler_core_tests PRIVATE lensvp_resampler_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(resampler_core_tests DISCOVERY_TIMEOUT 60)

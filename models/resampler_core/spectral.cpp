@@ -46,8 +46,8 @@ cv::Mat lines_image(int width, int height) {
 }
 
 cv::Mat photo_image(int width, int height, std::uint32_t seed, const cv::Mat& map_x, const cv::Mat& map_y) {
-  // 1/f amplitude (the spectrum of natural images): log-uniform frequencies from 1/128 to 1/2.5
-  // cycles/px, amplitude proportional to 1/f times the band's width in log f.
+  // The 1/f amplitude spectrum of natural images puts equal energy in every octave: equal
+  // amplitudes at log-uniform frequencies from 1/128 to 1/2.5 cycles/px.
   struct Wave {
     double fx, fy, phase, amp;
   };
@@ -59,7 +59,7 @@ cv::Mat photo_image(int width, int height, std::uint32_t seed, const cv::Mat& ma
   for (int i = 0; i < n; ++i) {
     const double f = std::exp(std::log(1.0 / 128) + (std::log(1.0 / 2.5) - std::log(1.0 / 128)) * uni(rng));
     const double theta = 2 * M_PI * uni(rng);
-    waves.push_back({f * std::cos(theta), f * std::sin(theta), 2 * M_PI * uni(rng), 1.0 / (f * 128)});
+    waves.push_back({f * std::cos(theta), f * std::sin(theta), 2 * M_PI * uni(rng), 1.0});
     total += waves.back().amp;
   }
   const bool mapped = !map_x.empty();
@@ -72,7 +72,7 @@ cv::Mat photo_image(int width, int height, std::uint32_t seed, const cv::Mat& ma
       const double px = mapped ? map_x.at<float>(y, x) : x, py = mapped ? map_y.at<float>(y, x) : y;
       double v = 0;
       for (const Wave& w : waves) v += w.amp * std::cos(2 * M_PI * (w.fx * px + w.fy * py) + w.phase);
-      img.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(128 + 300 * v / total);
+      img.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(128 + 700 * v / total);
     }
   return img;
 }
