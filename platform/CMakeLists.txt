@@ -4,7 +4,8 @@ target_include_directories(lensvp_rc100 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp_rc100 PUBLIC lensvp_models lensvp_fw)
 
 # The simulator's entry point: the `lensvp` command.
-add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/image_io.cpp)
+add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/image_io.cpp
+               cli/cmd_mesh.cpp cli/cmd_energy.cpp)
 target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lensvp PRIVATE lensvp_rc100 CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(lensvp PRIVATE lensvp_rc100 lensvp_resampler_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(lensvp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

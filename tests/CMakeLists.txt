@@ -64,3 +64,5 @@ add_executable(resampler_core_tests
   resampler_core/spectral_test.cpp)
 target_link_libraries(resampler_core_tests PRIVATE lensvp_resampler_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(resampler_core_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME cli.resampler COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_resampler
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/resampler_cli_test.cmake)

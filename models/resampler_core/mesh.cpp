@@ -247,6 +247,18 @@ MeshError mesh_error(const DisplacementMesh& m, const ExactMap& e) {
   return r;
 }
 
+std::pair<double, double> max_displacement(const DisplacementMesh& m) {
+  std::vector<std::int32_t> d(static_cast<std::size_t>(m.width));
+  std::int32_t mx = 0, my = 0;
+  for (int y = 0; y < m.height; ++y) {
+    displacement_row(m, Axis::x, y, d.data());
+    for (std::int32_t v : d) mx = std::max(mx, v < 0 ? -v : v);
+    displacement_row(m, Axis::y, y, d.data());
+    for (std::int32_t v : d) my = std::max(my, v < 0 ? -v : v);
+  }
+  return {std::ldexp(double(mx), -kDispFracBits), std::ldexp(double(my), -kDispFracBits)};
+}
+
 // ---- mesh file -------------------------------------------------------------------------------
 
 void write_mesh(const std::string& path, const DisplacementMesh& m) {

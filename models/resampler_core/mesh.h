@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -18,7 +19,7 @@ namespace lensvp::resampler {
 
 // The hd720 platform's default lens: the one-parameter barrel model (2003 paper, corner
 // normalisation, centred) with this k on 1280x720.  Its largest vertical displacement is
-// 10.2 px (horizontal 18.2 px): inside the paper's 31-line buffer (+-12 px).
+// 9.97 px (horizontal 17.65 px): the mesh needs 27 lines, inside the paper's 31 (+-12 px).
 constexpr double kDefaultBarrelK = 0.03;
 constexpr int kDefaultWidth = 1280;
 constexpr int kDefaultHeight = 720;
@@ -95,5 +96,7 @@ struct MeshError {
   double max_abs_dx = 0, max_abs_dy = 0;   // of the mesh's displacement, px
 };
 MeshError mesh_error(const DisplacementMesh& m, const ExactMap& exact);
+// Largest |dx| and |dy| the mesh produces over its raster (Algorithm 1 output), px.
+std::pair<double, double> max_displacement(const DisplacementMesh& m);
 
 }  // namespace lensvp::resampler

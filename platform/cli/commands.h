@@ -11,6 +11,8 @@ using Runner = std::function<int()>;
 Runner add_lut_command(CLI::App& app);
 Runner add_correct_command(CLI::App& app);
 Runner add_run_command(CLI::App& app);
+Runner add_mesh_command(CLI::App& app);
+Runner add_energy_command(CLI::App& app);
 
 // A user-facing error: printed as one line "lensvp: <what>", exit status 2.
 struct UsageError : std::runtime_error {

@@ -14,6 +14,8 @@ int sc_main(int argc, char** argv) {
   runners["lut"] = lensvp::cli::add_lut_command(app);
   runners["correct"] = lensvp::cli::add_correct_command(app);
   runners["run"] = lensvp::cli::add_run_command(app);
+  runners["mesh"] = lensvp::cli::add_mesh_command(app);
+  runners["energy"] = lensvp::cli::add_energy_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

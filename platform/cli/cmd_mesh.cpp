@@ -1,0 +1,155 @@
+// lensvp mesh [...]: the fine resampler's displacement mesh, its error and what it costs.
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include <opencv2/core/persistence.hpp>
+
+#include "block_ram/bram_geometry.h"
+#include "cli/commands.h"
+#include "resampler_core/fine_resampler.h"
+
+namespace lensvp::cli {
+
+namespace {
+
+struct MeshOptions {
+  double k = resampler::kDefaultBarrelK;
+  std::string camera, mesh, out;
+  int square = resampler::kDefaultSquare, width = resampler::kDefaultWidth, height = resampler::kDefaultHeight;
+  bool json = false, force = false;
+};
+
+// OpenCV FileStorage (YAML/XML/JSON) as cv::calibrateCamera's sample writes it.
+void read_camera(const std::string& path, cv::Mat& k, cv::Mat& dist, int& width, int& height, bool size_given) {
+  if (!std::filesystem::exists(path)) throw UsageError("--camera '" + path + "': no such file");
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception&) {
+    throw UsageError("--camera '" + path + "' is not an OpenCV FileStorage file (YAML, XML or JSON)");
+  }
+  if (!fs.isOpened()) throw UsageError("--camera '" + path + "' cannot be read as OpenCV FileStorage");
+  fs["camera_matrix"] >> k;
+  fs["distortion_coefficients"] >> dist;
+  if (k.empty() || dist.empty())
+    throw UsageError("--camera '" + path + "' needs the nodes camera_matrix (3x3) and distortion_coefficients");
+  if (!size_given && !fs["image_width"].empty() && !fs["image_height"].empty()) {
+    fs["image_width"] >> width;
+    fs["image_height"] >> height;
+  }
+}
+
+}  // namespace
+
+Runner add_mesh_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("mesh", "build the fine resampler's displacement mesh: its error, line buffer and memory");
+  auto o = std::make_shared<MeshOptions>();
+  auto* k = cmd->add_option("--k", o->k, "one-parameter barrel model k (corner normalisation, centred)")
+                ->capture_default_str();
+  auto* camera = cmd->add_option("--camera", o->camera,
+                                 "OpenCV FileStorage YAML with camera_matrix and distortion_coefficients");
+  auto* mesh = cmd->add_option("--mesh", o->mesh, "read the mesh from a mesh file");
+  auto* square = cmd->add_option("--square", o->square, "mesh square size, px")->check(CLI::Range(2, 1024))
+                     ->capture_default_str();
+  auto* width = cmd->add_option("--width", o->width, "output width, px")->check(CLI::Range(1, 4096))
+                    ->capture_default_str();
+  auto* height = cmd->add_option("--height", o->height, "output height, px")->check(CLI::Range(1, 4096))
+                     ->capture_default_str();
+  cmd->add_option("--out", o->out, "write the mesh file");
+  cmd->add_flag("--json", o->json, "print the figures as one JSON object");
+  cmd->add_flag("--force", o->force, "overwrite the --out file if it exists");
+  k->excludes(camera)->excludes(mesh);
+  camera->excludes(mesh);
+  mesh->excludes(square)->excludes(width)->excludes(height);
+  width->needs(height);
+  height->needs(width);
+  return [o, k, camera, width] {
+    if (!o->out.empty() && !o->force && std::filesystem::exists(o->out))
+      throw UsageError("'" + o->out + "' exists; pass --force to overwrite it");
+    resampler::DisplacementMesh m;
+    resampler::MeshError err;
+    bool have_error = false;
+    std::string source;
+    if (!o->mesh.empty()) {
+      m = resampler::read_mesh(o->mesh);
+      source = "mesh file " + o->mesh;
+    } else if (!o->camera.empty()) {
+      cv::Mat km, dist;
+      read_camera(o->camera, km, dist, o->width, o->height, width->count() > 0);
+      m = resampler::mesh_from_camera(km, dist, {o->width, o->height}, o->square);
+      err = resampler::mesh_error(m, resampler::exact_camera_map(km, dist, {o->width, o->height}));
+      have_error = true;
+      source = "camera model " + o->camera;
+    } else {
+      core::CorrectionConfig cfg;
+      cfg.width = o->width;
+      cfg.height = o->height;
+      cfg.k = o->k;
+      m = resampler::mesh_from_barrel(cfg, o->square);
+      err = resampler::mesh_error(m, resampler::exact_barrel_map(cfg, cfg.width, cfg.height));
+      have_error = true;
+      std::ostringstream s;
+      s << "barrel k=" << o->k << (k->count() ? "" : " (the hd720 default)");
+      source = s.str();
+    }
+    const auto [max_dx, max_dy] = resampler::max_displacement(m);
+    const resampler::FirBank bank = resampler::make_fir_bank();
+    // Sized to the mesh (any mesh within Table 1 fits 2 x 32 + taps), to report what it needs.
+    const resampler::FineResampler r(m, bank, resampler::ResamplerConfig{2 * 33 + bank.taps});
+    const int lines = r.lines_needed(), paper_lines = resampler::ResamplerConfig{}.line_buffer_lines;
+    const models::BramDevice dev = models::virtex2_xc2v1000();
+    const int blocks = models::blocks_for_lines(dev, lines, m.width, 16);
+    const int blocks_rgb = models::blocks_for_lines(dev, lines, m.width, 48);
+    const int rects = m.cols * m.rows;
+    const int mesh_blocks = models::blocks_for(dev, rects, 2 * resampler::kCoeffBitsPerDirection).blocks;
+    if (!o->out.empty()) resampler::write_mesh(o->out, m);
+
+    if (o->json) {
+      nlohmann::json j;
+      j["source"] = source;
+      j["width"] = m.width;
+      j["height"] = m.height;
+      j["square"] = m.square;
+      j["cols"] = m.cols;
+      j["rows"] = m.rows;
+      j["worst_error_px"] = have_error ? nlohmann::json(err.worst_px) : nlohmann::json(nullptr);
+      j["rms_error_px"] = have_error ? nlohmann::json(err.rms_px) : nlohmann::json(nullptr);
+      j["worst_bilinear_error_px"] = have_error ? nlohmann::json(err.worst_bilinear_px) : nlohmann::json(nullptr);
+      j["max_abs_dx_px"] = max_dx;
+      j["max_abs_dy_px"] = max_dy;
+      j["line_buffer_lines"] = lines;
+      j["fits_31_line_buffer"] = lines <= paper_lines;
+      j["bram_device"] = dev.name;
+      j["bram_device_blocks"] = dev.blocks;
+      j["bram_blocks"] = blocks;
+      j["bram_blocks_rgb"] = blocks_rgb;
+      j["mesh_bits"] = m.memory_bits();
+      j["mesh_bram_blocks"] = mesh_blocks;
+      if (!o->out.empty()) j["out"] = o->out;
+      std::cout << j.dump(2) << "\n";
+      return 0;
+    }
+    std::cout << std::fixed << std::setprecision(3) << "mesh: " << source << " on " << m.width << "x" << m.height
+              << ", square " << m.square << " px: " << m.cols << " x " << m.rows << " rectangles\n";
+    if (have_error)
+      std::cout << "  mesh error vs the exact mapping: worst " << err.worst_px << " px at (" << err.worst_x << ","
+                << err.worst_y << "), RMS " << err.rms_px << " px (bilinear of the nodes alone: worst "
+                << err.worst_bilinear_px << " px)\n";
+    std::cout << std::setprecision(2) << "  displacement: max |dx| " << max_dx << " px, max |dy| " << max_dy << " px\n"
+              << "  line buffer: " << lines << " lines (2 x " << r.max_row_reach() << " px + " << bank.taps
+              << " taps); " << (lines <= paper_lines ? "fits" : "does NOT fit") << " the paper's " << paper_lines
+              << "-line buffer\n"
+              << "  " << dev.name << " 18-Kbit block RAMs (device has " << dev.blocks << "): " << blocks
+              << " for one 16-bit channel (" << lines << " lines x " << m.width << " x 16 bit, a memory per line), "
+              << blocks_rgb << " for RGB (48 bit)\n"
+              << "  mesh memory: " << m.memory_bits() << " bits (" << rects << " rectangles x 2 directions x "
+              << resampler::kCoeffBitsPerDirection << " bits), " << mesh_blocks << " block RAM(s)\n";
+    if (!o->out.empty()) std::cout << "wrote " << o->out << "\n";
+    return 0;
+  };
+}
+
+}  // namespace lensvp::cli
