@@ -66,3 +66,14 @@ add_test(NAME cli.calibrate COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lens
          -DCC=${CMAKE_C_COMPILER} -DSW_INCLUDE=${CMAKE_SOURCE_DIR}/sw/include -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate
          -DRV32_CC=${LENSVP_RV32_CC} -DSW_DIR=${CMAKE_SOURCE_DIR}/sw
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_test.cmake)
+
+# The fine resampler core (plain C++): mesh, FIR bank, resampler, spectral measure.
+add_executable(resampler_core_tests
+  resampler_core/mesh_test.cpp
+  resampler_core/fir_bank_test.cpp
+  resampler_core/fine_resampler_test.cpp
+  resampler_core/spectral_test.cpp)
+target_link_libraries(resampler_core_tests PRIVATE lensvp_resampler_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(resampler_core_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME cli.resampler COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_resampler
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/resampler_cli_test.cmake)
