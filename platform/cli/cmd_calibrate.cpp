@@ -1,5 +1,6 @@
 // lensvp calibrate IMAGES... --board 9x6 | --opencv FILE.yaml [--compare [FRAMES...]]:
 // from a camera to a configuration file the platform and the firmware take.
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "cli/calib_options.h"
 #include "cli/commands.h"
 #include "cli/image_io.h"
+#include "resampler_core/mesh.h"
 
 namespace lensvp::cli {
 
@@ -20,7 +22,7 @@ namespace {
 
 struct CalibrateOptions {
   std::vector<std::string> images;
-  std::string board = "9x6", norm = "corner", config, fw_header, opencv;
+  std::string board = "9x6", norm = "corner", config, fw_header, opencv, mesh_out;
   bool fit_centre = false, json = false, force = false, compare = false;
 };
 
@@ -28,17 +30,62 @@ std::string size_str(int w, int h) { return std::to_string(w) + "x" + std::to_st
 
 nlohmann::json firmware_values(const core::CorrectionConfig& cfg) { return calib::config_json(cfg)["firmware"]; }
 
-// --config / --fw-header, once the correction is known.
+// --mesh-out: the same correction as the fine resampler's displacement mesh (64 px squares),
+// from the full camera model when there is one, else from the one-parameter k.
+nlohmann::json write_mesh_out(const std::string& path, const core::CorrectionConfig& cfg, const calib::CameraModel* cam) {
+  resampler::DisplacementMesh m;
+  resampler::MeshError err;
+  try {
+    if (cam) {
+      m = resampler::mesh_from_camera(cam->camera_matrix, cam->dist_coeffs, cam->size);
+      err = resampler::mesh_error(m, resampler::exact_camera_map(cam->camera_matrix, cam->dist_coeffs, cam->size));
+    } else {
+      m = resampler::mesh_from_barrel(cfg);
+      err = resampler::mesh_error(m, resampler::exact_barrel_map(cfg, cfg.width, cfg.height));
+    }
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--mesh-out: the correction does not fit the resampler's mesh: ") + e.what());
+  }
+  resampler::write_mesh(path, m);
+  return {{"file", path},          {"model", cam ? "opencv" : "one-parameter"},
+          {"width", m.width},      {"height", m.height},
+          {"square", m.square},    {"cols", m.cols},
+          {"rows", m.rows},        {"worst_px", err.worst_px},
+          {"rms_px", err.rms_px},  {"max_abs_dx_px", err.max_abs_dx},
+          {"max_abs_dy_px", err.max_abs_dy}};
+}
+
+// --config / --fw-header / --mesh-out, once the correction is known (none written when one
+// of them would overwrite a file without --force).
 void write_outputs(const CalibrateOptions& o, const core::CorrectionConfig& cfg, const nlohmann::json& provenance,
-                   nlohmann::json& j) {
+                   nlohmann::json& j, const calib::CameraModel* cam = nullptr) {
+  for (const std::string* path : {&o.config, &o.fw_header, &o.mesh_out})
+    if (!path->empty() && !o.force && std::filesystem::exists(*path))
+      throw UsageError("'" + *path + "' exists; pass --force to overwrite it");
+  if (!o.mesh_out.empty()) j["mesh"] = write_mesh_out(o.mesh_out, cfg, cam);
   if (!o.config.empty()) {
-    calib::write_config(o.config, calib::config_json(cfg, provenance), o.force);
+    calib::write_config(o.config, calib::config_json(cfg, provenance), true);
     j["config"] = o.config;
   }
   if (!o.fw_header.empty()) {
-    calib::write_text_file(o.fw_header, calib::firmware_header(cfg, "from " + provenance.value("source", std::string())), o.force);
+    const std::string from = provenance.contains("images") ? "fitted to the chessboard images " + provenance["images"].dump()
+                                                           : "from " + provenance.value("source", std::string());
+    calib::write_text_file(o.fw_header, calib::firmware_header(cfg, from), true);
     j["fw_header"] = o.fw_header;
   }
+}
+
+void print_outputs(const nlohmann::json& j) {
+  if (j.contains("mesh")) {
+    const auto& m = j["mesh"];
+    std::cout << std::fixed << std::setprecision(3) << "  mesh (" << m["model"].get<std::string>() << " model, "
+              << m["cols"].get<int>() << "x" << m["rows"].get<int>() << " squares of " << m["square"].get<int>()
+              << " px) written to " << m["file"].get<std::string>() << ": worst " << m["worst_px"].get<double>()
+              << " px, RMS " << m["rms_px"].get<double>() << " px from the exact mapping; |dx| <= "
+              << m["max_abs_dx_px"].get<double>() << ", |dy| <= " << m["max_abs_dy_px"].get<double>() << " px\n";
+  }
+  if (j.contains("config")) std::cout << "  config written to " << j["config"].get<std::string>() << "\n";
+  if (j.contains("fw_header")) std::cout << "  firmware header written to " << j["fw_header"].get<std::string>() << "\n";
 }
 
 void put_straightness(nlohmann::json& j, const calib::Straightness& before, const calib::Straightness& after) {
@@ -133,8 +180,7 @@ int calibrate_images(const CalibrateOptions& o) {
             << px(fit.after.worst_px) << "\n";
   for (const auto& s : skipped)
     std::cout << "  skipped " << s["image"].get<std::string>() << ": " << s["reason"].get<std::string>() << "\n";
-  if (j.contains("config")) std::cout << "  config written to " << o.config << "\n";
-  if (j.contains("fw_header")) std::cout << "  firmware header written to " << o.fw_header << "\n";
+  print_outputs(j);
   return 0;
 }
 
@@ -201,7 +247,8 @@ int calibrate_opencv(const CalibrateOptions& o) {
     }
     j["compare"] = cmp;
   }
-  write_outputs(o, fit.cfg, {{"source", "opencv " + o.opencv}, {"loss_rms_px", fit.rms_px}, {"loss_worst_px", fit.worst_px}}, j);
+  write_outputs(o, fit.cfg, {{"source", "opencv " + o.opencv}, {"loss_rms_px", fit.rms_px}, {"loss_worst_px", fit.worst_px}}, j,
+                &cam);
   if (o.json) {
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -229,8 +276,7 @@ int calibrate_opencv(const CalibrateOptions& o) {
                   << "\n";
       }
     }
-  if (j.contains("config")) std::cout << "  config written to " << o.config << "\n";
-  if (j.contains("fw_header")) std::cout << "  firmware header written to " << o.fw_header << "\n";
+  print_outputs(j);
   return 0;
 }
 
@@ -246,10 +292,11 @@ Runner add_calibrate_command(CLI::App& app) {
       ->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
   cmd->add_option("--config", o->config, "write the configuration file (read by correct/run --config)");
   cmd->add_option("--fw-header", o->fw_header, "write a C header with a lensvp_fw_config initializer");
+  cmd->add_option("--mesh-out", o->mesh_out, "write the correction as the fine resampler's displacement mesh (full model with --opencv)");
   cmd->add_option("--opencv", o->opencv, "OpenCV calibration (cv::FileStorage YAML) to convert instead of IMAGES");
   cmd->add_flag("--compare", o->compare, "with --opencv: the core's correction vs cv::undistort, PSNR and straightness");
   cmd->add_flag("--json", o->json, "print the figures as one JSON object");
-  cmd->add_flag("--force", o->force, "overwrite existing --config / --fw-header files");
+  cmd->add_flag("--force", o->force, "overwrite existing --config / --fw-header / --mesh-out files");
   return [o] { return o->opencv.empty() ? calibrate_images(*o) : calibrate_opencv(*o); };
 }
 

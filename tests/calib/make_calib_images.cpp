@@ -3,6 +3,8 @@
 //   run_view.png    a smaller 9x6 board, same k (fits the rc100's capture window)
 //   board_7x5.png   a 7x5 board;  noboard.png  the test pattern;  small.png  a 320x240 board
 //   camera5.yaml    an OpenCV 5-coefficient camera;  camera_view.png  its view of a 9x6 board
+//   hd_view(_b).png  a 1280x720 9x6 board (two poses) barrel-distorted with k = 0.03 (the hd720 default lens)
+//   camera_hd720.yaml  a milder 5-coefficient 1280x720 camera (its mesh fits the fine resampler)
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
@@ -41,5 +43,15 @@ int main(int argc, char** argv) {
   cam.dist_coeffs = (cv::Mat_<double>(1, 5) << -0.28, 0.09, 0.0008, -0.0005, -0.012);
   calib::write_camera(dir + "/camera5.yaml", cam);
   save("camera_view.png", calib::camera_distort(calib::virtual_scene(size, board), cam));
+  const cv::Size hd_size{1280, 720};
+  core::CorrectionConfig k03;
+  k03.k = 0.03;
+  save("hd_view.png", core::barrel_distort(calib::render_chessboard(hd_size, board, calib::centred_pose(hd_size, board, 0.9)), k03));
+  save("hd_view_b.png", core::barrel_distort(calib::render_chessboard(hd_size, board, calib::centred_pose(hd_size, board, 0.97, 6)), k03));
+  calib::CameraModel hd;
+  hd.size = hd_size;
+  hd.camera_matrix = (cv::Mat_<double>(3, 3) << 1100, 0, 641.3, 0, 1098, 358.9, 0, 0, 1);
+  hd.dist_coeffs = (cv::Mat_<double>(1, 5) << -0.06, 0.01, 0.0002, -0.0001, 0.0);
+  calib::write_camera(dir + "/camera_hd720.yaml", hd);
   return 0;
 }

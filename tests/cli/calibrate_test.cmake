@@ -154,6 +154,30 @@ run(FALSE calibrate --opencv missing.yaml)
 expect_match("${ERR}" "no such file" "missing OpenCV file")
 run(FALSE calibrate view_a.png --compare)
 
+# --mesh-out: the same camera as the fine resampler's displacement mesh (read back by lensvp mesh).
+run(TRUE calibrate --opencv camera_hd720.yaml --mesh-out hd720.mesh --json)
+string(JSON mesh_worst GET "${OUT}" mesh worst_px)
+string(JSON mesh_cols GET "${OUT}" mesh cols)
+if(NOT mesh_cols EQUAL 20 OR NOT mesh_worst LESS 0.5)
+  message(FATAL_ERROR "mesh of the 1280x720 camera: ${mesh_cols} columns, worst ${mesh_worst} px")
+endif()
+file(STRINGS ${WORK}/hd720.mesh mesh_head LIMIT_COUNT 1)
+if(NOT mesh_head STREQUAL "lensvp-mesh 1")
+  message(FATAL_ERROR "hd720.mesh starts with '${mesh_head}'")
+endif()
+run(TRUE mesh --mesh hd720.mesh --json)
+run(FALSE calibrate --opencv camera_hd720.yaml --mesh-out hd720.mesh)
+expect_match("${ERR}" "hd720.mesh' exists; pass --force" "mesh not overwritten")
+run(TRUE calibrate hd_view.png hd_view_b.png --mesh-out barrel.mesh)  # from the fitted k
+expect_match("${OUT}" "k = 0\\.029[4-9]|k = 0\\.030[0-6]" "k of the 1280x720 board within 2 % of 0.03")
+expect_match("${OUT}" "mesh \\(one-parameter model, 20x12 squares of 64 px\\) written to barrel.mesh" "mesh from k")
+# The 640x480 camera displaces its corners by more than the mesh's 32 px.
+run(FALSE calibrate --opencv camera5.yaml --mesh-out big.mesh)
+expect_match("${ERR}" "--mesh-out: the correction does not fit the resampler's mesh" "mesh out of range")
+if(EXISTS ${WORK}/big.mesh)
+  message(FATAL_ERROR "a refused mesh was written")
+endif()
+
 # A bare-metal firmware image built with the header (when the rv32 compiler is there).
 if(RV32_CC)
   file(GLOB fw_srcs ${SW_DIR}/fw/*.c)
