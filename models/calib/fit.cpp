@@ -66,7 +66,7 @@ FitResult fit_barrel(const std::vector<std::vector<cv::Point2d>>& views, BoardSi
   for (const auto& v : views) found.push_back(to_eigen(v));
   r.before = straightness(found, board);
 
-  core::CorrectionConfig cfg = detail::fit_k(cost, 0.0, fit_centre, r.iterations);
+  core::CorrectionConfig cfg = detail::fit_k(cost, 0.0, fit_centre, r.evaluations);
   // Boards straight to within corner-finding noise: no distortion to correct, whatever sign
   // the noise gives k.
   if (cfg.k < 0 && r.before.rms_px < kStraightPx) cfg.k = 0;

@@ -30,7 +30,7 @@ struct FitResult {
   core::CorrectionConfig cfg;  // fitted k and centre (centre in half pixels, as the core holds it)
   Straightness before;         // the views as found (k = 0)
   Straightness after;          // the views corrected with cfg
-  int iterations = 0;          // Levenberg-Marquardt function evaluations
+  int evaluations = 0;         // Levenberg-Marquardt cost evaluations
 };
 
 // One fit over all views (one camera, one k).  Cost: the sum over every view, board row and

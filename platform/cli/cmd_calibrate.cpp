@@ -163,7 +163,7 @@ int calibrate_images(const CalibrateOptions& o) {
   j["used"] = used;
   j["skipped"] = skipped;
   put_straightness(j, fit.before, fit.after);
-  j["lm_evaluations"] = fit.iterations;
+  j["lm_evaluations"] = fit.evaluations;
   j["firmware"] = firmware_values(fit.cfg);
   nlohmann::json provenance{{"source", "chessboard"}, {"images", used}, {"board", board.str()},
                             {"rms_before_px", fit.before.rms_px}, {"rms_after_px", fit.after.rms_px}};
