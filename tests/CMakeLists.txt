@@ -55,3 +55,25 @@ lensvp_add_sc_test(firmware_tests SOURCES firmware/firmware_platform_test.cpp LI
 add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
          COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_cli_test.cmake)
+
+# Calibration (models/calib): chessboards, straightness, the fit of k, OpenCV camera files.
+add_executable(calib_tests calib/calib_test.cpp)
+target_link_libraries(calib_tests PRIVATE lensvp_calib lensvp_fw GTest::gtest GTest::gtest_main)
+gtest_discover_tests(calib_tests DISCOVERY_TIMEOUT 60)
+add_executable(make_calib_images calib/make_calib_images.cpp)
+target_link_libraries(make_calib_images PRIVATE lensvp_calib)
+add_test(NAME cli.calibrate COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DMAKE_IMAGES=$<TARGET_FILE:make_calib_images>
+         -DCC=${CMAKE_C_COMPILER} -DSW_INCLUDE=${CMAKE_SOURCE_DIR}/sw/include -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate
+         -DRV32_CC=${LENSVP_RV32_CC} -DSW_DIR=${CMAKE_SOURCE_DIR}/sw
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_test.cmake)
+
+# The fine resampler core (plain C++): mesh, FIR bank, resampler, spectral measure.
+add_executable(resampler_core_tests
+  resampler_core/mesh_test.cpp
+  resampler_core/fir_bank_test.cpp
+  resampler_core/fine_resampler_test.cpp
+  resampler_core/spectral_test.cpp)
+target_link_libraries(resampler_core_tests PRIVATE lensvp_resampler_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(resampler_core_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME cli.resampler COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_resampler
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/resampler_cli_test.cmake)
