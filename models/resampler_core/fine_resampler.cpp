@@ -1,8 +1,13 @@
 #include "resampler_core/fine_resampler.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace lensvp::resampler {
 
@@ -25,13 +30,14 @@ void vertical_run(const std::uint16_t* const* rows, const std::int32_t* h, int t
   }
 }
 
-// One horizontal row of C interleaved channels.  T = 0: taps at run time; C = 0: channels at run time.
+// Output pixels [x0, x1) of a horizontal row of C interleaved channels.  T = 0: taps at run
+// time; C = 0: channels at run time.
 template <int T, int C>
 void horizontal_pixels(const std::int32_t* start, const std::uint8_t* phase, const FirBank& bank, int width,
-                       int channels, const std::uint16_t* vert, std::uint16_t* out) {
+                       int channels, const std::uint16_t* vert, std::uint16_t* out, int x0, int x1) {
   const int nt = T > 0 ? T : bank.taps, nc = C > 0 ? C : channels;
   const int last = width - 1;
-  for (int x = 0; x < width; ++x) {
+  for (int x = x0; x < x1; ++x) {
     const std::int32_t* h = bank.phase(phase[x]);
     const int s = start[x];
     if (s >= 0 && s + nt - 1 <= last) {
@@ -53,6 +59,56 @@ void horizontal_pixels(const std::int32_t* start, const std::uint8_t* phase, con
     }
   }
 }
+
+#if defined(__SSE2__)
+// The same sums with 16-bit multiplies (SSE2 pmaddwd): a sample s enters as the int16 s - 32768
+// (its top bit flipped), so sum(c·s) = sum(c·(s - 32768)) + 32768·sum(c); `bias` carries that
+// term and the rounding.  The clamp to [0, 65535] is a signed 16-bit saturation of v - 32768.
+// Integer arithmetic throughout: the bits equal the scalar loops'.
+inline __m128i round_clamp_x4(__m128i acc, __m128i shift) {
+  return _mm_sub_epi32(_mm_sra_epi32(acc, shift), _mm_set1_epi32(32768));
+}
+
+// rows: 8 pointers (taps beyond the bank's have coefficient 0).
+void vertical_run_sse2(const std::uint16_t* const* rows, const std::int16_t* c8, std::int32_t bias, int frac_bits,
+                       int n, std::uint16_t* out) {
+  const __m128i flip = _mm_set1_epi16(std::int16_t(0x8000)), shift = _mm_cvtsi32_si128(frac_bits);
+  __m128i pair[4];
+  for (int j = 0; j < 4; ++j)
+    pair[j] = _mm_set1_epi32(std::int32_t((std::uint32_t(std::uint16_t(c8[2 * j + 1])) << 16) |
+                                          std::uint16_t(c8[2 * j])));
+  const __m128i vb = _mm_set1_epi32(bias);
+  for (int c = 0; c < n; c += 8) {
+    __m128i lo = vb, hi = vb;
+    for (int j = 0; j < 4; ++j) {
+      const __m128i a = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[2 * j] + c)), flip);
+      const __m128i b = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[2 * j + 1] + c)), flip);
+      lo = _mm_add_epi32(lo, _mm_madd_epi16(_mm_unpacklo_epi16(a, b), pair[j]));
+      hi = _mm_add_epi32(hi, _mm_madd_epi16(_mm_unpackhi_epi16(a, b), pair[j]));
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c),
+                     _mm_xor_si128(_mm_packs_epi32(round_clamp_x4(lo, shift), round_clamp_x4(hi, shift)), flip));
+  }
+}
+
+// Four output pixels whose 8-sample windows lie inside the row.
+inline void horizontal_x4_sse2(const std::uint16_t* vert, const std::int32_t* start, const std::uint8_t* phase,
+                               const std::int16_t* coef8, const std::int32_t* bias, __m128i shift,
+                               std::uint16_t* out) {
+  const __m128i flip = _mm_set1_epi16(std::int16_t(0x8000));
+  __m128i r[4];
+  for (int i = 0; i < 4; ++i)
+    r[i] = _mm_madd_epi16(_mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(vert + start[i])), flip),
+                          _mm_loadu_si128(reinterpret_cast<const __m128i*>(coef8 + 8 * phase[i])));
+  // Transpose-add: lane i = the four partial sums of pixel i.
+  const __m128i s01 = _mm_add_epi32(_mm_unpacklo_epi32(r[0], r[1]), _mm_unpackhi_epi32(r[0], r[1]));
+  const __m128i s23 = _mm_add_epi32(_mm_unpacklo_epi32(r[2], r[3]), _mm_unpackhi_epi32(r[2], r[3]));
+  __m128i acc = _mm_add_epi32(_mm_unpacklo_epi64(s01, s23), _mm_unpackhi_epi64(s01, s23));
+  acc = _mm_add_epi32(acc, _mm_setr_epi32(bias[phase[0]], bias[phase[1]], bias[phase[2]], bias[phase[3]]));
+  const __m128i v = round_clamp_x4(acc, shift);
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out), _mm_xor_si128(_mm_packs_epi32(v, v), flip));
+}
+#endif
 
 }  // namespace
 
@@ -112,17 +168,61 @@ FineResampler::FineResampler(DisplacementMesh mesh, FirBank bank, ResamplerConfi
       hphase_[i] = static_cast<std::uint8_t>(p);
     }
   }
+  prepare_simd();
+}
+
+void FineResampler::prepare_simd() {
+  // 16-bit coefficients, 8 a phase (zero-padded), when every tap fits and no partial sum of
+  // the 16-bit form can leave 32 bits.
+  simd_ = false;
+#if defined(__SSE2__)
+  if (bank_.taps > 8) return;
+  coef8_.assign(std::size_t(bank_.phases) * 8, 0);
+  bias_.assign(std::size_t(bank_.phases), 0);
+  for (int p = 0; p < bank_.phases; ++p) {
+    std::int64_t sum = 0, abs_sum = 0;
+    for (int k = 0; k < bank_.taps; ++k) {
+      const std::int32_t c = bank_.phase(p)[k];
+      if (c < -32768 || c > 32767) return;
+      coef8_[std::size_t(p) * 8 + std::size_t(k)] = static_cast<std::int16_t>(c);
+      sum += c;
+      abs_sum += std::abs(c);
+    }
+    const std::int64_t bias = 32768 * sum + (1 << (bank_.frac_bits - 1));
+    if (std::abs(bias) + 32768 * abs_sum > INT32_MAX) return;
+    bias_[std::size_t(p)] = static_cast<std::int32_t>(bias);
+  }
+  simd_ = true;
+#endif
 }
 
 std::pair<int, int> FineResampler::input_rows(int y) const { return rows_.at(std::size_t(y)); }
 
 void FineResampler::vertical_row(int y, const std::uint16_t* const* rows, std::uint16_t* vert, int channels) const {
   const int first = rows_.at(std::size_t(y)).first, T = bank_.taps, last_row = mesh_.height - 1;
+  const int total = mesh_.width * channels;
   const std::uint16_t* win[16];
   for (const VerticalRun& r : vruns_[std::size_t(y)]) {
     for (int k = 0; k < T; ++k) win[k] = rows[std::clamp(r.first_row + k, 0, last_row) - first] + std::ptrdiff_t(r.begin) * channels;
-    const int n = (r.end - r.begin) * channels;
+    int n = (r.end - r.begin) * channels;
     std::uint16_t* out = vert + std::ptrdiff_t(r.begin) * channels;
+#if defined(__SSE2__)
+    if (simd_) {
+      // Whole groups of 8, the last one running past the run's end into the next run's
+      // columns (runs go left to right, so the next run writes them again); never past the row.
+      int n8 = (n + 7) & ~7;
+      while (n8 > 0 && r.begin * channels + n8 > total) n8 -= 8;
+      if (n8 > 0) {
+        for (int k = T; k < 8; ++k) win[k] = win[0];  // coefficient 0
+        vertical_run_sse2(win, coef8_.data() + std::size_t(r.phase) * 8, bias_[std::size_t(r.phase)],
+                          bank_.frac_bits, n8, out);
+        const int done = std::min(n8, n);
+        for (int k = 0; k < T; ++k) win[k] += done;
+        out += done;
+        n -= done;
+      }
+    }
+#endif
     if (T == 7)
       vertical_run<7>(win, bank_.phase(r.phase), T, bank_.frac_bits, n, out);
     else
@@ -144,12 +244,33 @@ void FineResampler::horizontal_row(int y, const std::uint16_t* vert, std::uint16
   const std::int32_t* s = hstart_.data() + i;
   const std::uint8_t* p = hphase_.data() + i;
   const int w = mesh_.width;
+#if defined(__SSE2__)
+  if (simd_ && channels == 1) {
+    // Groups of four pixels whose 8-sample loads stay inside the row; the rest scalar.
+    const __m128i shift = _mm_cvtsi32_si128(bank_.frac_bits);
+    int x = 0;
+    while (x < w) {
+      if (x + 4 <= w) {
+        bool inside = true;
+        for (int i = 0; i < 4; ++i) inside &= s[x + i] >= 0 && s[x + i] + 8 <= w;
+        if (inside) {
+          horizontal_x4_sse2(vert, s + x, p + x, coef8_.data(), bias_.data(), shift, out + x);
+          x += 4;
+          continue;
+        }
+      }
+      horizontal_pixels<0, 1>(s, p, bank_, w, 1, vert, out, x, x + 1);
+      ++x;
+    }
+    return;
+  }
+#endif
   if (bank_.taps == 7 && channels == 1)
-    horizontal_pixels<7, 1>(s, p, bank_, w, 1, vert, out);
+    horizontal_pixels<7, 1>(s, p, bank_, w, 1, vert, out, 0, w);
   else if (bank_.taps == 7 && channels == 3)
-    horizontal_pixels<7, 3>(s, p, bank_, w, 3, vert, out);
+    horizontal_pixels<7, 3>(s, p, bank_, w, 3, vert, out, 0, w);
   else
-    horizontal_pixels<0, 0>(s, p, bank_, w, channels, vert, out);
+    horizontal_pixels<0, 0>(s, p, bank_, w, channels, vert, out, 0, w);
 }
 
 void FineResampler::horizontal_row(int y, const std::uint16_t* vert, std::uint16_t* out) const {
@@ -164,40 +285,49 @@ cv::Mat FineResampler::process(const cv::Mat& in) const {
     throw std::invalid_argument("FineResampler::process: image is " + std::to_string(in.cols) + "x" +
                                 std::to_string(in.rows) + ", the mesh " + std::to_string(mesh_.width) + "x" +
                                 std::to_string(mesh_.height));
-  const int w = mesh_.width, h = mesh_.height, n = w * channels;
-  std::vector<const std::uint16_t*> rows(static_cast<std::size_t>(h));
-  std::vector<std::uint16_t> vert(static_cast<std::size_t>(n)), out_row(static_cast<std::size_t>(n));
-  if (depth == CV_16U) {
-    cv::Mat out(h, w, in.type());
-    for (int r = 0; r < h; ++r) rows[std::size_t(r)] = in.ptr<std::uint16_t>(r);
-    for (int y = 0; y < h; ++y) {
-      vertical_row(y, rows.data() + rows_[std::size_t(y)].first, vert.data(), channels);
-      horizontal_row(y, vert.data(), out.ptr<std::uint16_t>(y), channels);
-    }
-    return out;
-  }
-  // 8-bit: input rows are widened into a ring of lines_needed() rows as they are first needed
-  // (the line buffer); a row's window never spans more than that, so its rows never collide.
-  const int depth_lines = lines_needed_;
-  std::vector<std::uint16_t> ring(std::size_t(depth_lines) * std::size_t(n));
-  std::vector<int> slot_row(std::size_t(depth_lines), -1);
+  // Per channel plane (the single-channel units are the fast ones): input rows are widened
+  // into a ring of lines_needed() rows as they are first needed (the line buffer); a row's
+  // window never spans more than that, so its rows never collide.
+  const int w = mesh_.width, h = mesh_.height, L = lines_needed_;
+  const std::size_t plane = std::size_t(L) * std::size_t(w);
+  std::vector<std::uint16_t> ring(plane * std::size_t(channels));
+  std::vector<int> slot_row(static_cast<std::size_t>(L), -1);
+  std::vector<const std::uint16_t*> rows(std::size_t(h) * std::size_t(channels));
+  std::vector<std::uint16_t> vert(static_cast<std::size_t>(w)), out_row(std::size_t(w) * std::size_t(channels));
   cv::Mat out(h, w, in.type());
   for (int y = 0; y < h; ++y) {
     const auto [first, last] = rows_[std::size_t(y)];
     for (int r = first; r <= last; ++r) {
-      const std::size_t slot = std::size_t(r % depth_lines);
-      std::uint16_t* dst = ring.data() + slot * std::size_t(n);
-      if (slot_row[slot] != r) {
-        const std::uint8_t* src = in.ptr<std::uint8_t>(r);
-        for (int i = 0; i < n; ++i) dst[i] = static_cast<std::uint16_t>(src[i] << 8);
-        slot_row[slot] = r;
+      const std::size_t slot = std::size_t(r % L);
+      for (int ch = 0; ch < channels; ++ch)
+        rows[std::size_t(ch) * h + std::size_t(r)] = ring.data() + std::size_t(ch) * plane + slot * std::size_t(w);
+      if (slot_row[slot] == r) continue;
+      slot_row[slot] = r;
+      for (int ch = 0; ch < channels; ++ch) {
+        std::uint16_t* dst = ring.data() + std::size_t(ch) * plane + slot * std::size_t(w);
+        if (depth == CV_8U) {
+          const std::uint8_t* src = in.ptr<std::uint8_t>(r) + ch;
+          for (int x = 0; x < w; ++x) dst[x] = static_cast<std::uint16_t>(src[x * channels] << 8);
+        } else {
+          const std::uint16_t* src = in.ptr<std::uint16_t>(r) + ch;
+          for (int x = 0; x < w; ++x) dst[x] = src[x * channels];
+        }
       }
-      rows[std::size_t(r)] = dst;
     }
-    vertical_row(y, rows.data() + first, vert.data(), channels);
-    horizontal_row(y, vert.data(), out_row.data(), channels);
-    std::uint8_t* o = out.ptr<std::uint8_t>(y);
-    for (int i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(std::min(255, (out_row[std::size_t(i)] + 128) >> 8));
+    for (int ch = 0; ch < channels; ++ch) {
+      vertical_row(y, rows.data() + std::size_t(ch) * h + std::size_t(first), vert.data(), 1);
+      horizontal_row(y, vert.data(), out_row.data() + std::size_t(ch) * w, 1);
+    }
+    for (int ch = 0; ch < channels; ++ch) {
+      const std::uint16_t* o = out_row.data() + std::size_t(ch) * w;
+      if (depth == CV_8U) {
+        std::uint8_t* dst = out.ptr<std::uint8_t>(y) + ch;
+        for (int x = 0; x < w; ++x) dst[x * channels] = static_cast<std::uint8_t>(std::min(255, (o[x] + 128) >> 8));
+      } else {
+        std::uint16_t* dst = out.ptr<std::uint16_t>(y) + ch;
+        for (int x = 0; x < w; ++x) dst[x * channels] = o[x];
+      }
+    }
   }
   return out;
 }

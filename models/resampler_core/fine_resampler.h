@@ -70,8 +70,12 @@ class FineResampler {
   std::vector<std::vector<VerticalRun>> vruns_;   // per output row
   std::vector<std::int32_t> hstart_;              // per output pixel: first tap column, unclamped
   std::vector<std::uint8_t> hphase_;              // per output pixel: phase (phases <= 256)
-  std::vector<std::pair<int, int>> hinner_;       // per row: pixels [a, b) whose window is inside
   std::vector<std::pair<int, int>> rows_;         // per row: input_rows
+  // The 16-bit form of the bank for the SIMD paths (same bits as the 32-bit loops).
+  bool simd_ = false;
+  std::vector<std::int16_t> coef8_;               // phases x 8, zero-padded
+  std::vector<std::int32_t> bias_;                // per phase: 32768 * sum(c) + rounding
+  void prepare_simd();
 };
 
 // The position arithmetic: D (s5.16) -> integer part and phase of P.

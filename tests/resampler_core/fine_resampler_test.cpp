@@ -224,6 +224,21 @@ TEST(FineResampler, RgbChannelsAreIndependent) {
   }
 }
 
+TEST(FineResampler, InterleavedRowUnitsEqualThePlanarOnes) {
+  const int w = 320, h = 240;
+  const FineResampler r(barrel(w, h, 0.1), make_fir_bank());
+  const cv::Mat in = random_image(w, h, CV_16UC3, 7);
+  std::vector<const std::uint16_t*> rows(static_cast<std::size_t>(h));
+  for (int y = 0; y < h; ++y) rows[std::size_t(y)] = in.ptr<std::uint16_t>(y);
+  cv::Mat by_rows(h, w, CV_16UC3);
+  std::vector<std::uint16_t> vert(std::size_t(w) * 3);
+  for (int y = 0; y < h; ++y) {
+    r.vertical_row(y, rows.data() + r.input_rows(y).first, vert.data(), 3);
+    r.horizontal_row(y, vert.data(), by_rows.ptr<std::uint16_t>(y), 3);
+  }
+  EXPECT_TRUE(identical(by_rows, r.process(in)));
+}
+
 TEST(FineResampler, BadFramesAreRefused) {
   const FineResampler r(constant_mesh(64, 64, 0, 0), make_fir_bank());
   EXPECT_THROW(r.process(cv::Mat(32, 64, CV_8UC1)), std::invalid_argument);
