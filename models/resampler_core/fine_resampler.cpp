@@ -285,48 +285,57 @@ cv::Mat FineResampler::process(const cv::Mat& in) const {
     throw std::invalid_argument("FineResampler::process: image is " + std::to_string(in.cols) + "x" +
                                 std::to_string(in.rows) + ", the mesh " + std::to_string(mesh_.width) + "x" +
                                 std::to_string(mesh_.height));
-  // Per channel plane (the single-channel units are the fast ones): input rows are widened
-  // into a ring of lines_needed() rows as they are first needed (the line buffer); a row's
-  // window never spans more than that, so its rows never collide.
-  const int w = mesh_.width, h = mesh_.height, L = lines_needed_;
+  // Per channel plane (the single-channel units are the fast ones).  Input rows are split into
+  // planes and widened into a ring of lines_needed() rows as they are first needed (the line
+  // buffer); a row's window never spans more than that, so its rows never collide.  Nothing
+  // frame-sized is allocated but the result.
+  const int w = mesh_.width, h = mesh_.height, L = lines_needed_, C = channels;
   const std::size_t plane = std::size_t(L) * std::size_t(w);
-  std::vector<std::uint16_t> ring(plane * std::size_t(channels));
+  std::vector<std::uint16_t> ring(plane * std::size_t(C));
   std::vector<int> slot_row(static_cast<std::size_t>(L), -1);
-  std::vector<const std::uint16_t*> rows(std::size_t(h) * std::size_t(channels));
-  std::vector<std::uint16_t> vert(static_cast<std::size_t>(w)), out_row(std::size_t(w) * std::size_t(channels));
-  cv::Mat out(h, w, in.type());
+  std::vector<const std::uint16_t*> rows(std::size_t(h) * std::size_t(C));
+  std::vector<std::uint16_t> vert(static_cast<std::size_t>(w));
+  cv::Mat split_in[3], split_out[3];
+  for (int ch = 0; ch < C; ++ch) {
+    split_in[ch].create(1, w, CV_MAKETYPE(depth, 1));
+    split_out[ch].create(1, w, CV_MAKETYPE(depth, 1));
+  }
+  cv::Mat out16(1, w, CV_16UC1), out(h, w, in.type());
   for (int y = 0; y < h; ++y) {
     const auto [first, last] = rows_[std::size_t(y)];
     for (int r = first; r <= last; ++r) {
       const std::size_t slot = std::size_t(r % L);
-      for (int ch = 0; ch < channels; ++ch)
+      for (int ch = 0; ch < C; ++ch)
         rows[std::size_t(ch) * h + std::size_t(r)] = ring.data() + std::size_t(ch) * plane + slot * std::size_t(w);
       if (slot_row[slot] == r) continue;
       slot_row[slot] = r;
-      for (int ch = 0; ch < channels; ++ch) {
+      if (C > 1) cv::split(in.row(r), split_in);
+      for (int ch = 0; ch < C; ++ch) {
+        const cv::Mat src = C > 1 ? split_in[ch] : in.row(r);
         std::uint16_t* dst = ring.data() + std::size_t(ch) * plane + slot * std::size_t(w);
         if (depth == CV_8U) {
-          const std::uint8_t* src = in.ptr<std::uint8_t>(r) + ch;
-          for (int x = 0; x < w; ++x) dst[x] = static_cast<std::uint16_t>(src[x * channels] << 8);
+          const std::uint8_t* s8 = src.ptr<std::uint8_t>();
+          for (int x = 0; x < w; ++x) dst[x] = static_cast<std::uint16_t>(s8[x] << 8);
         } else {
-          const std::uint16_t* src = in.ptr<std::uint16_t>(r) + ch;
-          for (int x = 0; x < w; ++x) dst[x] = src[x * channels];
+          std::copy_n(src.ptr<std::uint16_t>(), w, dst);
         }
       }
     }
-    for (int ch = 0; ch < channels; ++ch) {
+    for (int ch = 0; ch < C; ++ch) {
       vertical_row(y, rows.data() + std::size_t(ch) * h + std::size_t(first), vert.data(), 1);
-      horizontal_row(y, vert.data(), out_row.data() + std::size_t(ch) * w, 1);
-    }
-    for (int ch = 0; ch < channels; ++ch) {
-      const std::uint16_t* o = out_row.data() + std::size_t(ch) * w;
-      if (depth == CV_8U) {
-        std::uint8_t* dst = out.ptr<std::uint8_t>(y) + ch;
-        for (int x = 0; x < w; ++x) dst[x * channels] = static_cast<std::uint8_t>(std::min(255, (o[x] + 128) >> 8));
-      } else {
-        std::uint16_t* dst = out.ptr<std::uint16_t>(y) + ch;
-        for (int x = 0; x < w; ++x) dst[x * channels] = o[x];
+      cv::Mat& dst = C > 1 ? split_out[ch] : out16;
+      if (depth == CV_16U) {
+        horizontal_row(y, vert.data(), (C > 1 ? dst : out.row(y)).ptr<std::uint16_t>(), 1);
+        continue;
       }
+      horizontal_row(y, vert.data(), out16.ptr<std::uint16_t>(), 1);
+      const std::uint16_t* o = out16.ptr<std::uint16_t>();
+      std::uint8_t* d8 = (C > 1 ? split_out[ch] : out.row(y)).ptr<std::uint8_t>();
+      for (int x = 0; x < w; ++x) d8[x] = static_cast<std::uint8_t>(std::min(255, (o[x] + 128) >> 8));
+    }
+    if (C > 1) {
+      cv::Mat dst_row = out.row(y);
+      cv::merge(split_out, std::size_t(C), dst_row);
     }
   }
   return out;

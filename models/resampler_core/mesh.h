@@ -18,7 +18,7 @@
 namespace lensvp::resampler {
 
 // The hd720 platform's default lens: the one-parameter barrel model (2003 paper, corner
-// normalisation, centred) with this k on 1280x720.  Its largest vertical displacement is
+// normalisation, centred) with this k on 1280x720.  Its mesh's largest vertical displacement is
 // 9.97 px (horizontal 17.65 px): the mesh needs 27 lines, inside the paper's 31 (+-12 px).
 constexpr double kDefaultBarrelK = 0.03;
 constexpr int kDefaultWidth = 1280;

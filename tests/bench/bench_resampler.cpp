@@ -42,7 +42,8 @@ void fine_process(benchmark::State& state, int channels) {
   state.SetItemsProcessed(state.iterations() * in.total());
 }
 
-// The row units alone on 16-bit interleaved samples (what the platform calls per line).
+// The row units alone on 16-bit samples (what the platform calls per line): one plane, or
+// three interleaved channels in one call.
 void fine_rows(benchmark::State& state, int channels) {
   cv::Mat in16;
   input(channels).convertTo(in16, CV_16U, 256.0);
@@ -82,7 +83,7 @@ void opencv_remap(benchmark::State& state, int channels, int interpolation) {
 
 BENCHMARK_CAPTURE(fine_process, hd720_rgb, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(fine_process, hd720_grey, 1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(fine_rows, hd720_rgb16, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(fine_rows, hd720_rgb16_interleaved, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(fine_rows, hd720_grey16, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(opencv_remap, lanczos4_hd720_rgb, 3, cv::INTER_LANCZOS4)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(opencv_remap, lanczos4_hd720_grey, 1, cv::INTER_LANCZOS4)->Unit(benchmark::kMillisecond);
