@@ -77,6 +77,14 @@ double barrel_r2(const core::CorrectionConfig& cfg) {
 
 }  // namespace
 
+core::CorrectionConfig default_lens() {
+  core::CorrectionConfig cfg;
+  cfg.width = kDefaultWidth;
+  cfg.height = kDefaultHeight;
+  cfg.k = kDefaultBarrelK;
+  return cfg;
+}
+
 DisplacementMesh mesh_from_nodes(int width, int height, int square, std::vector<double> node_dx,
                                  std::vector<double> node_dy) {
   check_raster(width, height, square);

@@ -24,6 +24,8 @@ constexpr double kDefaultBarrelK = 0.03;
 constexpr int kDefaultWidth = 1280;
 constexpr int kDefaultHeight = 720;
 constexpr int kDefaultSquare = 64;
+// That lens as a configuration of the barrel model.
+core::CorrectionConfig default_lens();
 
 enum class Axis { x, y };
 

@@ -14,14 +14,6 @@ using namespace lensvp::resampler;
 
 namespace {
 
-core::CorrectionConfig hd720() {
-  core::CorrectionConfig cfg;
-  cfg.width = kDefaultWidth;
-  cfg.height = kDefaultHeight;
-  cfg.k = kDefaultBarrelK;
-  return cfg;
-}
-
 cv::Mat input(int channels) {
   const cv::Mat rgb = core::test_pattern(kDefaultWidth, kDefaultHeight, 3);
   if (channels == 3) return rgb;
@@ -31,7 +23,7 @@ cv::Mat input(int channels) {
 }
 
 const FineResampler& resampler() {
-  static const FineResampler r(mesh_from_barrel(hd720(), kDefaultSquare), make_fir_bank());
+  static const FineResampler r(mesh_from_barrel(default_lens(), kDefaultSquare), make_fir_bank());
   return r;
 }
 
@@ -64,7 +56,7 @@ void fine_rows(benchmark::State& state, int channels) {
 void opencv_remap(benchmark::State& state, int channels, int interpolation) {
   cv::setNumThreads(1);
   const cv::Mat in = input(channels);
-  const ExactMap e = exact_barrel_map(hd720(), kDefaultWidth, kDefaultHeight);
+  const ExactMap e = exact_barrel_map(default_lens(), kDefaultWidth, kDefaultHeight);
   cv::Mat mx(in.size(), CV_32F), my(in.size(), CV_32F), m1, m2, out;
   for (int y = 0; y < in.rows; ++y)
     for (int x = 0; x < in.cols; ++x) {

@@ -171,11 +171,7 @@ TEST(FineResampler, LineBufferThatIsTooShortIsRefusedWithTheDepthNeeded) {
 }
 
 TEST(FineResampler, DefaultLensNeedsAtMost31Lines) {
-  core::CorrectionConfig cfg;
-  cfg.width = kDefaultWidth;
-  cfg.height = kDefaultHeight;
-  cfg.k = kDefaultBarrelK;
-  const FineResampler r(mesh_from_barrel(cfg, kDefaultSquare), make_fir_bank());
+  const FineResampler r(mesh_from_barrel(default_lens(), kDefaultSquare), make_fir_bank());
   EXPECT_LE(r.lines_needed(), 31);
   EXPECT_EQ(r.lines_needed(), 2 * r.max_row_reach() + 7);
   for (int y = 0; y < r.height(); ++y) {

@@ -16,14 +16,6 @@ using namespace lensvp::resampler;
 
 namespace {
 
-core::CorrectionConfig hd720() {
-  core::CorrectionConfig cfg;
-  cfg.width = kDefaultWidth;
-  cfg.height = kDefaultHeight;
-  cfg.k = kDefaultBarrelK;
-  return cfg;
-}
-
 // A mesh with random node displacements inside the formats (smooth enough for DC0/DR/DDC).
 DisplacementMesh random_mesh(int w, int h, int sq, unsigned seed) {
   std::mt19937 rng(seed);
@@ -58,7 +50,7 @@ void expect_algorithm1_is_bilinear(const DisplacementMesh& m) {
 }  // namespace
 
 TEST(Mesh, Algorithm1EqualsDirectBilinearOfTheQuantisedCoefficientsAtEveryPixel) {
-  expect_algorithm1_is_bilinear(mesh_from_barrel(hd720(), 64));
+  expect_algorithm1_is_bilinear(mesh_from_barrel(default_lens(), 64));
   expect_algorithm1_is_bilinear(random_mesh(300, 200, 32, 7));  // partial rectangles, both signs of DDC
 }
 
@@ -112,7 +104,7 @@ TEST(Mesh, ValuesOutsideTheFormatsAreRefused) {
 }
 
 TEST(Mesh, BarrelNodesAreTheExactMapping) {
-  const auto cfg = hd720();
+  const auto cfg = default_lens();
   const DisplacementMesh m = mesh_from_barrel(cfg, 64);
   EXPECT_EQ(m.cols, 20);
   EXPECT_EQ(m.rows, 12);  // 720 / 64 = 11.25: the last nodes sit below the image
@@ -127,7 +119,7 @@ TEST(Mesh, BarrelNodesAreTheExactMapping) {
 }
 
 TEST(Mesh, DefaultLensStaysInsideThe31LineBufferAndMeshErrorIsSmall) {
-  const auto cfg = hd720();
+  const auto cfg = default_lens();
   const ExactMap exact = exact_barrel_map(cfg, cfg.width, cfg.height);
   const MeshError e = mesh_error(mesh_from_barrel(cfg, 64), exact);
   EXPECT_LT(e.max_abs_dy, 12.0);  // the paper's +-12 px
@@ -138,7 +130,7 @@ TEST(Mesh, DefaultLensStaysInsideThe31LineBufferAndMeshErrorIsSmall) {
 }
 
 TEST(Mesh, ErrorDecreasesWithSmallerSquares) {
-  const auto cfg = hd720();
+  const auto cfg = default_lens();
   const ExactMap exact = exact_barrel_map(cfg, cfg.width, cfg.height);
   double prev_worst = 1e9, prev_rms = 1e9, prev_bil = 1e9;
   for (int sq : {128, 64, 32, 16}) {
