@@ -17,6 +17,10 @@ namespace lensvp::resampler {
 
 namespace {
 
+// Aligning a coefficient to s5.16 (a multiply: a left shift of a negative value is undefined in C++17).
+constexpr std::int32_t kD0Scale = 1 << (kDispFracBits - kD0FracBits);    // 2^12
+constexpr std::int32_t kDC0Scale = 1 << (kDispFracBits - kDC0FracBits);  // 2^6
+
 std::string fmt(double v) {
   std::ostringstream s;
   s << std::setprecision(6) << v;
@@ -37,7 +41,8 @@ std::int32_t quantise(double v, int bits, int frac, const char* what, int i, int
 
 // The running displacement at pixel (i, j) of a rectangle, s5.16 (the closed form of Algorithm 1).
 std::int64_t direct(const RectCoeffs& c, std::int64_t i, std::int64_t j) {
-  return (std::int64_t(c.d0) << 12) + i * (std::int64_t(c.dc0) << 6) + j * (std::int64_t(c.dr) << 6) + i * j * c.ddc;
+  return std::int64_t(c.d0) * kD0Scale + i * (std::int64_t(c.dc0) * kDC0Scale) + j * (std::int64_t(c.dr) * kDC0Scale) +
+         i * j * c.ddc;
 }
 
 RectCoeffs rect_coeffs(const DisplacementMesh& m, const std::vector<double>& nd, int i, int j, Axis a) {
@@ -204,9 +209,9 @@ void displacement_row(const DisplacementMesh& m, Axis axis, int y, std::int32_t*
   const RectCoeffs* c = m.coeffs(axis).data() + std::size_t(j) * m.cols;
   for (int i = 0; i < m.cols; ++i) {
     // Lines 2-3 and 10-11 of Algorithm 1, brought down to row jr of the rectangle.
-    std::int32_t dor = c[i].d0 << 12, dc = c[i].dc0 << 6;
+    std::int32_t dor = c[i].d0 * kD0Scale, dc = c[i].dc0 * kDC0Scale;
     for (int r = 0; r < jr; ++r) {
-      dor += c[i].dr << 6;
+      dor += c[i].dr * kDC0Scale;
       dc += c[i].ddc;
     }
     // Lines 5-9: one addition per pixel.

@@ -32,8 +32,12 @@ void read_camera(const std::string& path, cv::Mat& k, cv::Mat& dist, int& width,
     throw UsageError("--camera '" + path + "' is not an OpenCV FileStorage file (YAML, XML or JSON)");
   }
   if (!fs.isOpened()) throw UsageError("--camera '" + path + "' cannot be read as OpenCV FileStorage");
-  fs["camera_matrix"] >> k;
-  fs["distortion_coefficients"] >> dist;
+  try {
+    fs["camera_matrix"] >> k;
+    fs["distortion_coefficients"] >> dist;
+  } catch (const cv::Exception&) {
+    throw UsageError("--camera '" + path + "': camera_matrix and distortion_coefficients must be matrices");
+  }
   if (k.empty() || dist.empty())
     throw UsageError("--camera '" + path + "' needs the nodes camera_matrix (3x3) and distortion_coefficients");
   if (!size_given && !fs["image_width"].empty() && !fs["image_height"].empty()) {

@@ -102,9 +102,10 @@ TEST(FineResampler, FollowsTheDocumentedArithmeticBitForBit) {
   cv::minMaxLoc(reference(m, b, in), &lo, &hi);
   EXPECT_EQ(lo, 0);  // the clamp is exercised
   EXPECT_EQ(hi, 65535);
-  // Another bank (even taps, 32 phases) through the generic paths.
-  const FirBank b6 = make_fir_bank(6, 32, Window::hann);
+  // Other banks: even taps and 32 phases (16-bit multiply paths), 9 taps (32-bit loops only).
+  const FirBank b6 = make_fir_bank(6, 32, Window::hann), b9 = make_fir_bank(9, 16);
   EXPECT_TRUE(identical(FineResampler(m, b6).process(in), reference(m, b6, in)));
+  EXPECT_TRUE(identical(FineResampler(m, b9, ResamplerConfig{33}).process(in), reference(m, b9, in)));
 }
 
 TEST(FineResampler, ZeroDisplacementIsTheIdentity) {

@@ -31,7 +31,7 @@ DisplacementMesh random_mesh(int w, int h, int sq, unsigned seed) {
 }
 
 std::int64_t direct(const RectCoeffs& c, int i, int j) {
-  return (std::int64_t(c.d0) << 12) + std::int64_t(i) * (c.dc0 << 6) + std::int64_t(j) * (c.dr << 6) +
+  return std::int64_t(c.d0) * 4096 + std::int64_t(i) * c.dc0 * 64 + std::int64_t(j) * c.dr * 64 +
          std::int64_t(i) * j * c.ddc;
 }
 
