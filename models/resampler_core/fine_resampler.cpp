@@ -203,7 +203,8 @@ void FineResampler::vertical_row(int y, const std::uint16_t* const* rows, std::u
   const int total = mesh_.width * channels;
   const std::uint16_t* win[16];
   for (const VerticalRun& r : vruns_[std::size_t(y)]) {
-    for (int k = 0; k < T; ++k) win[k] = rows[std::clamp(r.first_row + k, 0, last_row) - first] + std::ptrdiff_t(r.begin) * channels;
+    for (int k = 0; k < T; ++k)
+      win[k] = rows[std::clamp(r.first_row + k, 0, last_row) - first] + std::ptrdiff_t(r.begin) * channels;
     int n = (r.end - r.begin) * channels;
     std::uint16_t* out = vert + std::ptrdiff_t(r.begin) * channels;
 #if defined(__SSE2__)

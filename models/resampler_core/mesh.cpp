@@ -253,7 +253,8 @@ MeshError mesh_error(const DisplacementMesh& m, const ExactMap& e) {
         return (1 - u) * (1 - v) * nd[m.node(i, j)] + u * (1 - v) * nd[m.node(i + 1, j)] +
                (1 - u) * v * nd[m.node(i, j + 1)] + u * v * nd[m.node(i + 1, j + 1)];
       };
-      r.worst_bilinear_px = std::max(r.worst_bilinear_px, std::hypot(bil(m.node_dx) - e.dx[k], bil(m.node_dy) - e.dy[k]));
+      r.worst_bilinear_px =
+          std::max(r.worst_bilinear_px, std::hypot(bil(m.node_dx) - e.dx[k], bil(m.node_dy) - e.dy[k]));
     }
   }
   r.rms_px = std::sqrt(sum2 / (double(m.width) * m.height));
