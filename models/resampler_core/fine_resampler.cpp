@@ -91,6 +91,41 @@ void vertical_run_sse2(const std::uint16_t* const* rows, const std::int16_t* c8,
   }
 }
 
+// Transpose-add: lane i = the sum of the four lanes of r[i].
+inline __m128i sum_lanes_x4(const __m128i* r) {
+  const __m128i s01 = _mm_add_epi32(_mm_unpacklo_epi32(r[0], r[1]), _mm_unpackhi_epi32(r[0], r[1]));
+  const __m128i s23 = _mm_add_epi32(_mm_unpacklo_epi32(r[2], r[3]), _mm_unpackhi_epi32(r[2], r[3]));
+  return _mm_add_epi32(_mm_unpacklo_epi64(s01, s23), _mm_unpackhi_epi64(s01, s23));
+}
+
+// One RGB-interleaved output pixel whose 8-pixel window (24 samples) lies inside the row:
+// coef24 holds, per channel, the taps at every third sample.  Writes 4 samples (the 4th is the
+// next pixel's first, written again by it) unless `last`.
+inline void horizontal_rgb_sse2(const std::uint16_t* window, const std::int16_t* coef24, std::int32_t bias,
+                                __m128i shift, bool last, std::uint16_t* out) {
+  const __m128i flip = _mm_set1_epi16(std::int16_t(0x8000));
+  __m128i a[3], r[4];
+  for (int i = 0; i < 3; ++i)
+    a[i] = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(window + 8 * i)), flip);
+  for (int ch = 0; ch < 3; ++ch) {
+    const std::int16_t* c = coef24 + 24 * ch;
+    r[ch] = _mm_add_epi32(
+        _mm_add_epi32(_mm_madd_epi16(a[0], _mm_loadu_si128(reinterpret_cast<const __m128i*>(c))),
+                      _mm_madd_epi16(a[1], _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + 8)))),
+        _mm_madd_epi16(a[2], _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + 16))));
+  }
+  r[3] = _mm_setzero_si128();
+  const __m128i v = round_clamp_x4(_mm_add_epi32(sum_lanes_x4(r), _mm_set1_epi32(bias)), shift);
+  const __m128i packed = _mm_xor_si128(_mm_packs_epi32(v, v), flip);
+  if (!last) {
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out), packed);
+  } else {
+    alignas(16) std::uint16_t tmp[8];
+    _mm_store_si128(reinterpret_cast<__m128i*>(tmp), packed);
+    std::copy_n(tmp, 3, out);
+  }
+}
+
 // Four output pixels whose 8-sample windows lie inside the row.
 inline void horizontal_x4_sse2(const std::uint16_t* vert, const std::int32_t* start, const std::uint8_t* phase,
                                const std::int16_t* coef8, const std::int32_t* bias, __m128i shift,
@@ -100,10 +135,7 @@ inline void horizontal_x4_sse2(const std::uint16_t* vert, const std::int32_t* st
   for (int i = 0; i < 4; ++i)
     r[i] = _mm_madd_epi16(_mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(vert + start[i])), flip),
                           _mm_loadu_si128(reinterpret_cast<const __m128i*>(coef8 + 8 * phase[i])));
-  // Transpose-add: lane i = the four partial sums of pixel i.
-  const __m128i s01 = _mm_add_epi32(_mm_unpacklo_epi32(r[0], r[1]), _mm_unpackhi_epi32(r[0], r[1]));
-  const __m128i s23 = _mm_add_epi32(_mm_unpacklo_epi32(r[2], r[3]), _mm_unpackhi_epi32(r[2], r[3]));
-  __m128i acc = _mm_add_epi32(_mm_unpacklo_epi64(s01, s23), _mm_unpackhi_epi64(s01, s23));
+  __m128i acc = sum_lanes_x4(r);
   acc = _mm_add_epi32(acc, _mm_setr_epi32(bias[phase[0]], bias[phase[1]], bias[phase[2]], bias[phase[3]]));
   const __m128i v = round_clamp_x4(acc, shift);
   _mm_storel_epi64(reinterpret_cast<__m128i*>(out), _mm_xor_si128(_mm_packs_epi32(v, v), flip));
@@ -178,6 +210,7 @@ void FineResampler::prepare_simd() {
 #if defined(__SSE2__)
   if (bank_.taps > 8) return;
   coef8_.assign(std::size_t(bank_.phases) * 8, 0);
+  coef24_.assign(std::size_t(bank_.phases) * 72, 0);
   bias_.assign(std::size_t(bank_.phases), 0);
   for (int p = 0; p < bank_.phases; ++p) {
     std::int64_t sum = 0, abs_sum = 0;
@@ -185,6 +218,8 @@ void FineResampler::prepare_simd() {
       const std::int32_t c = bank_.phase(p)[k];
       if (c < -32768 || c > 32767) return;
       coef8_[std::size_t(p) * 8 + std::size_t(k)] = static_cast<std::int16_t>(c);
+      for (int ch = 0; ch < 3; ++ch)
+        coef24_[std::size_t(p) * 72 + std::size_t(24 * ch + 3 * k + ch)] = static_cast<std::int16_t>(c);
       sum += c;
       abs_sum += std::abs(c);
     }
@@ -266,6 +301,19 @@ void FineResampler::horizontal_row(int y, const std::uint16_t* vert, std::uint16
     return;
   }
 #endif
+#if defined(__SSE2__)
+  if (simd_ && channels == 3) {
+    const __m128i shift = _mm_cvtsi32_si128(bank_.frac_bits);
+    for (int x = 0; x < w; ++x) {
+      if (s[x] >= 0 && s[x] + 8 <= w)
+        horizontal_rgb_sse2(vert + std::ptrdiff_t(s[x]) * 3, coef24_.data() + std::size_t(p[x]) * 72,
+                            bias_[p[x]], shift, x == w - 1, out + std::ptrdiff_t(x) * 3);
+      else
+        horizontal_pixels<0, 3>(s, p, bank_, w, 3, vert, out, x, x + 1);
+    }
+    return;
+  }
+#endif
   if (bank_.taps == 7 && channels == 1)
     horizontal_pixels<7, 1>(s, p, bank_, w, 1, vert, out, 0, w);
   else if (bank_.taps == 7 && channels == 3)
@@ -286,58 +334,38 @@ cv::Mat FineResampler::process(const cv::Mat& in) const {
     throw std::invalid_argument("FineResampler::process: image is " + std::to_string(in.cols) + "x" +
                                 std::to_string(in.rows) + ", the mesh " + std::to_string(mesh_.width) + "x" +
                                 std::to_string(mesh_.height));
-  // Per channel plane (the single-channel units are the fast ones).  Input rows are split into
-  // planes and widened into a ring of lines_needed() rows as they are first needed (the line
-  // buffer); a row's window never spans more than that, so its rows never collide.  Nothing
-  // frame-sized is allocated but the result.
-  const int w = mesh_.width, h = mesh_.height, L = lines_needed_, C = channels;
-  const std::size_t plane = std::size_t(L) * std::size_t(w);
-  std::vector<std::uint16_t> ring(plane * std::size_t(C));
+  // Input rows are widened into a ring of lines_needed() rows (interleaved channels) as they
+  // are first needed (the line buffer); a row's window never spans more than that, so its rows
+  // never collide.  Nothing frame-sized is allocated but the result.
+  const int w = mesh_.width, h = mesh_.height, L = lines_needed_, n = w * channels;
+  std::vector<std::uint16_t> ring(std::size_t(L) * std::size_t(n));
   std::vector<int> slot_row(static_cast<std::size_t>(L), -1);
-  std::vector<const std::uint16_t*> rows(std::size_t(h) * std::size_t(C));
-  std::vector<std::uint16_t> vert(static_cast<std::size_t>(w));
-  cv::Mat split_in[3], split_out[3];
-  for (int ch = 0; ch < C; ++ch) {
-    split_in[ch].create(1, w, CV_MAKETYPE(depth, 1));
-    split_out[ch].create(1, w, CV_MAKETYPE(depth, 1));
-  }
-  cv::Mat out16(1, w, CV_16UC1), out(h, w, in.type());
+  std::vector<const std::uint16_t*> rows(static_cast<std::size_t>(h));
+  std::vector<std::uint16_t> vert(static_cast<std::size_t>(n)), out_row(static_cast<std::size_t>(n));
+  cv::Mat out(h, w, in.type());
   for (int y = 0; y < h; ++y) {
     const auto [first, last] = rows_[std::size_t(y)];
     for (int r = first; r <= last; ++r) {
-      const std::size_t slot = std::size_t(r % L);
-      for (int ch = 0; ch < C; ++ch)
-        rows[std::size_t(ch) * h + std::size_t(r)] = ring.data() + std::size_t(ch) * plane + slot * std::size_t(w);
-      if (slot_row[slot] == r) continue;
-      slot_row[slot] = r;
-      if (C > 1) cv::split(in.row(r), split_in);
-      for (int ch = 0; ch < C; ++ch) {
-        const cv::Mat src = C > 1 ? split_in[ch] : in.row(r);
-        std::uint16_t* dst = ring.data() + std::size_t(ch) * plane + slot * std::size_t(w);
-        if (depth == CV_8U) {
-          const std::uint8_t* s8 = src.ptr<std::uint8_t>();
-          for (int x = 0; x < w; ++x) dst[x] = static_cast<std::uint16_t>(s8[x] << 8);
-        } else {
-          std::copy_n(src.ptr<std::uint16_t>(), w, dst);
-        }
-      }
-    }
-    for (int ch = 0; ch < C; ++ch) {
-      vertical_row(y, rows.data() + std::size_t(ch) * h + std::size_t(first), vert.data(), 1);
-      cv::Mat& dst = C > 1 ? split_out[ch] : out16;
       if (depth == CV_16U) {
-        horizontal_row(y, vert.data(), (C > 1 ? dst : out.row(y)).ptr<std::uint16_t>(), 1);
+        rows[std::size_t(r)] = in.ptr<std::uint16_t>(r);
         continue;
       }
-      horizontal_row(y, vert.data(), out16.ptr<std::uint16_t>(), 1);
-      const std::uint16_t* o = out16.ptr<std::uint16_t>();
-      std::uint8_t* d8 = (C > 1 ? split_out[ch] : out.row(y)).ptr<std::uint8_t>();
-      for (int x = 0; x < w; ++x) d8[x] = static_cast<std::uint8_t>(std::min(255, (o[x] + 128) >> 8));
+      const std::size_t slot = std::size_t(r % L);
+      std::uint16_t* dst = ring.data() + slot * std::size_t(n);
+      rows[std::size_t(r)] = dst;
+      if (slot_row[slot] == r) continue;
+      slot_row[slot] = r;
+      const std::uint8_t* src = in.ptr<std::uint8_t>(r);
+      for (int i = 0; i < n; ++i) dst[i] = static_cast<std::uint16_t>(src[i] << 8);
     }
-    if (C > 1) {
-      cv::Mat dst_row = out.row(y);
-      cv::merge(split_out, std::size_t(C), dst_row);
+    vertical_row(y, rows.data() + first, vert.data(), channels);
+    if (depth == CV_16U) {
+      horizontal_row(y, vert.data(), out.ptr<std::uint16_t>(y), channels);
+      continue;
     }
+    horizontal_row(y, vert.data(), out_row.data(), channels);
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    for (int i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(std::min(255, (out_row[std::size_t(i)] + 128) >> 8));
   }
   return out;
 }

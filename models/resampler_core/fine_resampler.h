@@ -74,6 +74,7 @@ class FineResampler {
   // The 16-bit form of the bank for the SIMD paths (same bits as the 32-bit loops).
   bool simd_ = false;
   std::vector<std::int16_t> coef8_;               // phases x 8, zero-padded
+  std::vector<std::int16_t> coef24_;              // phases x 3 channels x 24: RGB-interleaved windows
   std::vector<std::int32_t> bias_;                // per phase: 32768 * sum(c) + rounding
   void prepare_simd();
 };
