@@ -221,7 +221,7 @@ TEST(FineResampler, RgbChannelsAreIndependent) {
   }
 }
 
-TEST(FineResampler, InterleavedRowUnitsEqualThePlanarOnes) {
+TEST(FineResampler, InterleavedRowUnitsAssembledByHandAreProcess) {
   const int w = 320, h = 240;
   const FineResampler r(barrel(w, h, 0.1), make_fir_bank());
   const cv::Mat in = random_image(w, h, CV_16UC3, 7);
