@@ -102,9 +102,10 @@ TEST(FineResampler, FollowsTheDocumentedArithmeticBitForBit) {
   cv::minMaxLoc(reference(m, b, in), &lo, &hi);
   EXPECT_EQ(lo, 0);  // the clamp is exercised
   EXPECT_EQ(hi, 65535);
-  // Another bank (even taps, 32 phases) through the generic paths.
-  const FirBank b6 = make_fir_bank(6, 32, Window::hann);
+  // Other banks: even taps and 32 phases (16-bit multiply paths), 9 taps (32-bit loops only).
+  const FirBank b6 = make_fir_bank(6, 32, Window::hann), b9 = make_fir_bank(9, 16);
   EXPECT_TRUE(identical(FineResampler(m, b6).process(in), reference(m, b6, in)));
+  EXPECT_TRUE(identical(FineResampler(m, b9, ResamplerConfig{33}).process(in), reference(m, b9, in)));
 }
 
 TEST(FineResampler, ZeroDisplacementIsTheIdentity) {
@@ -171,11 +172,7 @@ TEST(FineResampler, LineBufferThatIsTooShortIsRefusedWithTheDepthNeeded) {
 }
 
 TEST(FineResampler, DefaultLensNeedsAtMost31Lines) {
-  core::CorrectionConfig cfg;
-  cfg.width = kDefaultWidth;
-  cfg.height = kDefaultHeight;
-  cfg.k = kDefaultBarrelK;
-  const FineResampler r(mesh_from_barrel(cfg, kDefaultSquare), make_fir_bank());
+  const FineResampler r(mesh_from_barrel(default_lens(), kDefaultSquare), make_fir_bank());
   EXPECT_LE(r.lines_needed(), 31);
   EXPECT_EQ(r.lines_needed(), 2 * r.max_row_reach() + 7);
   for (int y = 0; y < r.height(); ++y) {
@@ -222,6 +219,21 @@ TEST(FineResampler, RgbChannelsAreIndependent) {
     cv::merge(outs, merged);
     EXPECT_TRUE(identical(r.process(in), merged)) << type;
   }
+}
+
+TEST(FineResampler, InterleavedRowUnitsAssembledByHandAreProcess) {
+  const int w = 320, h = 240;
+  const FineResampler r(barrel(w, h, 0.1), make_fir_bank());
+  const cv::Mat in = random_image(w, h, CV_16UC3, 7);
+  std::vector<const std::uint16_t*> rows(static_cast<std::size_t>(h));
+  for (int y = 0; y < h; ++y) rows[std::size_t(y)] = in.ptr<std::uint16_t>(y);
+  cv::Mat by_rows(h, w, CV_16UC3);
+  std::vector<std::uint16_t> vert(std::size_t(w) * 3);
+  for (int y = 0; y < h; ++y) {
+    r.vertical_row(y, rows.data() + r.input_rows(y).first, vert.data(), 3);
+    r.horizontal_row(y, vert.data(), by_rows.ptr<std::uint16_t>(y), 3);
+  }
+  EXPECT_TRUE(identical(by_rows, r.process(in)));
 }
 
 TEST(FineResampler, BadFramesAreRefused) {
