@@ -11,7 +11,7 @@
 
 namespace lensvp::calib {
 
-CameraModel read_camera(const std::string& path) {
+CameraModel read_camera(const std::string& path, bool need_size) {
   if (!std::filesystem::exists(path)) throw std::invalid_argument("'" + path + "': no such file");
   cv::FileStorage fs;
   try {
@@ -28,7 +28,8 @@ CameraModel read_camera(const std::string& path) {
   try {
     need("camera_matrix") >> cam.camera_matrix;
     need("distortion_coefficients") >> cam.dist_coeffs;
-    cam.size = {int(need("image_width")), int(need("image_height"))};
+    if (need_size || !fs["image_width"].empty() || !fs["image_height"].empty())
+      cam.size = {int(need("image_width")), int(need("image_height"))};
   } catch (const cv::Exception&) {
     throw std::invalid_argument("'" + path + "': camera_matrix / distortion_coefficients are not matrices");
   }
@@ -41,7 +42,7 @@ CameraModel read_camera(const std::string& path) {
                                 " values; allowed 4, 5, 8, 12 or 14 (OpenCV's pin-hole model; not fisheye)");
   cam.dist_coeffs = cam.dist_coeffs.reshape(1, 1);
   cam.dist_coeffs.convertTo(cam.dist_coeffs, CV_64F);
-  if (cam.size.width < 2 || cam.size.height < 2)
+  if ((need_size || !cam.size.empty()) && (cam.size.width < 2 || cam.size.height < 2))
     throw std::invalid_argument("'" + path + "': image_width x image_height " + std::to_string(cam.size.width) + "x" +
                                 std::to_string(cam.size.height) + " is not an image size");
   const double fx = cam.camera_matrix.at<double>(0, 0), fy = cam.camera_matrix.at<double>(1, 1);

@@ -17,8 +17,9 @@ struct CameraModel {
 
 // Reads a cv::FileStorage file (YAML, also XML/JSON) with the nodes camera_matrix,
 // distortion_coefficients, image_width and image_height, as OpenCV's calibration sample
-// writes them.  Throws std::invalid_argument naming the file and the node.
-CameraModel read_camera(const std::string& path);
+// writes them.  Throws std::invalid_argument naming the file and the node.  Without
+// need_size the image size nodes may be absent (size stays 0x0; the caller supplies it).
+CameraModel read_camera(const std::string& path, bool need_size = true);
 void write_camera(const std::string& path, const CameraModel& cam);
 
 // The full model's correction map, output (undistorted) pixel -> distorted input pixel,

@@ -5,9 +5,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include <opencv2/core/persistence.hpp>
-
 #include "block_ram/bram_geometry.h"
+#include "calib/camera.h"
 #include "cli/commands.h"
 #include "resampler_core/fine_resampler.h"
 
@@ -21,30 +20,6 @@ struct MeshOptions {
   int square = resampler::kDefaultSquare, width = resampler::kDefaultWidth, height = resampler::kDefaultHeight;
   bool json = false, force = false;
 };
-
-// OpenCV FileStorage (YAML/XML/JSON) as cv::calibrateCamera's sample writes it.
-void read_camera(const std::string& path, cv::Mat& k, cv::Mat& dist, int& width, int& height, bool size_given) {
-  if (!std::filesystem::exists(path)) throw UsageError("--camera '" + path + "': no such file");
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception&) {
-    throw UsageError("--camera '" + path + "' is not an OpenCV FileStorage file (YAML, XML or JSON)");
-  }
-  if (!fs.isOpened()) throw UsageError("--camera '" + path + "' cannot be read as OpenCV FileStorage");
-  try {
-    fs["camera_matrix"] >> k;
-    fs["distortion_coefficients"] >> dist;
-  } catch (const cv::Exception&) {
-    throw UsageError("--camera '" + path + "': camera_matrix and distortion_coefficients must be matrices");
-  }
-  if (k.empty() || dist.empty())
-    throw UsageError("--camera '" + path + "' needs the nodes camera_matrix (3x3) and distortion_coefficients");
-  if (!size_given && !fs["image_width"].empty() && !fs["image_height"].empty()) {
-    fs["image_width"] >> width;
-    fs["image_height"] >> height;
-  }
-}
 
 }  // namespace
 
@@ -82,7 +57,15 @@ Runner add_mesh_command(CLI::App& app) {
       source = "mesh file " + o->mesh;
     } else if (!o->camera.empty()) {
       cv::Mat km, dist;
-      read_camera(o->camera, km, dist, o->width, o->height, width->count() > 0);
+      calib::CameraModel cam;
+      try {
+        cam = calib::read_camera(o->camera, /*need_size=*/false);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--camera ") + e.what());
+      }
+      km = cam.camera_matrix;
+      dist = cam.dist_coeffs;
+      if (!width->count() && !cam.size.empty()) o->width = cam.size.width, o->height = cam.size.height;
       m = resampler::mesh_from_camera(km, dist, {o->width, o->height}, o->square);
       err = resampler::mesh_error(m, resampler::exact_camera_map(km, dist, {o->width, o->height}));
       have_error = true;
