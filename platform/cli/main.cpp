@@ -1,5 +1,6 @@
 // lensvp: the virtual platform's command-line tool.  libsystemc supplies main() and calls
 // sc_main(), so this is the entry point of every sub-command.
+#include <cstdlib>
 #include <iostream>
 #include <systemc>
 #include <map>
@@ -7,7 +8,13 @@
 
 #include "cli/commands.h"
 
+// libsystemc prints its banner before sc_main runs unless this variable says DISABLE; a
+// command-line tool's stderr is for its own messages.  Set before main() (a user's own
+// setting wins).
+static const bool kQuietBanner = setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "DISABLE", 0) == 0;
+
 int sc_main(int argc, char** argv) {
+  (void)kQuietBanner;
   CLI::App app{"lensvp - virtual platform of FPGA lens-distortion correction hardware"};
   app.require_subcommand(1);
   std::map<std::string, lensvp::cli::Runner> runners;
