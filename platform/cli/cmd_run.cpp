@@ -71,6 +71,8 @@ int run_rc100(const RunOptions& o) {
     throw UsageError("'" + o.stats + "' exists; pass --force to overwrite it");
 
   sc_core::sc_report_handler::set_actions("lensvp/video_decoder", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  // The board stops itself after --frames; the kernel's "stopped by user" note says nothing.
+  sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   std::unique_ptr<platform::Rc100> board;
   try {
     board = std::make_unique<platform::Rc100>("rc100", cfg);
