@@ -48,11 +48,13 @@ sc_time SramPort::reserve(int initiator, sc_time start, std::uint64_t cycles, sc
 }
 
 FrameStore::FrameStore(sc_core::sc_module_name name, int width, int height, int channels, Clock sram_clock,
-                       SwapPolicy policy)
+                       SwapPolicy policy, std::uint64_t bank_stride)
     : sc_module(name), write_port("write_port"), read_port("read_port"), w_(width), h_(height), c_(channels),
-      clk_(sram_clock), policy_(policy) {
-  if (std::uint64_t(width) * height * channels > kBankStride)
-    throw std::invalid_argument("frame store: a frame does not fit a 1 MiB bank");
+      clk_(sram_clock), stride_(bank_stride), policy_(policy) {
+  if (std::uint64_t(width) * height * channels > bank_stride)
+    throw std::invalid_argument("frame store: a " + std::to_string(width) + "x" + std::to_string(height) + "x" +
+                                std::to_string(channels) + " frame does not fit a bank of " +
+                                std::to_string(bank_stride) + " bytes");
   for (int b = 0; b < 2; ++b) {
     banks_.emplace_back(clk_);
     banks_.back().data.assign(std::size_t(width) * height * channels, 0);
@@ -67,8 +69,8 @@ FrameStore::FrameStore(sc_core::sc_module_name name, int width, int height, int 
 
 void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& delay) {
   const std::uint64_t addr = gp.get_address();
-  const int bank = int(addr / kBankStride);
-  const std::uint64_t off = addr % kBankStride;
+  const int bank = int(addr / stride_);
+  const std::uint64_t off = addr % stride_;
   const std::uint64_t len = gp.get_data_length();
   if (bank > 1 || off + len > banks_[0].data.size()) {
     gp.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
@@ -101,20 +103,20 @@ void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& del
 
 bool FrameStore::get_dmi(tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi) {
   // Read-only DMI onto one whole bank; the user books its port cycles with reserve().
-  const int bank = int(gp.get_address() / kBankStride);
+  const int bank = int(gp.get_address() / stride_);
   if (bank > 1) return false;
   dmi.allow_read();
   dmi.set_dmi_ptr(banks_[std::size_t(bank)].data.data());
-  dmi.set_start_address(std::uint64_t(bank) * kBankStride);
-  dmi.set_end_address(std::uint64_t(bank) * kBankStride + banks_[0].data.size() - 1);
+  dmi.set_start_address(std::uint64_t(bank) * stride_);
+  dmi.set_end_address(std::uint64_t(bank) * stride_ + banks_[0].data.size() - 1);
   dmi.set_read_latency(clk_.period());
   return true;
 }
 
 unsigned FrameStore::transport_dbg(tlm::tlm_generic_payload& gp) {
   const std::uint64_t addr = gp.get_address();
-  const int bank = int(addr / kBankStride);
-  const std::uint64_t off = addr % kBankStride;
+  const int bank = int(addr / stride_);
+  const std::uint64_t off = addr % stride_;
   if (bank > 1 || off >= banks_[0].data.size()) return 0;
   const unsigned n = unsigned(std::min<std::uint64_t>(gp.get_data_length(), banks_[0].data.size() - off));
   std::uint8_t* mem = banks_[std::size_t(bank)].data.data() + off;

@@ -8,7 +8,8 @@
 //              free, and an input frame that starts meanwhile is dropped (never tears; costs
 //              dropped input frames and up to one output frame of latency).
 //
-// Bus view (both target sockets): bank b at b * kBankStride, pixel (x, y) of C bytes at
+// Bus view (both target sockets): bank b at b * bank_stride (kBankStride = 1 MiB unless the
+// board says otherwise: a 720p frame needs more), pixel (x, y) of C bytes at
 // (y * width + x) * C.  A transaction of n pixels is a burst of n SRAM cycles on that bank's
 // port; a burst that finds the port busy waits (counted as a conflict, timed).
 // The reading side uses DMI for the data and books its port cycles with reserve().
@@ -62,12 +63,14 @@ class FrameStore : public sc_core::sc_module {
   tlm_utils::simple_target_socket<FrameStore> read_port;   // display side
 
   FrameStore(sc_core::sc_module_name name, int width, int height, int channels, Clock sram_clock,
-             SwapPolicy policy);
+             SwapPolicy policy, std::uint64_t bank_stride = kBankStride);
 
   int width() const { return w_; }
   int height() const { return h_; }
   int channels() const { return c_; }
   SwapPolicy policy() const { return policy_; }
+  std::uint64_t bank_stride() const { return stride_; }
+  std::uint64_t bank_base(int bank) const { return std::uint64_t(bank) * stride_; }
   void set_policy(SwapPolicy p) { policy_ = p; }
   const std::uint8_t* bank_data(int bank) const { return banks_[std::size_t(bank)].data.data(); }
 
@@ -120,6 +123,7 @@ class FrameStore : public sc_core::sc_module {
 
   int w_, h_, c_;
   Clock clk_;
+  std::uint64_t stride_;
   SwapPolicy policy_;
   std::vector<Bank> banks_;
   int write_bank_ = 0, read_bank_ = 1;

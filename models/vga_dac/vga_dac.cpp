@@ -14,24 +14,6 @@ constexpr const char* kId = "lensvp/vga_dac";
 constexpr int kMaxReports = 10;
 }  // namespace
 
-std::uint64_t fnv1a64(const std::uint8_t* data, std::size_t n) {
-  // FNV-1a over 64-bit little-endian words (the tail zero-padded): a frame a millisecond
-  // faster than byte-wise, and as good a fingerprint for comparing frames.
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  std::size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, data + i, 8);
-    h = (h ^ w) * 0x100000001b3ull;
-  }
-  if (i < n) {
-    std::uint64_t w = 0;
-    std::memcpy(&w, data + i, n - i);
-    h = (h ^ w) * 0x100000001b3ull;
-  }
-  return h;
-}
-
 VgaDac::VgaDac(sc_core::sc_module_name name, VgaTiming timing, int channels)
     : sc_module(name), in("in"), timing_(timing), channels_(channels) {
   image_.create(timing_.v_active, timing_.h_active, CV_8UC(channels));
@@ -57,19 +39,14 @@ void VgaDac::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) 
   if (ext->mixed_source) current_.torn = true;
 
   // Underruns: pixel x is ready at first_ready + x·interval, shown at pixel_time(f, y, x).
-  // In picoseconds as doubles (sc_time is unsigned: differences may be negative here).
-  const auto ps = [](const sc_core::sc_time& t) { return t.to_seconds() * 1e12; };
-  const double lead = ps(timing_.pixel_time(ext->frame, y, 0)) - ps(ext->first_ready);
-  const double slack_step = ps(timing_.pixel_clock.period()) - ps(ext->pixel_interval);
-  std::uint64_t late = 0;
-  int first_late = -1;
-  for (int x = 0; x < timing_.h_active; ++x) {
-    if (lead + slack_step * x < -0.5) {  // ready after its display time (half a ps of rounding)
-      if (first_late < 0) first_late = x;
-      ++late;
-      std::uint8_t* px = dst + std::size_t(x) * std::size_t(channels_);
-      for (int c = 0; c < channels_; ++c) px[c] = channels_ == 3 ? (c == 1 ? 0 : 255) : 255;  // magenta
-    }
+  const LatePixels lp = late_pixels(ext->first_ready, ext->pixel_interval, timing_.pixel_time(ext->frame, y, 0),
+                                    timing_.pixel_clock.period(), timing_.h_active);
+  const std::uint64_t late = lp.count;
+  const int first_late = lp.first;
+  for (int x = first_late < 0 ? timing_.h_active : first_late; x < timing_.h_active; ++x) {
+    if (!lp.late(x)) continue;
+    std::uint8_t* px = dst + std::size_t(x) * std::size_t(channels_);
+    for (int c = 0; c < channels_; ++c) px[c] = channels_ == 3 ? (c == 1 ? 0 : 255) : 255;  // magenta
   }
   if (late) {
     current_.underruns += late;

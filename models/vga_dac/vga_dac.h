@@ -13,6 +13,8 @@
 #include <tlm_utils/simple_target_socket.h>
 #include <vector>
 
+#include "common/checksum.h"
+#include "common/late_pixels.h"
 #include "common/scanline.h"
 #include "vga_dac/vga_timing.h"
 
@@ -25,10 +27,6 @@ struct DisplayedFrame {
   int source_frame = -1;        // input frame shown (-1: none decoded yet)
   bool torn = false;            // rows of more than one input frame
 };
-
-// The checksum of displayed frames: FNV-1a 64 over the buffer's 64-bit little-endian words
-// (a short tail zero-padded to a word).
-std::uint64_t fnv1a64(const std::uint8_t* data, std::size_t n);
 
 class VgaDac : public sc_core::sc_module {
  public:

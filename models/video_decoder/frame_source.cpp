@@ -15,7 +15,8 @@ cv::Rect capture_window(int width, int height) {
   return {(kPalActiveWidth - width) / 2, (kPalActiveHeight - height) / 2, width, height};
 }
 
-FrameSource::FrameSource(const std::string& spec) : spec_(spec) {
+FrameSource::FrameSource(const std::string& spec, cv::Size raster, double display_aspect)
+    : spec_(spec), raster_(raster), display_aspect_(display_aspect) {
   if (spec.empty() || spec == "@pattern") {
     description_ = "built-in test pattern (moving marker)";
     return;
@@ -23,7 +24,7 @@ FrameSource::FrameSource(const std::string& spec) : spec_(spec) {
   if (!std::filesystem::exists(spec)) throw std::invalid_argument("input '" + spec + "': no such file");
   cv::Mat img = cv::imread(spec, cv::IMREAD_COLOR);
   if (!img.empty()) {
-    still_ = fit_to_pal(img);
+    still_ = fit_to_raster(img);
     description_ = "image " + spec + " (" + std::to_string(img.cols) + "x" + std::to_string(img.rows) + ")";
     return;
   }
@@ -35,27 +36,27 @@ FrameSource::FrameSource(const std::string& spec) : spec_(spec) {
   description_ = "video " + spec + " (" + std::to_string(first.cols) + "x" + std::to_string(first.rows) + ")";
 }
 
-cv::Mat FrameSource::fit_to_pal(const cv::Mat& picture) const {
+cv::Mat FrameSource::fit_to_raster(const cv::Mat& picture) const {
   cv::Mat bgr;
   if (picture.channels() == 1) cv::cvtColor(picture, bgr, cv::COLOR_GRAY2BGR);
   else if (picture.channels() == 4) cv::cvtColor(picture, bgr, cv::COLOR_BGRA2BGR);
   else bgr = picture;
-  // Display aspect 4:3 fills the raster; square-pixel pictures keep their shape.
-  const double raster_aspect = 4.0 / 3.0, aspect = double(bgr.cols) / bgr.rows;
-  int w = kPalActiveWidth, h = kPalActiveHeight;
-  if (aspect > raster_aspect) h = int(std::lround(kPalActiveHeight * raster_aspect / aspect));
-  else w = int(std::lround(kPalActiveWidth * aspect / raster_aspect));
+  // The raster's display aspect fills it; square-pixel pictures keep their shape.
+  const double raster_aspect = display_aspect_, aspect = double(bgr.cols) / bgr.rows;
+  int w = raster_.width, h = raster_.height;
+  if (aspect > raster_aspect) h = int(std::lround(raster_.height * raster_aspect / aspect));
+  else w = int(std::lround(raster_.width * aspect / raster_aspect));
   cv::Mat scaled;
   cv::resize(bgr, scaled, {w, h}, 0, 0, w < bgr.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
-  cv::Mat out(kPalActiveHeight, kPalActiveWidth, CV_8UC3, cv::Scalar::all(0));
-  scaled.copyTo(out(cv::Rect((kPalActiveWidth - w) / 2, (kPalActiveHeight - h) / 2, w, h)));
+  cv::Mat out(raster_, CV_8UC3, cv::Scalar::all(0));
+  scaled.copyTo(out(cv::Rect((raster_.width - w) / 2, (raster_.height - h) / 2, w, h)));
   return out;
 }
 
-cv::Mat FrameSource::pal_frame(int n) {
+cv::Mat FrameSource::frame(int n) {
   if (!still_.empty()) return still_;
   if (!video_) {  // the pattern: the still part drawn once, the marker per frame
-    if (pattern_.empty()) pattern_ = core::test_pattern_still(kPalActiveWidth, kPalActiveHeight);
+    if (pattern_.empty()) pattern_ = core::test_pattern_still(raster_.width, raster_.height);
     cv::Mat f = pattern_.clone();
     core::draw_frame_marker(f, n);
     return f;
@@ -66,7 +67,7 @@ cv::Mat FrameSource::pal_frame(int n) {
     if (!video_->read(f) || f.empty()) throw std::runtime_error("input '" + spec_ + "': video stopped decoding");
   }
   ++video_frames_read_;
-  return fit_to_pal(f);
+  return fit_to_raster(f);
 }
 
 }  // namespace lensvp::models

@@ -4,6 +4,8 @@
 // framing a scene would: scaled to fill the 4:3 raster, keeping the picture's display aspect
 // (pillar- or letterboxed in black when it is not 4:3; PAL pixels are 16:15, so a 4:3
 // picture fills 720x576 exactly).  Grey input is shown as colour with R = G = B.
+// Other rasters (the 720p camera: 1280x720, square pixels, 16:9) pass their active size and
+// display aspect; the fitting is the same.
 #pragma once
 
 #include <memory>
@@ -20,16 +22,21 @@ class FrameSource {
  public:
   // "" or "@pattern": the test pattern; else an image or a video file.  Throws
   // std::invalid_argument naming the file when it cannot be opened or decoded.
-  explicit FrameSource(const std::string& spec);
+  explicit FrameSource(const std::string& spec, cv::Size raster = {kPalActiveWidth, kPalActiveHeight},
+                       double display_aspect = 4.0 / 3.0);
 
-  // Input frame n as the decoder digitises it: 720x576, 8-bit BGR.
-  cv::Mat pal_frame(int n);
+  // Input frame n as the camera delivers it: raster-sized (720x576 by default), 8-bit BGR.
+  cv::Mat frame(int n);
+  cv::Mat pal_frame(int n) { return frame(n); }
+  cv::Size raster() const { return raster_; }
   std::string describe() const { return description_; }
 
  private:
-  cv::Mat fit_to_pal(const cv::Mat& picture) const;
+  cv::Mat fit_to_raster(const cv::Mat& picture) const;
 
   std::string spec_, description_;
+  cv::Size raster_;
+  double display_aspect_;
   cv::Mat still_;    // image file, fitted once
   cv::Mat pattern_;  // the test pattern's still part
   std::unique_ptr<cv::VideoCapture> video_;
