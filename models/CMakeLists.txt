@@ -12,6 +12,13 @@ add_library(lensvp_models STATIC
   video_decoder/video_decoder.cpp
   vga_dac/vga_dac.cpp
   distortion_pipeline/distortion_unit.cpp
-  interp_cache/interp_unit.cpp)
+  interp_cache/interp_unit.cpp
+  hd_source/hd_source.cpp
+  hd_sink/hd_sink.cpp
+  line_buffer/line_buffer.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
 target_link_libraries(lensvp_models PUBLIC lensvp_core PkgConfig::SYSTEMC)
+
+# The fine-resampling unit (wraps the resampler core; used by the hd720 board).
+add_library(lensvp_resampling_unit STATIC resampling_unit/resampling_unit.cpp)
+target_link_libraries(lensvp_resampling_unit PUBLIC lensvp_models lensvp_resampler_core)

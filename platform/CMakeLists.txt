@@ -3,8 +3,12 @@ add_library(lensvp_rc100 STATIC rc100/rc100.cpp rc100/boot_master.cpp rc100/fw_c
 target_include_directories(lensvp_rc100 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp_rc100 PUBLIC lensvp_models lensvp_fw)
 
+add_library(lensvp_hd720 STATIC hd720/hd720.cpp)
+target_include_directories(lensvp_hd720 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lensvp_hd720 PUBLIC lensvp_resampling_unit)
+
 # The simulator's entry point: the `lensvp` command.
-add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/image_io.cpp)
+add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/cmd_run_hd720.cpp cli/image_io.cpp)
 target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lensvp PRIVATE lensvp_rc100 CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(lensvp PRIVATE lensvp_rc100 lensvp_hd720 CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(lensvp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

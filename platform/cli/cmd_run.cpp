@@ -11,28 +11,13 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/run_options.h"
 #include "cli/stats_json.h"
 #include "rc100/rc100.h"
 
 namespace lensvp::cli {
 
 namespace {
-
-struct RunOptions {
-  std::string platform = "rc100", input, centre, interp = "cache1", swap = "immediate", out, stats, norm = "corner";
-  int frames = 60;
-  double k = 0.3, clock_mhz = 25.175;
-  bool force = false, quiet = false;
-  bool firmware = false;  // boot with the firmware on the CPU model
-  std::string keys, trace_bus;
-  double k_step = 0.05;
-};
-
-std::string hex64(std::uint64_t v) {
-  std::ostringstream s;
-  s << std::hex << std::setw(16) << std::setfill('0') << v;
-  return s.str();
-}
 
 int run_rc100(const RunOptions& o) {
   platform::Rc100Config cfg;
@@ -191,7 +176,8 @@ int run_rc100(const RunOptions& o) {
 Runner add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "simulate a whole platform");
   auto o = std::make_shared<RunOptions>();
-  cmd->add_option("--platform", o->platform, "board to simulate: rc100")->check(CLI::IsMember({"rc100"}))->capture_default_str();
+  cmd->add_option("--platform", o->platform, "board to simulate: rc100 | hd720")
+      ->check(CLI::IsMember({"rc100", "hd720"}))->capture_default_str();
   cmd->add_option("--input", o->input, "image or video file (default: built-in test pattern)");
   cmd->add_option("--frames", o->frames, "output frames to simulate")->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("--k", o->k, "normalised distortion parameter k")->capture_default_str();
@@ -209,9 +195,23 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--keys", o->keys, "keyboard script: 'time_ms key' lines, keys + and - step k (with --firmware)");
   cmd->add_option("--k-step", o->k_step, "k change per key press (with --firmware)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--trace-bus", o->trace_bus, "log the firmware's bus accesses with simulated times to FILE ('-': stderr)");
+  auto* fps = cmd->add_option("--fps", o->fps, "hd720: source and sink frame rate, 50 | 60 (default 50)")
+                  ->check(CLI::IsMember({50, 60}));
+  auto* mesh = cmd->add_option("--mesh", o->mesh, "hd720: displacement mesh file instead of the barrel model");
+  auto* lines = cmd->add_option("--line-buffer", o->line_buffer, "hd720: line-buffer depth, lines")
+                    ->check(CLI::Range(1, 1024))->capture_default_str();
   cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar");
-  return [o] { return run_rc100(*o); };
+  auto* k = cmd->get_option("--k");
+  auto* clock = cmd->get_option("--clock-mhz");
+  return [o, k, clock, fps, mesh, lines] {
+    o->k_given = k->count() > 0;
+    o->clock_given = clock->count() > 0;
+    if (o->platform == "hd720") return run_hd720(*o);
+    if (fps->count() || mesh->count() || lines->count())
+      throw UsageError("--fps, --mesh and --line-buffer are options of --platform hd720");
+    return run_rc100(*o);
+  };
 }
 
 }  // namespace lensvp::cli

@@ -1,0 +1,56 @@
+// 720p output (SMPTE 296M, 74.25 MHz): takes one sample per clock in the active area
+// (Hd720Timing).  Scanlines arrive as TLM writes (data = 1280 BGR pixels, 8 bits a sample;
+// ScanlineExt says when pixel 0 is ready and how fast the rest follow).  A pixel not ready by
+// its display time is an underrun: counted, reported with where it happened (first few), and
+// shown in magenta.  Completed frames get a checksum (fnv1a64) and, if an output directory
+// is set, are written as PNG.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <opencv2/core.hpp>
+#include <string>
+#include <tlm>
+#include <tlm_utils/simple_target_socket.h>
+#include <vector>
+
+#include "common/hd720_timing.h"
+#include "common/scanline.h"
+#include "vga_dac/vga_dac.h"  // DisplayedFrame
+
+namespace lensvp::models {
+
+class HdSink : public sc_core::sc_module {
+ public:
+  static constexpr int kChannels = 3;
+  static constexpr int kMaxReports = 10;
+
+  tlm_utils::simple_target_socket<HdSink> in;
+
+  HdSink(sc_core::sc_module_name name, Hd720Timing timing);
+
+  const Hd720Timing& timing() const { return timing_; }
+  void set_output_dir(const std::string& dir) { out_dir_ = dir; }
+  std::function<void(const DisplayedFrame&)> on_frame;
+  // Ends frame f: rows that never arrived count as underruns.  Called by the scan master.
+  void end_frame(int f);
+
+  const std::vector<DisplayedFrame>& frames() const { return frames_; }
+  const cv::Mat& last_image() const { return image_; }
+  std::uint64_t underruns() const { return underruns_; }
+
+ private:
+  void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
+
+  Hd720Timing timing_;
+  cv::Mat image_;
+  std::vector<std::uint8_t> row_seen_;
+  DisplayedFrame current_;
+  std::vector<int> sources_;
+  std::vector<DisplayedFrame> frames_;
+  std::uint64_t underruns_ = 0;
+  int reports_ = 0;
+  std::string out_dir_;
+};
+
+}  // namespace lensvp::models

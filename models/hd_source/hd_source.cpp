@@ -1,0 +1,63 @@
+#include "hd_source/hd_source.h"
+
+#include <cstring>
+#include <sstream>
+
+namespace lensvp::models {
+
+using sc_core::sc_time;
+
+HdSource::HdSource(sc_core::sc_module_name name, std::shared_ptr<FrameSource> source, FrameStore& store,
+                   Hd720Timing timing, sc_time phase)
+    : sc_module(name), out("out"), source_(std::move(source)), store_(store), timing_(timing), phase_(phase) {
+  if (store.width() != timing.h_active || store.height() != timing.v_active || store.channels() != 3)
+    throw std::invalid_argument("720p source: the frame store must hold 1280x720 BGR frames");
+  if (source_->raster() != cv::Size(timing.h_active, timing.v_active))
+    throw std::invalid_argument("720p source: the frame source must deliver 1280x720 frames");
+  SC_HAS_PROCESS(HdSource);
+  SC_THREAD(capture);
+}
+
+void HdSource::capture() {
+  const int w = store_.width(), h = store_.height(), c = store_.channels();
+  const std::size_t row_bytes = std::size_t(w) * std::size_t(c);
+  tlm::tlm_generic_payload gp;
+  for (int n = 0;; ++n) {
+    // The bank is chosen when the frame's first row arrives.
+    qk_.set(row_arrival(n, 0) - sc_core::sc_time_stamp());
+    qk_.sync();
+    const int bank = store_.free_bank();
+    if (bank < 0) {
+      ++frames_dropped_;
+      std::ostringstream m;
+      m << "input frame " << n << " dropped: no free frame-store bank (vsync policy)";
+      SC_REPORT_INFO("lensvp/hd_source", m.str().c_str());
+      continue;
+    }
+    cv::Mat frame = source_->frame(n);
+    store_.begin_input_frame(n);
+    sc_time last;
+    for (int y = 0; y < h; ++y) {
+      sc_time delay = row_arrival(n, y) - sc_core::sc_time_stamp();
+      gp.set_command(tlm::TLM_WRITE_COMMAND);
+      gp.set_address(store_.bank_base(bank) + std::uint64_t(y) * row_bytes);
+      gp.set_data_ptr(frame.ptr<std::uint8_t>(y));
+      gp.set_data_length(unsigned(row_bytes));
+      gp.set_streaming_width(unsigned(row_bytes));
+      gp.set_byte_enable_ptr(nullptr);
+      gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+      out->b_transport(gp, delay);
+      if (!gp.is_response_ok()) SC_REPORT_ERROR("lensvp/hd_source", "frame-store write failed");
+      last = sc_core::sc_time_stamp() + delay;
+      qk_.set(delay);
+      if (qk_.need_sync()) qk_.sync();
+    }
+    qk_.set(last - sc_core::sc_time_stamp());
+    qk_.sync();  // end of frame is an event others see at its time
+    store_.end_input_frame(n, last);
+    ++frames_written_;
+    if (on_frame_end) on_frame_end(n, last);
+  }
+}
+
+}  // namespace lensvp::models

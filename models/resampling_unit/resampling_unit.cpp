@@ -1,0 +1,190 @@
+#include "resampling_unit/resampling_unit.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace lensvp::models {
+
+using sc_core::sc_time;
+
+namespace {
+constexpr const char* kId = "lensvp/resampling_unit";
+int ceil_div(int a, int b) { return (a + b - 1) / b; }
+}  // namespace
+
+int UnitDatapath::initiation_interval() const {
+  if (taps < 1 || max_shift < 1 || read_ports < 1 || v_multipliers < 1 || h_multipliers < 1)
+    throw std::invalid_argument("resampling unit: taps, shift, ports and multipliers must be >= 1");
+  // Per output pixel: max_shift reads of every line-buffer memory, max_shift·taps vertical and
+  // taps horizontal multiplications per channel.
+  return std::max({ceil_div(max_shift, read_ports), ceil_div(max_shift * taps, v_multipliers),
+                   ceil_div(taps, h_multipliers)});
+}
+
+int UnitDatapath::fir_stages() const {
+  int tree = 0;
+  while ((1 << tree) < taps) ++tree;  // adder tree over the taps' products
+  return 1 + tree + 1;                // multiply, add, round and clamp
+}
+
+ResamplingUnit::ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapath,
+                               std::shared_ptr<const resampler::FineResampler> core, FrameStore& store,
+                               LineBuffer& buffer, HdSink& sink, int frames)
+    : sc_module(name), frame_read("frame_read"), fill("fill"), buffer_read("buffer_read"), pixels_out("pixels_out"),
+      dp_(datapath), core_(std::move(core)), store_(store), buffer_(buffer), sink_(sink), frames_(frames) {
+  const int w = core_->width(), h = core_->height();
+  const LineBufferGeometry& g = buffer.geometry();
+  if (w != store.width() || h != store.height() || w != sink.timing().h_active || h != sink.timing().v_active ||
+      store.channels() != kChannels)
+    throw std::invalid_argument("resampling unit: mesh, frame store and sink rasters differ");
+  if (g.width != w || g.channels != kChannels || g.taps != core_->bank().taps || dp_.taps != core_->bank().taps)
+    throw std::invalid_argument("resampling unit: the line buffer does not match the mesh width and filter taps");
+  if (core_->lines_needed() > g.lines)
+    throw std::invalid_argument("resampling unit: the mesh needs " + std::to_string(core_->lines_needed()) +
+                                " buffer lines, the line buffer holds " + std::to_string(g.lines));
+  dp_.initiation_interval();  // validates
+  for (int y = 0; y < h; ++y) lead_lines_ = std::max(lead_lines_, core_->input_rows(y).second - y);
+  const std::size_t n = std::size_t(w) * kChannels;
+  line8_.resize(n);
+  line16_.resize(n);
+  vert_.resize(n);
+  out16_.resize(n);
+  out8_.resize(n);
+  SC_HAS_PROCESS(ResamplingUnit);
+  SC_THREAD(scan);
+}
+
+sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {
+  const Clock& clk = dp_.clock;
+  const int w = core_->width();
+  const int bank = store_.bank_for_line(earliest);  // the immediate policy swaps between rows
+  // One row from the frame store: a read burst of w pixels on the bank's SRAM port.
+  tlm::tlm_generic_payload gp;
+  gp.set_command(tlm::TLM_READ_COMMAND);
+  gp.set_address(store_.bank_base(bank) + std::uint64_t(r) * line8_.size());
+  gp.set_data_ptr(line8_.data());
+  gp.set_data_length(unsigned(line8_.size()));
+  gp.set_streaming_width(unsigned(line8_.size()));
+  gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  sc_time delay = rel(earliest);
+  frame_read->b_transport(gp, delay);
+  if (!gp.is_response_ok()) SC_REPORT_ERROR(kId, "frame-store read failed");
+  const sc_time sram_end = sc_core::sc_time_stamp() + delay;
+  // Into the 16-bit datapath as the core takes 8-bit samples (v << 8), streamed into port B
+  // one clock behind the SRAM.
+  {
+    const std::uint8_t* in = line8_.data();  // (locals: the compiler vectorises what it cannot alias)
+    std::uint16_t* out = line16_.data();
+    for (std::size_t i = 0, n = line8_.size(); i < n; ++i) out[i] = std::uint16_t(in[i] << 8);
+  }
+  buffer_.set_fill_frame(store_.row_frame(bank, r));
+  gp.set_command(tlm::TLM_WRITE_COMMAND);
+  gp.set_address(std::uint64_t(r) * buffer_.row_bytes());
+  gp.set_data_ptr(reinterpret_cast<unsigned char*>(line16_.data()));
+  gp.set_data_length(unsigned(buffer_.row_bytes()));
+  gp.set_streaming_width(unsigned(buffer_.row_bytes()));
+  gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  delay = rel(sram_end - clk.cycles(std::uint64_t(w)) + clk.period());
+  fill->b_transport(gp, delay);
+  if (!gp.is_response_ok()) SC_REPORT_ERROR(kId, "line-buffer fill failed");
+  return sc_core::sc_time_stamp() + delay;
+}
+
+void ResamplingUnit::scan() {
+  const Hd720Timing& t = sink_.timing();
+  const Clock& clk = dp_.clock;
+  const int w = core_->width(), h = core_->height(), ii = dp_.initiation_interval(), lat = dp_.latency_clocks();
+  const int capacity = buffer_.geometry().capacity();
+  {
+    tlm::tlm_generic_payload gp;
+    tlm::tlm_dmi dmi;
+    gp.set_command(tlm::TLM_READ_COMMAND);
+    gp.set_address(0);
+    if (!buffer_read->get_direct_mem_ptr(gp, dmi) || !dmi.is_read_allowed())
+      SC_REPORT_FATAL(kId, "line buffer refused DMI");
+    lb_ = reinterpret_cast<const std::uint16_t*>(dmi.get_dmi_ptr());
+  }
+  const sc_time row_time = clk.cycles(std::uint64_t(w) * std::uint64_t(ii));
+  // The clock every row needs: its last pixel by its display time, and a row per line period.
+  required_mhz_ = std::max(double(lat + (w - 1) * ii) /
+                               (t.pixel_time(0, 0, w - 1) - t.line_start(0, 0)).to_seconds() / 1e6,
+                           double(w) * ii / t.line_period().to_seconds() / 1e6);
+
+  tlm::tlm_generic_payload gp;
+  for (int f = 0; f < frames_; ++f) {
+    const sc_time vsync = t.frame_start(f);
+    qk_.set(rel(vsync));
+    qk_.sync();
+    store_.begin_output_frame(vsync);
+    buffer_.clear();
+    max_frame_cycles_ = std::max(max_frame_cycles_, frame_cycles_);
+    frame_cycles_ = 0;
+    sc_time unit_free = vsync, fill_free = vsync, filled = vsync;
+    int next_row = 0, prev_first = 0;
+    for (int y = 0; y < h; ++y) {
+      const auto [first, last] = core_->input_rows(y);
+      // Fills run beside the previous row's processing unless they overwrite a row it reads.
+      for (; next_row <= last; ++next_row) {
+        const int overwritten = next_row - capacity;
+        const bool in_use = overwritten >= 0 && overwritten >= prev_first;
+        fill_free = filled = fill_row(next_row, in_use ? std::max(fill_free, unit_free) : fill_free);
+      }
+      const sc_time trigger = std::max(t.line_start(f, y), unit_free);
+      const sc_time start = std::max(trigger, filled);
+      if (start > trigger && y > 0) fill_wait_cycles_ += clk.cycles_in(start - trigger);
+      frame_cycles_ += std::uint64_t(w) * std::uint64_t(ii) + (y > 0 ? clk.cycles_in(start - trigger) : 0);
+
+      // The pixels: the core's vertical then horizontal unit on the line buffer's rows.
+      rows_.clear();
+      for (int r = first; r <= last; ++r) {
+        if (!buffer_.holds(r)) SC_REPORT_FATAL(kId, "line buffer no longer holds a row the unit reads");
+        rows_.push_back(lb_ + buffer_.geometry().row_offset(r));
+      }
+      core_->vertical_row(y, rows_.data(), vert_.data(), kChannels);
+      core_->horizontal_row(y, vert_.data(), out16_.data(), kChannels);
+      // Out of the 16-bit datapath as the core gives 8-bit samples: min(255, (s + 128) >> 8).
+      {
+        const std::uint16_t* in = out16_.data();
+        std::uint8_t* out = out8_.data();
+        for (std::size_t i = 0, n = out16_.size(); i < n; ++i) out[i] = std::uint8_t(std::min(255, (int(in[i]) + 128) >> 8));
+      }
+      buffer_.account_reads(std::uint64_t(w) * std::uint64_t(dp_.taps) * kChannels);
+
+      ScanlineExt ext;
+      ext.frame = f;
+      ext.row = y;
+      ext.start = t.line_start(f, y);
+      ext.first_ready = start + clk.cycles(std::uint64_t(lat));
+      ext.pixel_interval = clk.cycles(std::uint64_t(ii));
+      ext.source_frame = buffer_.row_frame(first);
+      for (int r = first + 1; r <= last; ++r)
+        if (buffer_.row_frame(r) != ext.source_frame) ext.mixed_source = true;
+      gp.set_command(tlm::TLM_WRITE_COMMAND);
+      gp.set_address(std::uint64_t(y));
+      gp.set_data_ptr(out8_.data());
+      gp.set_data_length(unsigned(out8_.size()));
+      gp.set_streaming_width(unsigned(out8_.size()));
+      gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+      gp.set_extension(&ext);
+      sc_time delay = rel(start);
+      pixels_out->b_transport(gp, delay);
+      gp.clear_extension(&ext);
+      if (!gp.is_response_ok()) SC_REPORT_ERROR(kId, "sink refused a scanline");
+      ++rows_out_;
+      unit_free = start + row_time;
+      prev_first = first;
+      qk_.set(rel(start));
+      if (qk_.need_sync()) qk_.sync();
+    }
+    // The frame ends when its last pixel is displayed.
+    qk_.set(rel(t.pixel_time(f, h - 1, w - 1) + t.pixel_clock.period()));
+    qk_.sync();
+    sink_.end_frame(f);
+    ++frames_run_;
+    if (on_frame_done) on_frame_done(f);
+  }
+  sc_core::sc_stop();
+}
+
+}  // namespace lensvp::models

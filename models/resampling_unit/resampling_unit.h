@@ -1,0 +1,126 @@
+// The fine resampling unit of Přibyl & Zemčík (2010, §4, Fig. 3 and 4) as a SystemC module:
+// the line-buffer fill, the two displacement units (vertical, horizontal: Algorithm 1, one
+// addition a pixel) and the vertical and horizontal FIR resampling units.  The pixels are the
+// core's (resampler::FineResampler::vertical_row / horizontal_row: same bits, no second copy
+// of the arithmetic); this module gives them ports and time, and is the scan master of the
+// output: for every output row it starts at the row's horizontal blanking on the sink's raster.
+//
+// Per output row y (unit clock cycles):
+//   fill        the input rows up to input_rows(y).last not yet in the line buffer: each a
+//               TLM read burst of one row from the frame store's read bank (one pixel a clock
+//               on the bank's SRAM port, booked against the source's writes) streamed into
+//               the line buffer's port B (+1 clock).  A fill that would overwrite a row the
+//               unit is still reading waits for the end of that row.
+//   start       max(row's h-blank on the sink raster, unit free, its rows filled)
+//   row         width · II clocks; pixel x is ready at start + latency + x·II.
+// II, the initiation interval (clocks per output pixel), comes from the datapath's resources:
+// the horizontal unit's shift register takes 0, 1 or 2 intermediate samples per output pixel
+// (the paper: "shift factor 0, 1 or 2"), so the vertical unit must be able to deliver
+// max_shift samples per output pixel; each needs one read of every line-buffer memory (port A;
+// port B is the fill's) and `taps` multiplications per channel:
+//   II = max(ceil(max_shift / read_ports), ceil(max_shift·taps / v_multipliers),
+//            ceil(taps / h_multipliers))                        = 2 with the paper's unit.
+// latency = displacement (2: accumulate, split integer part / phase) + line-buffer read (1)
+//           + vertical FIR (multiply, ceil(log2 taps) adder stages, round/clamp)
+//           + shift register (1) + horizontal FIR (as vertical).
+// The unit restarts at every vsync (the line buffer is refilled; lag never carries into the
+// next frame).  Data: the frame store holds 8-bit BGR; the fill widens to the 16-bit datapath
+// as the core does (v << 8) and the output is narrowed as the core does (min(255, (s+128) >> 8)).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/tlm_quantumkeeper.h>
+#include <vector>
+
+#include "common/clock.h"
+#include "common/scanline.h"
+#include "frame_store/frame_store.h"
+#include "hd_sink/hd_sink.h"
+#include "line_buffer/line_buffer.h"
+#include "resampler_core/fine_resampler.h"
+
+namespace lensvp::models {
+
+// The unit's datapath resources and the clock they run at.
+struct UnitDatapath {
+  Clock clock{"unit", 105.0};
+  int taps = 7;
+  int max_shift = 2;      // intermediate samples the horizontal shift register may take per output pixel
+  int read_ports = 1;     // line-buffer ports per memory the vertical unit reads on (port B fills)
+  int v_multipliers = 7;  // multipliers of the vertical FIR, per channel
+  int h_multipliers = 7;  // multipliers of the horizontal FIR, per channel
+
+  static constexpr int kDisplacementStages = 2;  // D += DC; split D into integer part and phase
+  static constexpr int kLineBufferRead = 1;      // synchronous block-RAM read
+  static constexpr int kShiftRegister = 1;       // between the vertical and horizontal units
+
+  // Clocks per output pixel, from the resources above (ceil of accesses / ports).
+  int initiation_interval() const;
+  // Pipeline stages of one FIR: multiply, adder tree, round and clamp.
+  int fir_stages() const;
+  // Clocks from the first displacement of a row to its first output pixel.
+  int latency_clocks() const { return kDisplacementStages + kLineBufferRead + fir_stages() + kShiftRegister + fir_stages(); }
+  // Output pixels a second the unit delivers.
+  double pixel_rate() const { return clock.mhz * 1e6 / initiation_interval(); }
+};
+
+class ResamplingUnit : public sc_core::sc_module {
+ public:
+  static constexpr int kChannels = 3;
+
+  tlm_utils::simple_initiator_socket<ResamplingUnit> frame_read;  // frame store read port
+  tlm_utils::simple_initiator_socket<ResamplingUnit> fill;        // line buffer port B
+  tlm_utils::simple_initiator_socket<ResamplingUnit> buffer_read; // line buffer port A (DMI)
+  tlm_utils::simple_initiator_socket<ResamplingUnit> pixels_out;  // to the sink
+
+  ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapath,
+                 std::shared_ptr<const resampler::FineResampler> core, FrameStore& store, LineBuffer& buffer,
+                 HdSink& sink, int frames);
+
+  const UnitDatapath& datapath() const { return dp_; }
+  const resampler::FineResampler& core() const { return *core_; }
+  // Called after each output frame (progress display).
+  std::function<void(int frame)> on_frame_done;
+
+  int frames_run() const { return frames_run_; }
+  // Input lines the unit must have in the line buffer beyond its output row before it starts
+  // the row (the worst row): the unit's input-to-output latency in lines.
+  int lead_lines() const { return lead_lines_; }
+  // The clock at which every pixel of the worst row is ready by its display time and no row
+  // takes longer than a line period.
+  double required_clock_mhz() const { return required_mhz_; }
+  // Busiest frame's unit cycles (rows + waits for the fill), the frame in progress included.
+  std::uint64_t max_frame_cycles() const { return std::max(max_frame_cycles_, frame_cycles_); }
+  std::uint64_t fill_wait_cycles() const { return fill_wait_cycles_; }
+  std::uint64_t rows_out() const { return rows_out_; }
+
+ private:
+  void scan();
+  // Loads input row r into the line buffer, starting no earlier than `earliest`; returns when
+  // it is in.
+  sc_core::sc_time fill_row(int r, sc_core::sc_time earliest);
+  sc_core::sc_time rel(const sc_core::sc_time& t) const {
+    return t > sc_core::sc_time_stamp() ? t - sc_core::sc_time_stamp() : sc_core::SC_ZERO_TIME;
+  }
+
+  UnitDatapath dp_;
+  std::shared_ptr<const resampler::FineResampler> core_;
+  FrameStore& store_;
+  LineBuffer& buffer_;
+  HdSink& sink_;
+  int frames_;
+  tlm_utils::tlm_quantumkeeper qk_;
+  const std::uint16_t* lb_ = nullptr;  // line buffer storage (DMI)
+  std::vector<std::uint8_t> line8_;
+  std::vector<std::uint16_t> line16_, vert_, out16_;
+  std::vector<std::uint8_t> out8_;
+  std::vector<const std::uint16_t*> rows_;
+  int lead_lines_ = 0, frames_run_ = 0;
+  double required_mhz_ = 0;
+  std::uint64_t frame_cycles_ = 0, max_frame_cycles_ = 0, fill_wait_cycles_ = 0, rows_out_ = 0;
+};
+
+}  // namespace lensvp::models

@@ -1,0 +1,206 @@
+// lensvp run --platform hd720 [...]: the 720p fine-resampling board, simulated.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "cli/run_options.h"
+#include "hd720/hd720.h"
+#include "line_buffer/line_buffer.h"
+
+namespace lensvp::cli {
+
+namespace {
+
+platform::Hd720Config hd720_config(const RunOptions& o) {
+  if (o.firmware || !o.keys.empty() || !o.trace_bus.empty())
+    throw UsageError("--firmware, --keys and --trace-bus are options of --platform rc100");
+  platform::Hd720Config c;
+  c.input = o.input;
+  c.frames = o.frames;
+  c.fps = o.fps ? o.fps : 50;
+  c.mesh_file = o.mesh;
+  if (!o.mesh.empty() && (o.k_given || !o.centre.empty()))
+    throw UsageError("--mesh describes the lens: give it without --k / --centre");
+  if (o.k_given) c.k = o.k;
+  if (!o.centre.empty()) std::tie(c.centre_x, c.centre_y) = parse_centre(o.centre);
+  if (o.clock_given) c.clock_mhz = o.clock_mhz;
+  c.line_buffer_lines = o.line_buffer;
+  c.swap = models::swap_policy_from_string(o.swap);
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    if (!o.force && std::filesystem::exists(o.out + "/frame_00000.png"))
+      throw UsageError("'" + o.out + "' already holds frames; pass --force to overwrite them");
+    c.out_dir = o.out;
+  }
+  if (!o.stats.empty() && !o.force && std::filesystem::exists(o.stats))
+    throw UsageError("'" + o.stats + "' exists; pass --force to overwrite it");
+  return c;
+}
+
+// The paper's configuration (Table 2: 256x1024 grey, 31 lines, 64-px squares, 7 taps x 16
+// phases) costed the way this board is: line buffer + both mesh memories + both FIR banks.
+nlohmann::json paper_configuration(const models::BramDevice& dev) {
+  models::LineBufferGeometry g;
+  g.width = 256;
+  g.lines = 31;
+  g.channels = 1;
+  const int buffer = g.blocks(dev);
+  const int mesh = 2 * models::blocks_for(dev, (256 / 64) * (1024 / 64), resampler::kCoeffBitsPerDirection).blocks;
+  const int fir = 2 * models::blocks_for(dev, 16 * 7, 16).blocks;
+  return {{"image", "256x1024 grey"}, {"line_buffer", buffer}, {"mesh", mesh}, {"fir_bank", fir},
+          {"total", buffer + mesh + fir}, {"paper_total", 20}};
+}
+
+}  // namespace
+
+int run_hd720(const RunOptions& o) {
+  const platform::Hd720Config cfg = hd720_config(o);
+  sc_core::sc_report_handler::set_actions("lensvp/hd_source", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  sc_core::sc_report_handler::set_actions("lensvp/line_buffer", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  std::unique_ptr<platform::Hd720> board;
+  try {
+    board = std::make_unique<platform::Hd720>("hd720", cfg);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  // Temporal decoupling: one 720p line of lead at most.
+  tlm::tlm_global_quantum::instance().set(board->video.line_period());
+  const bool progress = !o.quiet && o.frames >= 30 && isatty(STDERR_FILENO);
+  board->unit.on_frame_done = [&](int f) {
+    if (!progress) return;
+    const int done = f + 1, bar = 30 * done / o.frames;
+    std::cerr << "\r[" << std::string(std::size_t(bar), '#') << std::string(std::size_t(30 - bar), '.') << "] " << done
+              << "/" << o.frames << " frames" << std::flush;
+  };
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  sc_core::sc_start();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (progress) std::cerr << "\n";
+
+  const platform::Hd720& b = *board;
+  const models::UnitDatapath& dp = b.unit.datapath();
+  const double sim_s = sc_core::sc_time_stamp().to_seconds();
+  const auto& frames = b.sink.frames();
+  int good = 0, torn = 0;
+  for (const auto& f : frames) good += f.underruns == 0, torn += f.torn;
+  const std::uint64_t total_cycles = b.fpga_clock.cycles_in(sc_core::sc_time_stamp());
+  const double frame_rate = b.video.frame_rate();
+  const double sustainable = b.unit.max_frame_cycles()
+                                 ? std::min(frame_rate, cfg.clock_mhz * 1e6 / double(b.unit.max_frame_cycles()))
+                                 : frame_rate;
+  // Input-to-output latency: the unit starts output row y once input row y + lead is in the
+  // line buffer, i.e. `lead` input lines after row y arrives, plus the pipeline.
+  const int lead = b.unit.lead_lines();
+  const std::uint64_t line_clocks = b.fpga_clock.cycles_in(b.video.line_period());
+  const std::uint64_t latency_clocks = std::uint64_t(lead) * line_clocks + std::uint64_t(dp.latency_clocks());
+
+  const auto& mesh = b.core->mesh();
+  nlohmann::json mesh_j = {{"square", mesh.square}, {"cols", mesh.cols}, {"rows", mesh.rows},
+                           {"bits", mesh.memory_bits()}, {"source", cfg.mesh_file.empty() ? "barrel" : cfg.mesh_file}};
+  nlohmann::json mesh_error = nullptr;
+  if (cfg.mesh_file.empty()) {
+    core::CorrectionConfig lens;
+    lens.width = platform::Hd720::kWidth;
+    lens.height = platform::Hd720::kHeight;
+    lens.k = cfg.k;
+    lens.centre_x = cfg.centre_x;
+    lens.centre_y = cfg.centre_y;
+    const resampler::MeshError e =
+        resampler::mesh_error(mesh, resampler::exact_barrel_map(lens, lens.width, lens.height));
+    mesh_error = e.worst_px;
+    mesh_j["error"] = {{"worst_px", e.worst_px}, {"rms_px", e.rms_px}, {"worst_bilinear_px", e.worst_bilinear_px},
+                       {"worst_at", {e.worst_x, e.worst_y}}, {"max_abs_dx", e.max_abs_dx}, {"max_abs_dy", e.max_abs_dy}};
+  }
+
+  nlohmann::json j;
+  j["platform"] = "hd720";
+  j["fps"] = cfg.fps;
+  j["sim_time_s"] = sim_s;
+  j["output_frames"] = frames.size();
+  j["output_fps"] = good / sim_s;
+  j["dac_fps"] = frame_rate;
+  j["sustainable_fps"] = sustainable;
+  j["input_fps"] = b.source.frames_written() / sim_s;
+  j["input_frames"] = b.source.frames_written();
+  j["dropped_input_frames"] = b.source.frames_dropped();
+  j["underruns"] = b.sink.underruns();
+  j["torn_frames"] = torn;
+  nlohmann::json util = nlohmann::json::array();
+  std::uint64_t conflict_total = 0;
+  for (int bank = 0; bank < 2; ++bank) {
+    const auto s = b.frame_store.bank_stats(bank);
+    util.push_back(total_cycles ? double(s.busy_cycles) / double(total_cycles) : 0.0);
+    conflict_total += s.conflicts;
+  }
+  j["bank_utilisation"] = util;
+  j["bank_conflicts"] = conflict_total;
+  const int total_blocks = b.bram_blocks_total();
+  j["bram_blocks"] = {{"line_buffer", b.line_buffer.blocks()},
+                      {"mesh", b.mesh_blocks()},
+                      {"fir_bank", b.fir_blocks()},
+                      {"total", total_blocks},
+                      {"device", b.fpga.blocks},
+                      {"fits_device", total_blocks <= b.fpga.blocks},
+                      {"paper_configuration", paper_configuration(b.fpga)}};
+  j["line_buffer_lines"] = cfg.line_buffer_lines;
+  j["lines_needed"] = b.core->lines_needed();
+  j["latency_lines"] = lead;
+  j["latency_clocks"] = latency_clocks;
+  j["pipeline_latency_clocks"] = dp.latency_clocks();
+  j["initiation_interval"] = dp.initiation_interval();
+  j["active_mpix_per_s"] = b.video.active_pixel_rate() / 1e6;
+  j["unit_mpix_per_s"] = dp.pixel_rate() / 1e6;
+  j["mesh_bits"] = mesh.memory_bits();
+  j["mesh_error_px"] = mesh_error;
+  j["mesh"] = mesh_j;
+  j["clock_mhz"] = cfg.clock_mhz;
+  j["required_clock_mhz"] = b.unit.required_clock_mhz();
+  j["sim_wall_s"] = wall;
+  j["sim_mpix_per_s"] = double(frames.size()) * platform::Hd720::kWidth * platform::Hd720::kHeight / wall / 1e6;
+  j["sim_frames_per_wall_s"] = double(frames.size()) / wall;
+  nlohmann::json sums = nlohmann::json::array(), sources = nlohmann::json::array();
+  for (const auto& f : frames) sums.push_back(hex64(f.checksum)), sources.push_back(f.source_frame);
+  j["output_checksums"] = sums;
+  j["output_sources"] = sources;
+  j["swap"] = o.swap;
+  j["k"] = cfg.mesh_file.empty() ? nlohmann::json(cfg.k) : nlohmann::json(nullptr);
+
+  if (!o.stats.empty()) {
+    std::ofstream f(o.stats);
+    if (!f) throw UsageError("cannot write '" + o.stats + "'");
+    f << j.dump(2) << "\n";
+  }
+  if (!o.quiet) {
+    std::cout << std::fixed << std::setprecision(2) << "hd720: " << frames.size() << " output frames in "
+              << sim_s * 1e3 << " ms simulated (" << wall << " s wall, " << j["sim_frames_per_wall_s"].get<double>()
+              << " frames/s, " << j["sim_mpix_per_s"].get<double>() << " Mpix/s)\n"
+              << "  input  " << b.source.frames_written() << " frames (" << j["input_fps"].get<double>() << " fps), "
+              << b.source.frames_dropped() << " dropped; swap " << o.swap << "\n"
+              << "  output " << good << " frames without underrun (" << j["output_fps"].get<double>() << " fps of "
+              << frame_rate << "), underruns " << b.sink.underruns() << ", torn " << torn << "\n"
+              << "  unit at " << cfg.clock_mhz << " MHz: " << dp.initiation_interval() << " clocks/pixel = "
+              << dp.pixel_rate() / 1e6 << " Mpix/s for " << b.video.active_pixel_rate() / 1e6
+              << " Mpix/s active; sustainable " << sustainable << " fps, needs " << b.unit.required_clock_mhz()
+              << " MHz\n"
+              << "  latency " << lead << " lines + " << dp.latency_clocks() << " pipeline clocks = " << latency_clocks
+              << " clocks; line buffer " << cfg.line_buffer_lines << " lines (mesh needs " << b.core->lines_needed()
+              << ")\n"
+              << "  block RAMs: line buffer " << b.line_buffer.blocks() << ", mesh " << b.mesh_blocks() << ", FIR "
+              << b.fir_blocks() << " = " << total_blocks << " of " << b.fpga.blocks << " (" << b.fpga.name << ")\n"
+              << "  mesh " << mesh.cols << "x" << mesh.rows << " squares of " << mesh.square << " px, "
+              << mesh.memory_bits() << " bits";
+    if (!mesh_error.is_null()) std::cout << ", worst error " << std::setprecision(4) << mesh_error.get<double>() << " px";
+    std::cout << "\n";
+  }
+  return 0;
+}
+
+}  // namespace lensvp::cli

@@ -1,0 +1,35 @@
+// The options of `lensvp run`, shared by the runners of the boards (cmd_run.cpp: rc100,
+// cmd_run_hd720.cpp: hd720).
+#pragma once
+
+#include <cstdint>
+#include <iomanip>
+#include <sstream>
+#include <string>
+
+namespace lensvp::cli {
+
+struct RunOptions {
+  std::string platform = "rc100", input, centre, interp = "cache1", swap = "immediate", out, stats, norm = "corner";
+  int frames = 60;
+  double k = 0.3, clock_mhz = 25.175;
+  bool force = false, quiet = false;
+  bool firmware = false;  // boot with the firmware on the CPU model
+  std::string keys, trace_bus;
+  double k_step = 0.05;
+  // hd720
+  int fps = 0;           // 50 | 60 (0: not given; hd720 runs 50)
+  std::string mesh;      // mesh file instead of the barrel model
+  int line_buffer = 31;  // line-buffer depth, lines
+  bool k_given = false, clock_given = false;  // (the boards' defaults differ)
+};
+
+int run_hd720(const RunOptions& o);
+
+inline std::string hex64(std::uint64_t v) {
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << v;
+  return s.str();
+}
+
+}  // namespace lensvp::cli

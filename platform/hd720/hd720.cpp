@@ -1,0 +1,78 @@
+#include "hd720/hd720.h"
+
+#include "resampler_core/fir_bank.h"
+
+namespace lensvp::platform {
+
+resampler::DisplacementMesh hd720_mesh(const Hd720Config& c) {
+  if (!c.mesh_file.empty()) {
+    resampler::DisplacementMesh m = resampler::read_mesh(c.mesh_file);
+    if (m.width != Hd720::kWidth || m.height != Hd720::kHeight)
+      throw std::invalid_argument("mesh '" + c.mesh_file + "' is for " + std::to_string(m.width) + "x" +
+                                  std::to_string(m.height) + ", the hd720 platform needs 1280x720");
+    return m;
+  }
+  core::CorrectionConfig lens;
+  lens.width = Hd720::kWidth;
+  lens.height = Hd720::kHeight;
+  lens.k = c.k;
+  lens.centre_x = c.centre_x;
+  lens.centre_y = c.centre_y;
+  return resampler::mesh_from_barrel(lens, c.square);
+}
+
+namespace {
+std::shared_ptr<const resampler::FineResampler> make_core(const Hd720Config& c) {
+  resampler::ResamplerConfig rc;
+  rc.line_buffer_lines = c.line_buffer_lines;
+  return std::make_shared<const resampler::FineResampler>(hd720_mesh(c), resampler::make_fir_bank(), rc);
+}
+models::LineBufferGeometry buffer_geometry(const Hd720Config& c, const resampler::FineResampler& core) {
+  models::LineBufferGeometry g;
+  g.width = Hd720::kWidth;
+  g.lines = c.line_buffer_lines;
+  g.taps = core.bank().taps;
+  g.channels = models::ResamplingUnit::kChannels;
+  return g;
+}
+models::UnitDatapath datapath(const Hd720Config& c, const resampler::FineResampler& core) {
+  models::UnitDatapath d;
+  d.clock = {"fpga", c.clock_mhz};
+  d.taps = d.v_multipliers = d.h_multipliers = core.bank().taps;
+  return d;
+}
+}  // namespace
+
+Hd720::Hd720(sc_core::sc_module_name name, const Hd720Config& c)
+    : sc_module(name),
+      cfg(c),
+      fpga_clock{"fpga", c.clock_mhz},
+      video(models::hd720_timing(c.fps)),
+      fpga(models::virtex2_xc2v1000()),
+      core(make_core(c)),
+      frame_store("frame_store", kWidth, kHeight, 3, fpga_clock, c.swap, kBankStride),
+      source("source",
+             std::make_shared<models::FrameSource>(c.input, cv::Size(kWidth, kHeight), double(kWidth) / kHeight),
+             frame_store, video),
+      line_buffer("line_buffer", buffer_geometry(c, *core), fpga, fpga_clock),
+      sink("sink", video),
+      unit("unit", datapath(c, *core), core, frame_store, line_buffer, sink, c.frames) {
+  if (!c.out_dir.empty()) sink.set_output_dir(c.out_dir);
+  source.out.bind(frame_store.write_port);
+  unit.frame_read.bind(frame_store.read_port);
+  unit.fill.bind(line_buffer.fill);
+  unit.buffer_read.bind(line_buffer.read);
+  unit.pixels_out.bind(sink.in);
+}
+
+int Hd720::mesh_blocks() const {
+  const auto& m = core->mesh();
+  return 2 * models::blocks_for(fpga, m.cols * m.rows, resampler::kCoeffBitsPerDirection).blocks;
+}
+
+int Hd720::fir_blocks() const {
+  const auto& b = core->bank();
+  return 2 * models::blocks_for(fpga, b.phases * b.taps, 16).blocks;
+}
+
+}  // namespace lensvp::platform

@@ -1,0 +1,71 @@
+// The 720p fine-resampling board (Přibyl & Zemčík 2010 on a Virtex-II XC2V1000): what is
+// instantiated, how it is wired, which clock drives what.
+//
+//   720p source --(write port)--> frame store (2 SRAM banks) --(read port)--> resampling unit
+//   resampling unit --(fill, port B)--> line buffer (block RAMs) --(DMI, port A)--> resampling unit
+//   resampling unit --(scanlines of pixels)--> 720p sink
+//
+// Clocks: the FPGA clock (default 105 MHz, the paper's) drives the SRAM banks' ports, the
+// line buffer and the resampling unit; the source and the sink run at the 74.25 MHz 720p
+// sample clock (SMPTE 296M, 50 or 60 frames/s, the same for both: a genlocked camera).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "block_ram/bram_geometry.h"
+#include "common/hd720_timing.h"
+#include "frame_store/frame_store.h"
+#include "hd_sink/hd_sink.h"
+#include "hd_source/hd_source.h"
+#include "line_buffer/line_buffer.h"
+#include "resampler_core/mesh.h"
+#include "resampling_unit/resampling_unit.h"
+
+namespace lensvp::platform {
+
+struct Hd720Config {
+  std::string input;  // "" or "@pattern": built-in test pattern; else image or video file
+  int frames = 60;    // output frames to simulate
+  int fps = 50;       // 50 or 60 (source and sink)
+  // The lens: a mesh file, or else the one-parameter barrel model with k and centre.
+  std::string mesh_file;
+  double k = resampler::kDefaultBarrelK;
+  double centre_x = -1, centre_y = -1;  // < 0: image centre
+  int square = resampler::kDefaultSquare;
+  double clock_mhz = 105.0;
+  int line_buffer_lines = 31;
+  models::SwapPolicy swap = models::SwapPolicy::immediate;
+  std::string out_dir;  // PNG per displayed frame when set
+};
+
+// The mesh the configuration describes (file, or barrel model on 1280x720).
+resampler::DisplacementMesh hd720_mesh(const Hd720Config& c);
+
+class Hd720 : public sc_core::sc_module {
+ public:
+  static constexpr int kWidth = 1280, kHeight = 720;
+  static constexpr std::uint64_t kBankStride = 0x400000;  // 4 MiB a bank: a 1280x720 BGR frame is 2.6 MiB
+
+  explicit Hd720(sc_core::sc_module_name name, const Hd720Config& cfg);
+
+  const Hd720Config cfg;
+  models::Clock fpga_clock;
+  models::Hd720Timing video;
+  models::BramDevice fpga;
+  std::shared_ptr<const resampler::FineResampler> core;
+
+  models::FrameStore frame_store;
+  models::HdSource source;
+  models::LineBuffer line_buffer;
+  models::HdSink sink;
+  models::ResamplingUnit unit;
+
+  // Block RAMs beside the line buffer: the two displacement units' coefficient memories
+  // (rectangles x 41 bits each: D0, DC0, DR, DDC) and the two FIR banks (phases x taps x 16).
+  int mesh_blocks() const;
+  int fir_blocks() const;
+  int bram_blocks_total() const { return line_buffer.blocks() + mesh_blocks() + fir_blocks(); }
+};
+
+}  // namespace lensvp::platform
