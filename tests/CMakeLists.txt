@@ -55,3 +55,12 @@ lensvp_add_sc_test(firmware_tests SOURCES firmware/firmware_platform_test.cpp LI
 add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
          COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_cli_test.cmake)
+
+# The hd720 board: its models (720p source and sink, line buffer, resampling unit) and whole-board runs.
+lensvp_add_sc_test(hd_source_tests SOURCES models/hd_source/hd_source_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(hd_sink_tests SOURCES models/hd_sink/hd_sink_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(line_buffer_tests SOURCES models/line_buffer/line_buffer_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(resampling_unit_tests SOURCES models/resampling_unit/resampling_unit_test.cpp LIBS lensvp_resampling_unit)
+lensvp_add_sc_test(hd720_tests SOURCES platform/hd720_test.cpp LIBS lensvp_hd720)
+add_test(NAME cli.hd720 COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_hd720
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/hd720_cli_test.cmake)

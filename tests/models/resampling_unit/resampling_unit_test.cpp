@@ -1,0 +1,137 @@
+// ResamplingUnit: the initiation interval and latency from the datapath's resources, and the
+// rate the model delivers at a clock (rows back to back when the unit cannot keep up: one
+// output pixel per II clocks), with the pixels the core computes.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "hd_source/hd_source.h"
+#include "resampler_core/fir_bank.h"
+#include "resampling_unit/resampling_unit.h"
+
+namespace lensvp::models {
+namespace {
+
+using sc_core::sc_time;
+
+TEST(UnitDatapath, TwoClocksAPixelFromTheShiftRegisterAndLineBufferPort) {
+  UnitDatapath d;
+  EXPECT_EQ(d.initiation_interval(), 2) << "up to 2 intermediate samples a pixel, one read port a memory";
+  EXPECT_DOUBLE_EQ(d.pixel_rate(), 52.5e6);
+  d.clock.mhz = 120;
+  EXPECT_DOUBLE_EQ(d.pixel_rate(), 60e6);
+  d.read_ports = 2;  // both ports for reading (the fill elsewhere): the multipliers still need 2 clocks
+  EXPECT_EQ(d.initiation_interval(), 2);
+  d.v_multipliers = 14;
+  EXPECT_EQ(d.initiation_interval(), 1);
+  d = UnitDatapath{};
+  d.h_multipliers = 4;  // 7 taps on 4 multipliers
+  EXPECT_EQ(d.initiation_interval(), 2);
+  d.v_multipliers = 4;  // 14 products a pixel on 4 multipliers
+  EXPECT_EQ(d.initiation_interval(), 4);
+  EXPECT_EQ(UnitDatapath{}.fir_stages(), 5);
+  EXPECT_EQ(UnitDatapath{}.latency_clocks(), 14);
+  d = UnitDatapath{};
+  d.max_shift = 0;
+  EXPECT_THROW(d.initiation_interval(), std::invalid_argument);
+}
+
+// Records every scanline the unit sends (and passes it on to the sink).
+struct Tap : sc_core::sc_module {
+  tlm_utils::simple_target_socket<Tap> in;
+  tlm_utils::simple_initiator_socket<Tap> out;
+  std::vector<ScanlineExt> lines;
+  explicit Tap(sc_core::sc_module_name n) : sc_module(n), in("in"), out("out") {
+    in.register_b_transport(this, &Tap::b_transport);
+  }
+  void b_transport(tlm::tlm_generic_payload& gp, sc_time& d) {
+    ScanlineExt* e = nullptr;
+    gp.get_extension(e);
+    if (e) lines.push_back(*e);
+    out->b_transport(gp, d);
+  }
+};
+
+struct Board {
+  explicit Board(double mhz, int fps, int frames)
+      : clk{"unit", mhz},
+        timing(hd720_timing(fps)),
+        core(std::make_shared<const resampler::FineResampler>(resampler::mesh_from_barrel([] {
+          core::CorrectionConfig c;
+          c.width = 1280;
+          c.height = 720;
+          c.k = resampler::kDefaultBarrelK;
+          return c;
+        }()), resampler::make_fir_bank())),
+        store("store", 1280, 720, 3, clk, SwapPolicy::immediate, 0x400000),
+        source("source", std::make_shared<FrameSource>("@pattern", cv::Size(1280, 720), 16.0 / 9.0), store, timing),
+        buffer("buffer", LineBufferGeometry{}, virtex2_xc2v1000(), clk),
+        sink("sink", timing),
+        tap("tap"),
+        unit("unit", [&] {
+          UnitDatapath d;
+          d.clock = clk;
+          return d;
+        }(), core, store, buffer, sink, frames) {
+    source.out.bind(store.write_port);
+    unit.frame_read.bind(store.read_port);
+    unit.fill.bind(buffer.fill);
+    unit.buffer_read.bind(buffer.read);
+    unit.pixels_out.bind(tap.in);
+    tap.out.bind(sink.in);
+    tlm::tlm_global_quantum::instance().set(timing.line_period());
+    sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+    sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  }
+  Clock clk;
+  Hd720Timing timing;
+  std::shared_ptr<const resampler::FineResampler> core;
+  FrameStore store;
+  HdSource source;
+  LineBuffer buffer;
+  HdSink sink;
+  Tap tap;
+  ResamplingUnit unit;
+};
+
+// Output pixels a second the model delivered: rows back to back (the unit lags the 60 Hz
+// raster), width pixels from one row's first ready pixel to the next's.
+double delivered_rate(const Board& b) {
+  const auto& l = b.tap.lines;
+  const int a = 300, z = 700;  // well into the frame: every row waits only for the one before
+  return 1280.0 * (z - a) / (l[std::size_t(z)].first_ready - l[std::size_t(a)].first_ready).to_seconds();
+}
+
+TEST(ResamplingUnit, DeliversHalfAPixelAClockAt105MHz) {
+  Board b(105.0, 60, 2);
+  sc_core::sc_start();
+  ASSERT_EQ(b.tap.lines.size(), 2u * 720);
+  EXPECT_NEAR(delivered_rate(b) / 1e6, 52.5, 1e-3);
+  EXPECT_EQ(b.tap.lines[5].pixel_interval, b.clk.cycles(2));
+  EXPECT_GT(b.sink.underruns(), 0u);
+  // The frame in the line buffer is the one the frame store held; frame 1 shows input 0.
+  EXPECT_EQ(b.sink.frames().at(1).source_frame, 0);
+}
+
+TEST(ResamplingUnit, DeliveredRateScalesWithTheClock) {
+  Board b(100.0, 60, 1);
+  sc_core::sc_start();
+  EXPECT_NEAR(delivered_rate(b) / 1e6, 50.0, 1e-3);
+}
+
+TEST(ResamplingUnit, EachRowStartsAtItsHorizontalBlankingWhenTheUnitKeepsUp) {
+  Board b(105.0, 50, 2);
+  sc_core::sc_start();
+  EXPECT_EQ(b.sink.underruns(), 0u);
+  const Clock& c = b.clk;
+  for (int y : {0, 1, 359, 719}) {
+    const auto& e = b.tap.lines[std::size_t(720 + y)];
+    EXPECT_NEAR(e.first_ready.to_seconds(), (b.timing.line_start(1, y) + c.cycles(14)).to_seconds(), 1e-11) << y;
+  }
+  // Port A: taps reads a column and channel; port B: one row per input row a frame.
+  EXPECT_EQ(b.buffer.reads(), 2u * 720 * 1280 * 7 * 3);
+  EXPECT_EQ(b.buffer.rows_filled(), 2u * 720);
+}
+
+}  // namespace
+}  // namespace lensvp::models

@@ -1,0 +1,118 @@
+// Whole-board runs of the hd720 platform.  Each test elaborates its own board, so each runs
+// in its own process (ctest does that; directly: --gtest_filter=Hd720.<Test>).
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "common/checksum.h"
+#include "hd720/hd720.h"
+
+using namespace lensvp;
+
+namespace {
+
+platform::Hd720Config config(int frames, int fps, double clock = 105.0) {
+  platform::Hd720Config c;
+  c.frames = frames;
+  c.fps = fps;
+  c.clock_mhz = clock;
+  return c;
+}
+
+std::unique_ptr<platform::Hd720> run(const platform::Hd720Config& c) {
+  sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+  sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  auto b = std::make_unique<platform::Hd720>("hd720", c);
+  tlm::tlm_global_quantum::instance().set(b->video.line_period());
+  sc_core::sc_start();
+  return b;
+}
+
+// The frame rate the unit's busiest frame allows: its clock over its cycles.
+double unit_fps(const platform::Hd720& b) { return b.cfg.clock_mhz * 1e6 / double(b.unit.max_frame_cycles()); }
+
+}  // namespace
+
+TEST(Hd720, Sustains720p50WithoutUnderruns) {
+  const auto b = run(config(8, 50));
+  ASSERT_EQ(b->sink.frames().size(), 8u);
+  EXPECT_EQ(b->sink.underruns(), 0u);
+  for (const auto& f : b->sink.frames()) EXPECT_FALSE(f.torn) << "frame " << f.frame;
+  EXPECT_NEAR(sc_core::sc_time_stamp().to_seconds(), 8 / 50.0, 1e-3);
+  EXPECT_LE(b->unit.required_clock_mhz(), 105.0);
+  EXPECT_GE(unit_fps(*b), 50.0);
+  EXPECT_EQ(b->frame_store.bank_stats(0).conflicts + b->frame_store.bank_stats(1).conflicts, 0u);
+}
+
+TEST(Hd720, CannotSustain720p60AndSaysByHowMuch) {
+  const auto b = run(config(4, 60));
+  EXPECT_GT(b->sink.underruns(), 0u);
+  for (const auto& f : b->sink.frames()) EXPECT_GT(f.underruns, 0u) << "frame " << f.frame;
+  // 52.5 Mpix/s over 1280 x 720 pixels a frame: 56.97 frames/s, below 60.
+  const double predicted = b->unit.datapath().pixel_rate() / (1280.0 * 720.0);
+  EXPECT_NEAR(predicted, 56.97, 0.01);
+  EXPECT_LT(unit_fps(*b), 60.0);
+  EXPECT_NEAR(unit_fps(*b), predicted, 0.01 * predicted);
+  EXPECT_GT(b->unit.required_clock_mhz(), 105.0);
+}
+
+TEST(Hd720, SixtyFramesASecondAtAFasterClock) {
+  const auto b = run(config(4, 60, 120.0));
+  EXPECT_EQ(b->sink.underruns(), 0u);
+  EXPECT_NEAR(b->unit.datapath().pixel_rate(), 60e6, 1.0);
+  EXPECT_LE(b->unit.required_clock_mhz(), 120.0);
+  EXPECT_GE(unit_fps(*b), 60.0);
+}
+
+TEST(Hd720, DisplayedFramesAreBitIdenticalToTheCore) {
+  const auto b = run(config(7, 50));
+  models::FrameSource source("@pattern", {1280, 720}, 16.0 / 9.0);
+  std::map<int, std::uint64_t> expected;
+  int compared = 0;
+  for (const auto& f : b->sink.frames()) {
+    if (f.source_frame < 0) continue;
+    ASSERT_FALSE(f.torn);
+    ASSERT_EQ(f.underruns, 0u);
+    if (!expected.count(f.source_frame)) {
+      const cv::Mat want = b->core->process(source.frame(f.source_frame));
+      expected[f.source_frame] = models::fnv1a64(want.data, want.total() * want.elemSize());
+    }
+    EXPECT_EQ(f.checksum, expected[f.source_frame]) << "output frame " << f.frame << " from input " << f.source_frame;
+    ++compared;
+  }
+  EXPECT_GE(compared, 5);
+  // The last frame pixel by pixel (a checksum match could hide nothing, but a mismatch shows where).
+  const cv::Mat want = b->core->process(source.frame(b->sink.frames().back().source_frame));
+  EXPECT_EQ(cv::norm(b->sink.last_image(), want, cv::NORM_INF), 0.0);
+}
+
+TEST(Hd720, LatencyIsHalfTheLineBufferPlusThePipeline) {
+  const platform::Hd720 b("hd720", config(1, 50));
+  const int lead = b.unit.lead_lines(), needed = b.core->lines_needed();
+  // The unit waits for the input rows below its output row: the reach plus half the taps.
+  EXPECT_EQ(lead, b.core->max_row_reach() + 3);
+  EXPECT_NEAR(lead, needed / 2.0, 1.0);
+  EXPECT_LE(needed, 31) << "the default lens fits the paper's 31-line buffer";
+  // 2 displacement + 1 block-RAM read + 2 x 5 FIR (multiply, 3 adder levels, round) + 1 shift register.
+  EXPECT_EQ(b.unit.datapath().latency_clocks(), 14);
+}
+
+TEST(Hd720, BlockRamsOfTheLineBufferMeshAndFilters) {
+  const platform::Hd720 b("hd720", config(1, 50));
+  // 7 memories a channel, 5 lines of 1280 x 16 bits each (1K x 18: 7 blocks), 3 channels.
+  EXPECT_EQ(b.line_buffer.blocks(), 3 * 7 * 7);
+  EXPECT_EQ(b.mesh_blocks(), 4) << "20 x 12 rectangles x 41 bits, two directions (512 x 36: 2 blocks each)";
+  EXPECT_EQ(b.fir_blocks(), 2);
+  EXPECT_GT(b.bram_blocks_total(), b.fpga.blocks) << "720p colour does not fit an XC2V1000";
+}
+
+TEST(Hd720, RefusesALineBufferTheMeshDoesNotFit) {
+  platform::Hd720Config c = config(1, 50);
+  c.line_buffer_lines = 15;
+  try {
+    platform::Hd720 b("hd720", c);
+    FAIL() << "a 15-line buffer was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("needs a line buffer of 27 lines"), std::string::npos) << e.what();
+  }
+}
