@@ -4,6 +4,8 @@
 // line are the x where the (linear) slack is negative.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <systemc>
 
@@ -24,11 +26,29 @@ inline LatePixels late_pixels(const sc_core::sc_time& first_ready, const sc_core
   LatePixels l;
   l.slack0 = ps(shown_0) - ps(first_ready);
   l.step = ps(pixel_period) - ps(interval);
-  for (int x = 0; x < width; ++x)
-    if (l.late(x)) {
-      if (l.first < 0) l.first = x;
-      ++l.count;
+  // The slack is linear in x: the late pixels are one run at the start (step > 0) or at the end
+  // (step < 0) of the line.  Its edge from the division, then settled with late() itself.
+  int lo = 0, hi = width;  // late pixels: [lo, hi)
+  if (l.step > 0 || l.step < 0) {
+    const double edge = (-0.5 - l.slack0) / l.step;  // slack0 + step·edge = -0.5
+    int e = int(std::clamp(std::floor(edge), -1.0, double(width - 1)));
+    if (l.step > 0) {  // late while x < edge
+      while (e >= 0 && !l.late(e)) --e;
+      while (e + 1 < width && l.late(e + 1)) ++e;
+      hi = e + 1;
+    } else {  // late once x > edge
+      e = std::max(e, -1);
+      while (e + 1 < width && !l.late(e + 1)) ++e;
+      while (e >= 0 && l.late(e)) --e;
+      lo = e + 1;
     }
+  } else if (!l.late(0)) {
+    hi = 0;
+  }
+  if (hi > lo) {
+    l.first = lo;
+    l.count = std::uint64_t(hi - lo);
+  }
   return l;
 }
 

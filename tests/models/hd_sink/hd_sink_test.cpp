@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/checksum.h"
+#include "common/late_pixels.h"
 #include "common/scanline.h"
 #include "hd_sink/hd_sink.h"
 #include "support/test_initiator.h"
@@ -37,6 +38,25 @@ TEST(Hd720Timing, SixtyAndFiftyHertzRasters) {
   // The last active sample ends five lines (the front porch) before the next vsync.
   EXPECT_NEAR((t60.frame_start(1) - t60.pixel_time(0, 719, 1279)).to_seconds(), (5 * 1650 + 1) / 74.25e6, 1e-12);
   EXPECT_THROW(hd720_timing(30), std::invalid_argument);
+}
+
+TEST(LatePixels, TheRunOfLatePixelsIsWhatAPixelByPixelCheckFinds) {
+  const sc_time px(13468, sc_core::SC_PS);
+  // Pixel 0 ready from 5 us early to 30 us late, pixels faster, as fast and slower than shown.
+  for (int ready_ns : {0, 4900, 5000, 5001, 5013, 5500, 9000, 14000, 35000})
+    for (int interval_ps : {0, 6000, 13467, 13468, 13469, 19048, 40000}) {
+      const sc_time shown(10, sc_core::SC_US), ready = shown - sc_time(5, sc_core::SC_US) + sc_time(ready_ns, sc_core::SC_NS);
+      const LatePixels l = late_pixels(ready, sc_time(interval_ps, sc_core::SC_PS), shown, px, 1280);
+      std::uint64_t n = 0;
+      int first = -1;
+      for (int x = 0; x < 1280; ++x) {
+        const double slack = (shown.to_seconds() + x * px.to_seconds() -
+                              ready.to_seconds() - x * interval_ps * 1e-12) * 1e12;
+        if (slack < -0.5) n += 1, first = first < 0 ? x : first;
+      }
+      EXPECT_EQ(l.count, n) << ready_ns << " ns, " << interval_ps << " ps";
+      EXPECT_EQ(l.first, first) << ready_ns << " ns, " << interval_ps << " ps";
+    }
 }
 
 struct Bench {
