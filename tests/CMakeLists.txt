@@ -56,6 +56,17 @@ add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
          COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_cli_test.cmake)
 
+# The fine resampler core (plain C++): mesh, FIR bank, resampler, spectral measure.
+add_executable(resampler_core_tests
+  resampler_core/mesh_test.cpp
+  resampler_core/fir_bank_test.cpp
+  resampler_core/fine_resampler_test.cpp
+  resampler_core/spectral_test.cpp)
+target_link_libraries(resampler_core_tests PRIVATE lensvp_resampler_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(resampler_core_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME cli.resampler COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_resampler
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/resampler_cli_test.cmake)
+
 # The hd720 board: its models (720p source and sink, line buffer, resampling unit) and whole-board runs.
 lensvp_add_sc_test(hd_source_tests SOURCES models/hd_source/hd_source_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(hd_sink_tests SOURCES models/hd_sink/hd_sink_test.cpp LIBS lensvp_models)
