@@ -44,18 +44,11 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
   return c;
 }
 
-// The paper's configuration (Table 2: 256x1024 grey, 31 lines, 64-px squares, 7 taps x 16
-// phases) costed the way this board is: line buffer + both mesh memories + both FIR banks.
+// The paper's configuration costed the way this board is.
 nlohmann::json paper_configuration(const models::BramDevice& dev) {
-  models::LineBufferGeometry g;
-  g.width = 256;
-  g.lines = 31;
-  g.channels = 1;
-  const int buffer = g.blocks(dev);
-  const int mesh = 2 * models::blocks_for(dev, (256 / 64) * (1024 / 64), resampler::kCoeffBitsPerDirection).blocks;
-  const int fir = 2 * models::blocks_for(dev, 16 * 7, 16).blocks;
-  return {{"image", "256x1024 grey"}, {"line_buffer", buffer}, {"mesh", mesh}, {"fir_bank", fir},
-          {"total", buffer + mesh + fir}, {"paper_total", 20}};
+  const platform::BramBudget p = platform::paper_bram_budget(dev);
+  return {{"image", "256x1024 grey"}, {"line_buffer", p.line_buffer}, {"mesh", p.mesh}, {"fir_bank", p.fir_bank},
+          {"total", p.total()}, {"paper_total", 20}};
 }
 
 }  // namespace
