@@ -3,6 +3,7 @@ add_subdirectory(resampler_core)
 
 # SystemC models: one folder each, one library for the lot (they are small).
 add_library(lensvp_models STATIC
+  common/display_frames.cpp
   block_ram/bram_geometry.cpp
   block_ram/block_ram.cpp
   router/router.cpp

@@ -16,41 +16,33 @@
 
 #include "common/hd720_timing.h"
 #include "common/scanline.h"
-#include "vga_dac/vga_dac.h"  // DisplayedFrame
+#include "common/display_frames.h"
 
 namespace lensvp::models {
 
 class HdSink : public sc_core::sc_module {
  public:
   static constexpr int kChannels = 3;
-  static constexpr int kMaxReports = 10;
 
   tlm_utils::simple_target_socket<HdSink> in;
 
   HdSink(sc_core::sc_module_name name, Hd720Timing timing);
 
   const Hd720Timing& timing() const { return timing_; }
-  void set_output_dir(const std::string& dir) { out_dir_ = dir; }
+  void set_output_dir(const std::string& dir) { display_.set_output_dir(dir); }
   std::function<void(const DisplayedFrame&)> on_frame;
   // Ends frame f: rows that never arrived count as underruns.  Called by the scan master.
   void end_frame(int f);
 
-  const std::vector<DisplayedFrame>& frames() const { return frames_; }
-  const cv::Mat& last_image() const { return image_; }
-  std::uint64_t underruns() const { return underruns_; }
+  const std::vector<DisplayedFrame>& frames() const { return display_.frames(); }
+  const cv::Mat& last_image() const { return display_.last_image(); }
+  std::uint64_t underruns() const { return display_.underruns(); }
 
  private:
   void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
 
   Hd720Timing timing_;
-  cv::Mat image_;
-  std::vector<std::uint8_t> row_seen_;
-  DisplayedFrame current_;
-  std::vector<int> sources_;
-  std::vector<DisplayedFrame> frames_;
-  std::uint64_t underruns_ = 0;
-  int reports_ = 0;
-  std::string out_dir_;
+  DisplayFrames display_;
 };
 
 }  // namespace lensvp::models

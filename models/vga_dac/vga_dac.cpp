@@ -1,28 +1,14 @@
 #include "vga_dac/vga_dac.h"
 
-#include <algorithm>
-#include <cstring>
-#include <filesystem>
-#include <iomanip>
-#include <opencv2/imgcodecs.hpp>
-#include <sstream>
-
 namespace lensvp::models {
 
-namespace {
-constexpr const char* kId = "lensvp/vga_dac";
-constexpr int kMaxReports = 10;
-}  // namespace
-
 VgaDac::VgaDac(sc_core::sc_module_name name, VgaTiming timing, int channels)
-    : sc_module(name), in("in"), timing_(timing), channels_(channels) {
-  image_.create(timing_.v_active, timing_.h_active, CV_8UC(channels));
-  image_.setTo(0);
-  row_seen_.assign(std::size_t(timing_.v_active), 0);
+    : sc_module(name), in("in"), timing_(timing), channels_(channels),
+      display_(timing.h_active, timing.v_active, channels, "lensvp/vga_dac") {
   in.register_b_transport(this, &VgaDac::b_transport);
 }
 
-void VgaDac::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
+void VgaDac::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time&) {
   ScanlineExt* ext = nullptr;
   gp.get_extension(ext);
   const std::size_t bytes = std::size_t(timing_.h_active) * std::size_t(channels_);
@@ -30,64 +16,16 @@ void VgaDac::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) 
     gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
     return;
   }
-  const int y = ext->row;
-  current_.frame = ext->frame;
-  std::uint8_t* dst = image_.ptr<std::uint8_t>(y);
-  std::memcpy(dst, gp.get_data_ptr(), bytes);
-  row_seen_[std::size_t(y)] = 1;
-  sources_.push_back(ext->source_frame);
-  if (ext->mixed_source) current_.torn = true;
-
   // Underruns: pixel x is ready at first_ready + x·interval, shown at pixel_time(f, y, x).
-  const LatePixels lp = late_pixels(ext->first_ready, ext->pixel_interval, timing_.pixel_time(ext->frame, y, 0),
-                                    timing_.pixel_clock.period(), timing_.h_active);
-  const std::uint64_t late = lp.count;
-  const int first_late = lp.first;
-  for (int x = first_late < 0 ? timing_.h_active : first_late; x < timing_.h_active; ++x) {
-    if (!lp.late(x)) continue;
-    std::uint8_t* px = dst + std::size_t(x) * std::size_t(channels_);
-    for (int c = 0; c < channels_; ++c) px[c] = channels_ == 3 ? (c == 1 ? 0 : 255) : 255;  // magenta
-  }
-  if (late) {
-    current_.underruns += late;
-    underruns_ += late;
-    if (reports_++ < kMaxReports) {
-      std::ostringstream m;
-      m << late << " underrun pixel(s) in frame " << ext->frame << " row " << y << " from x=" << first_late
-        << (reports_ == kMaxReports ? " (further underruns counted, not reported)" : "");
-      SC_REPORT_WARNING(kId, m.str().c_str());
-    }
-  }
-  (void)delay;
+  display_.show_row(*ext, gp.get_data_ptr(),
+                    late_pixels(ext->first_ready, ext->pixel_interval, timing_.pixel_time(ext->frame, ext->row, 0),
+                                timing_.pixel_clock.period(), timing_.h_active));
   gp.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 
 void VgaDac::end_frame(int f) {
-  current_.frame = f;
-  for (int y = 0; y < timing_.v_active; ++y)
-    if (!row_seen_[std::size_t(y)]) {  // never delivered: the whole row is an underrun
-      image_.row(y).setTo(channels_ == 3 ? cv::Scalar(255, 0, 255) : cv::Scalar(255));
-      current_.underruns += std::uint64_t(timing_.h_active);
-      underruns_ += std::uint64_t(timing_.h_active);
-    }
-  // The source: the input frame most rows came from (rows from others make it torn).
-  if (!sources_.empty()) {
-    std::vector<int> s = sources_;
-    std::sort(s.begin(), s.end());
-    current_.source_frame = s[s.size() / 2];
-    if (s.front() != s.back()) current_.torn = true;
-  }
-  current_.checksum = fnv1a64(image_.data, image_.total() * image_.elemSize());
-  if (!out_dir_.empty()) {
-    std::ostringstream name;
-    name << out_dir_ << "/frame_" << std::setw(5) << std::setfill('0') << f << ".png";
-    cv::imwrite(name.str(), image_);
-  }
-  frames_.push_back(current_);
-  if (on_frame) on_frame(current_);
-  current_ = DisplayedFrame{};
-  sources_.clear();
-  std::fill(row_seen_.begin(), row_seen_.end(), 0);
+  const DisplayedFrame& shown = display_.end_frame(f);
+  if (on_frame) on_frame(shown);
 }
 
 }  // namespace lensvp::models

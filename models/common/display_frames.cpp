@@ -1,0 +1,75 @@
+#include "common/display_frames.h"
+
+#include <algorithm>
+#include <cstring>
+#include <iomanip>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <systemc>
+
+#include "common/checksum.h"
+
+namespace lensvp::models {
+
+DisplayFrames::DisplayFrames(int width, int height, int channels, std::string report_id) : id_(std::move(report_id)) {
+  image_.create(height, width, CV_8UC(channels));
+  image_.setTo(0);
+  row_seen_.assign(std::size_t(height), 0);
+}
+
+namespace {
+// Magenta in BGR; 255 on a grey display.
+cv::Scalar magenta(int channels) { return channels == 3 ? cv::Scalar(255, 0, 255) : cv::Scalar(255); }
+}  // namespace
+
+void DisplayFrames::show_row(const ScanlineExt& ext, const std::uint8_t* data, const LatePixels& late) {
+  const int y = ext.row, w = image_.cols, c = image_.channels();
+  current_.frame = ext.frame;
+  std::uint8_t* dst = image_.ptr<std::uint8_t>(y);
+  std::memcpy(dst, data, std::size_t(w) * std::size_t(c));
+  row_seen_[std::size_t(y)] = 1;
+  sources_.push_back(ext.source_frame);
+  if (ext.mixed_source) current_.torn = true;
+  if (!late.count) return;
+  for (int x = late.first; x < w; ++x)
+    if (late.late(x))
+      for (int k = 0; k < c; ++k) dst[x * c + k] = c == 3 ? (k == 1 ? 0 : 255) : 255;
+  current_.underruns += late.count;
+  underruns_ += late.count;
+  if (reports_++ < kMaxReports) {
+    std::ostringstream m;
+    m << late.count << " underrun pixel(s) in frame " << ext.frame << " row " << y << " from x=" << late.first
+      << (reports_ == kMaxReports ? " (further underruns counted, not reported)" : "");
+    SC_REPORT_WARNING(id_.c_str(), m.str().c_str());
+  }
+}
+
+const DisplayedFrame& DisplayFrames::end_frame(int f) {
+  current_.frame = f;
+  for (int y = 0; y < image_.rows; ++y)
+    if (!row_seen_[std::size_t(y)]) {  // never delivered: the whole row is an underrun
+      image_.row(y).setTo(magenta(image_.channels()));
+      current_.underruns += std::uint64_t(image_.cols);
+      underruns_ += std::uint64_t(image_.cols);
+    }
+  // The source: the input frame most rows came from (rows from others make it torn).
+  if (!sources_.empty()) {
+    std::vector<int> s = sources_;
+    std::sort(s.begin(), s.end());
+    current_.source_frame = s[s.size() / 2];
+    if (s.front() != s.back()) current_.torn = true;
+  }
+  current_.checksum = fnv1a64(image_.data, image_.total() * image_.elemSize());
+  if (!out_dir_.empty()) {
+    std::ostringstream name;
+    name << out_dir_ << "/frame_" << std::setw(5) << std::setfill('0') << f << ".png";
+    if (!cv::imwrite(name.str(), image_)) SC_REPORT_ERROR(id_.c_str(), ("cannot write " + name.str()).c_str());
+  }
+  frames_.push_back(current_);
+  current_ = DisplayedFrame{};
+  sources_.clear();
+  std::fill(row_seen_.begin(), row_seen_.end(), 0);
+  return frames_.back();
+}
+
+}  // namespace lensvp::models

@@ -1,0 +1,54 @@
+// What a display model (the VGA DAC, the 720p sink) does with the scanlines it is given: puts
+// each row into the frame being shown, checks its pixels against their display times (late
+// ones are underruns: counted, painted magenta, the first few reported with SC_REPORT_WARNING
+// under the display's id), and at the end of a frame counts rows that never came, notes the
+// input frame shown and whether it tore, checksums it (fnv1a64) and writes it as PNG.
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "common/late_pixels.h"
+#include "common/scanline.h"
+
+namespace lensvp::models {
+
+struct DisplayedFrame {
+  int frame = 0;
+  std::uint64_t checksum = 0;   // fnv1a64 of the frame's bytes (row-major, C bytes a pixel)
+  std::uint64_t underruns = 0;  // pixels not ready in time
+  int source_frame = -1;        // input frame shown (-1: none decoded yet)
+  bool torn = false;            // rows of more than one input frame
+};
+
+class DisplayFrames {
+ public:
+  static constexpr int kMaxReports = 10;
+
+  DisplayFrames(int width, int height, int channels, std::string report_id);
+
+  // Row ext.row of frame ext.frame, `data` its width·channels bytes, `late` its late pixels.
+  void show_row(const ScanlineExt& ext, const std::uint8_t* data, const LatePixels& late);
+  // Ends frame f: rows that never arrived are underruns; checksum, source, PNG.  Returns it.
+  const DisplayedFrame& end_frame(int f);
+
+  void set_output_dir(const std::string& dir) { out_dir_ = dir; }
+  const std::vector<DisplayedFrame>& frames() const { return frames_; }
+  const cv::Mat& last_image() const { return image_; }
+  std::uint64_t underruns() const { return underruns_; }
+
+ private:
+  std::string id_;
+  cv::Mat image_;
+  std::vector<std::uint8_t> row_seen_;
+  DisplayedFrame current_;
+  std::vector<int> sources_;
+  std::vector<DisplayedFrame> frames_;
+  std::uint64_t underruns_ = 0;
+  int reports_ = 0;
+  std::string out_dir_;
+};
+
+}  // namespace lensvp::models
