@@ -180,12 +180,12 @@ Runner add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"rc100", "hd720"}))->capture_default_str();
   cmd->add_option("--input", o->input, "image or video file (default: built-in test pattern)");
   cmd->add_option("--frames", o->frames, "output frames to simulate")->check(CLI::Range(1, 1000000))->capture_default_str();
-  cmd->add_option("--k", o->k, "normalised distortion parameter k")->capture_default_str();
+  cmd->add_option("--k", o->k, "normalised distortion parameter k (hd720: the resampler core's default lens)")->capture_default_str();
   cmd->add_option("--centre", o->centre, "centre of distortion X,Y in pixels (default: image centre)");
   cmd->add_option("--norm", o->norm, "where r_u^2 = 1: corner | edge")->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
   cmd->add_option("--interp", o->interp, "interpolator: four | cache1 | cache2")
       ->check(CLI::IsMember({"four", "cache1", "cache2"}))->capture_default_str();
-  cmd->add_option("--clock-mhz", o->clock_mhz, "FPGA core clock (SRAM, pipeline, interpolator) in MHz")
+  cmd->add_option("--clock-mhz", o->clock_mhz, "FPGA core clock (SRAM, pipeline, interpolator) in MHz (hd720: 105)")
       ->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   cmd->add_option("--swap", o->swap, "bank swap policy: immediate | vsync")
       ->check(CLI::IsMember({"immediate", "vsync"}))->capture_default_str();

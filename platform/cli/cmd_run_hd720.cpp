@@ -30,6 +30,7 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
     throw UsageError("--mesh describes the lens: give it without --k / --centre");
   if (o.k_given) c.k = o.k;
   if (!o.centre.empty()) std::tie(c.centre_x, c.centre_y) = parse_centre(o.centre);
+  c.norm = core::normalisation_from_string(o.norm);
   if (o.clock_given) c.clock_mhz = o.clock_mhz;
   c.line_buffer_lines = o.line_buffer;
   c.swap = models::swap_policy_from_string(o.swap);
@@ -106,6 +107,7 @@ int run_hd720(const RunOptions& o) {
     lens.k = cfg.k;
     lens.centre_x = cfg.centre_x;
     lens.centre_y = cfg.centre_y;
+    lens.norm = cfg.norm;
     const resampler::MeshError e =
         resampler::mesh_error(mesh, resampler::exact_barrel_map(lens, lens.width, lens.height));
     mesh_error = e.worst_px;

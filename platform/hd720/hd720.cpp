@@ -18,6 +18,7 @@ resampler::DisplacementMesh hd720_mesh(const Hd720Config& c) {
   lens.k = c.k;
   lens.centre_x = c.centre_x;
   lens.centre_y = c.centre_y;
+  lens.norm = c.norm;
   return resampler::mesh_from_barrel(lens, c.square);
 }
 

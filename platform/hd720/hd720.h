@@ -32,6 +32,7 @@ struct Hd720Config {
   std::string mesh_file;
   double k = resampler::kDefaultBarrelK;
   double centre_x = -1, centre_y = -1;  // < 0: image centre
+  core::Normalisation norm = core::Normalisation::corner;
   int square = resampler::kDefaultSquare;
   double clock_mhz = 105.0;
   int line_buffer_lines = 31;
