@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
+#include <tlm>
 #include <vector>
 
 #include "common/late_pixels.h"
@@ -31,6 +32,24 @@ class DisplayFrames {
 
   // Row ext.row of frame ext.frame, `data` its width·channels bytes, `late` its late pixels.
   void show_row(const ScanlineExt& ext, const std::uint8_t* data, const LatePixels& late);
+  // A scanline transaction on a raster (VgaTiming, Hd720Timing: pixel_time(f, y, x), pixel
+  // clock, h_active, v_active): checked (one row of pixels with a ScanlineExt, else a generic
+  // error), its late pixels found, shown.
+  template <class Timing>
+  void show_scanline(tlm::tlm_generic_payload& gp, const Timing& t) {
+    ScanlineExt* ext = nullptr;
+    gp.get_extension(ext);
+    const std::size_t bytes = std::size_t(t.h_active) * std::size_t(image_.channels());
+    if (!ext || !gp.is_write() || gp.get_data_length() != bytes || ext->row < 0 || ext->row >= t.v_active) {
+      gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+      return;
+    }
+    // Underruns: pixel x is ready at first_ready + x·interval, shown at pixel_time(f, y, x).
+    show_row(*ext, gp.get_data_ptr(),
+             late_pixels(ext->first_ready, ext->pixel_interval, t.pixel_time(ext->frame, ext->row, 0),
+                         t.pixel_clock.period(), t.h_active));
+    gp.set_response_status(tlm::TLM_OK_RESPONSE);
+  }
   // Ends frame f: rows that never arrived are underruns; checksum, source, PNG.  Returns it.
   const DisplayedFrame& end_frame(int f);
 
