@@ -18,12 +18,14 @@
 namespace lensvp::resampler {
 
 // The hd720 platform's default lens: the one-parameter barrel model (2003 paper, corner
-// normalisation, centred) with this k on 1280x720.  Its largest vertical displacement is
+// normalisation, centred) with this k on 1280x720.  Its mesh's largest vertical displacement is
 // 9.97 px (horizontal 17.65 px): the mesh needs 27 lines, inside the paper's 31 (+-12 px).
 constexpr double kDefaultBarrelK = 0.03;
 constexpr int kDefaultWidth = 1280;
 constexpr int kDefaultHeight = 720;
 constexpr int kDefaultSquare = 64;
+// That lens as a configuration of the barrel model.
+core::CorrectionConfig default_lens();
 
 enum class Axis { x, y };
 

@@ -101,13 +101,7 @@ int run_hd720(const RunOptions& o) {
                            {"bits", mesh.memory_bits()}, {"source", cfg.mesh_file.empty() ? "barrel" : cfg.mesh_file}};
   nlohmann::json mesh_error = nullptr;
   if (cfg.mesh_file.empty()) {
-    core::CorrectionConfig lens;
-    lens.width = platform::Hd720::kWidth;
-    lens.height = platform::Hd720::kHeight;
-    lens.k = cfg.k;
-    lens.centre_x = cfg.centre_x;
-    lens.centre_y = cfg.centre_y;
-    lens.norm = cfg.norm;
+    const core::CorrectionConfig lens = platform::hd720_lens(cfg);
     const resampler::MeshError e =
         resampler::mesh_error(mesh, resampler::exact_barrel_map(lens, lens.width, lens.height));
     mesh_error = e.worst_px;

@@ -12,14 +12,18 @@ resampler::DisplacementMesh hd720_mesh(const Hd720Config& c) {
                                   std::to_string(m.height) + ", the hd720 platform needs 1280x720");
     return m;
   }
-  core::CorrectionConfig lens;
+  return resampler::mesh_from_barrel(hd720_lens(c), c.square);
+}
+
+core::CorrectionConfig hd720_lens(const Hd720Config& c) {
+  core::CorrectionConfig lens = resampler::default_lens();
   lens.width = Hd720::kWidth;
   lens.height = Hd720::kHeight;
   lens.k = c.k;
   lens.centre_x = c.centre_x;
   lens.centre_y = c.centre_y;
   lens.norm = c.norm;
-  return resampler::mesh_from_barrel(lens, c.square);
+  return lens;
 }
 
 namespace {

@@ -52,6 +52,8 @@ BramBudget bram_budget(const models::BramDevice& dev, const models::LineBufferGe
 // 14 + 4 + 2 = 20 blocks of the XC2V1000's 40.
 BramBudget paper_bram_budget(const models::BramDevice& dev);
 
+// The barrel lens the configuration describes: the core's default lens with its k, centre, norm.
+core::CorrectionConfig hd720_lens(const Hd720Config& c);
 // The mesh the configuration describes (file, or barrel model on 1280x720).
 resampler::DisplacementMesh hd720_mesh(const Hd720Config& c);
 

@@ -102,9 +102,10 @@ TEST(FineResampler, FollowsTheDocumentedArithmeticBitForBit) {
   cv::minMaxLoc(reference(m, b, in), &lo, &hi);
   EXPECT_EQ(lo, 0);  // the clamp is exercised
   EXPECT_EQ(hi, 65535);
-  // Another bank (even taps, 32 phases) through the generic paths.
-  const FirBank b6 = make_fir_bank(6, 32, Window::hann);
+  // Other banks: even taps and 32 phases (16-bit multiply paths), 9 taps (32-bit loops only).
+  const FirBank b6 = make_fir_bank(6, 32, Window::hann), b9 = make_fir_bank(9, 16);
   EXPECT_TRUE(identical(FineResampler(m, b6).process(in), reference(m, b6, in)));
+  EXPECT_TRUE(identical(FineResampler(m, b9, ResamplerConfig{33}).process(in), reference(m, b9, in)));
 }
 
 TEST(FineResampler, ZeroDisplacementIsTheIdentity) {
@@ -171,11 +172,7 @@ TEST(FineResampler, LineBufferThatIsTooShortIsRefusedWithTheDepthNeeded) {
 }
 
 TEST(FineResampler, DefaultLensNeedsAtMost31Lines) {
-  core::CorrectionConfig cfg;
-  cfg.width = kDefaultWidth;
-  cfg.height = kDefaultHeight;
-  cfg.k = kDefaultBarrelK;
-  const FineResampler r(mesh_from_barrel(cfg, kDefaultSquare), make_fir_bank());
+  const FineResampler r(mesh_from_barrel(default_lens(), kDefaultSquare), make_fir_bank());
   EXPECT_LE(r.lines_needed(), 31);
   EXPECT_EQ(r.lines_needed(), 2 * r.max_row_reach() + 7);
   for (int y = 0; y < r.height(); ++y) {

@@ -56,13 +56,8 @@ struct Board {
   explicit Board(double mhz, int fps, int frames)
       : clk{"unit", mhz},
         timing(hd720_timing(fps)),
-        core(std::make_shared<const resampler::FineResampler>(resampler::mesh_from_barrel([] {
-          core::CorrectionConfig c;
-          c.width = 1280;
-          c.height = 720;
-          c.k = resampler::kDefaultBarrelK;
-          return c;
-        }()), resampler::make_fir_bank())),
+        core(std::make_shared<const resampler::FineResampler>(resampler::mesh_from_barrel(resampler::default_lens()),
+                                                              resampler::make_fir_bank())),
         store("store", 1280, 720, 3, clk, SwapPolicy::immediate, 0x400000),
         source("source", std::make_shared<FrameSource>("@pattern", cv::Size(1280, 720), 16.0 / 9.0), store, timing),
         buffer("buffer", LineBufferGeometry{}, virtex2_xc2v1000(), clk),
