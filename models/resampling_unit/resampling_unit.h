@@ -89,6 +89,11 @@ class ResamplingUnit : public sc_core::sc_module {
   // Input lines the unit must have in the line buffer beyond its output row before it starts
   // the row (the worst row): the unit's input-to-output latency in lines.
   int lead_lines() const { return lead_lines_; }
+  // Input-to-output latency in unit clocks for input lines of `input_line`: output row y starts
+  // once input row y + lead is in, lead input line periods after row y arrived, then the pipeline.
+  std::uint64_t latency_clocks(const sc_core::sc_time& input_line) const {
+    return std::uint64_t(lead_lines_) * dp_.clock.cycles_in(input_line) + std::uint64_t(dp_.latency_clocks());
+  }
   // The clock at which every pixel of the worst row is ready by its display time and no row
   // takes longer than a line period.
   double required_clock_mhz() const { return required_mhz_; }

@@ -90,11 +90,8 @@ int run_hd720(const RunOptions& o) {
   const double sustainable = b.unit.max_frame_cycles()
                                  ? std::min(frame_rate, cfg.clock_mhz * 1e6 / double(b.unit.max_frame_cycles()))
                                  : frame_rate;
-  // Input-to-output latency: the unit starts output row y once input row y + lead is in the
-  // line buffer, i.e. `lead` input lines after row y arrives, plus the pipeline.
   const int lead = b.unit.lead_lines();
-  const std::uint64_t line_clocks = b.fpga_clock.cycles_in(b.video.line_period());
-  const std::uint64_t latency_clocks = std::uint64_t(lead) * line_clocks + std::uint64_t(dp.latency_clocks());
+  const std::uint64_t latency_clocks = b.unit.latency_clocks(b.video.line_period());
 
   const auto& mesh = b.core->mesh();
   nlohmann::json mesh_j = {{"square", mesh.square}, {"cols", mesh.cols}, {"rows", mesh.rows},

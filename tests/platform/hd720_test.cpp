@@ -95,6 +95,8 @@ TEST(Hd720, LatencyIsHalfTheLineBufferPlusThePipeline) {
   EXPECT_LE(needed, 31) << "the default lens fits the paper's 31-line buffer";
   // 2 displacement + 1 block-RAM read + 2 x 5 FIR (multiply, 3 adder levels, round) + 1 shift register.
   EXPECT_EQ(b.unit.datapath().latency_clocks(), 14);
+  // In clocks: lead input lines of 1980 samples at 74.25 MHz (2800 clocks of 105 MHz) + the pipeline.
+  EXPECT_EQ(b.unit.latency_clocks(b.video.line_period()), std::uint64_t(lead) * 2800 + 14);
 }
 
 TEST(Hd720, BlockRamsOfTheLineBufferMeshAndFilters) {
