@@ -58,6 +58,22 @@ if(NOT underruns EQUAL 0)
   message(FATAL_ERROR "720p60 at 120 MHz: underruns ${underruns}")
 endif()
 
+# A still image as the camera's picture (fitted into 1280x720), and a mesh file as the lens.
+set(pgm "P2\n8 8\n255\n")
+foreach(i RANGE 63)
+  math(EXPR v "(${i} * 37) % 256")
+  string(APPEND pgm "${v} ")
+endforeach()
+file(WRITE ${WORK}/in.pgm "${pgm}\n")
+run(TRUE mesh --k 0.02 --out ${WORK}/k02.mesh)
+run(TRUE run --platform hd720 --input ${WORK}/in.pgm --mesh ${WORK}/k02.mesh --frames 2 --quiet --stats ${WORK}/d.json)
+file(READ ${WORK}/d.json d)
+string(JSON lines GET "${d}" lines_needed)
+string(JSON k TYPE "${d}" k)
+if(NOT lines EQUAL 21 OR NOT k STREQUAL "NULL")
+  message(FATAL_ERROR "--mesh k=0.02: lines_needed ${lines}, k ${k}")
+endif()
+
 # The summary names the figures.
 run(TRUE run --platform hd720 --frames 1)
 if(NOT OUT MATCHES "2 clocks/pixel = 52.50 Mpix/s" OR NOT OUT MATCHES "block RAMs: line buffer 147")
