@@ -12,29 +12,14 @@
 #include "cli/calib_options.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/run_options.h"
 #include "cli/stats_json.h"
+#include "hd720/hd720.h"
 #include "rc100/rc100.h"
 
 namespace lensvp::cli {
 
 namespace {
-
-struct RunOptions {
-  std::string platform = "rc100", input, centre, interp = "cache1", swap = "immediate", out, stats, norm = "corner";
-  int frames = 60;
-  double k = 0.3, clock_mhz = 25.175;
-  bool force = false, quiet = false;
-  bool firmware = false;  // boot with the firmware on the CPU model
-  std::string keys, trace_bus;
-  double k_step = 0.05;
-  std::string config, board = "9x6";  // calibration file; chessboard whose straightness is measured
-};
-
-std::string hex64(std::uint64_t v) {
-  std::ostringstream s;
-  s << std::hex << std::setw(16) << std::setfill('0') << v;
-  return s.str();
-}
 
 int run_rc100(const RunOptions& o) {
   platform::Rc100Config cfg;
@@ -197,15 +182,16 @@ int run_rc100(const RunOptions& o) {
 Runner add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "simulate a whole platform");
   auto o = std::make_shared<RunOptions>();
-  cmd->add_option("--platform", o->platform, "board to simulate: rc100")->check(CLI::IsMember({"rc100"}))->capture_default_str();
+  cmd->add_option("--platform", o->platform, "board to simulate: rc100 | hd720")
+      ->check(CLI::IsMember({"rc100", "hd720"}))->capture_default_str();
   cmd->add_option("--input", o->input, "image or video file (default: built-in test pattern)");
   cmd->add_option("--frames", o->frames, "output frames to simulate")->check(CLI::Range(1, 1000000))->capture_default_str();
-  cmd->add_option("--k", o->k, "normalised distortion parameter k")->capture_default_str();
+  cmd->add_option("--k", o->k, "normalised distortion parameter k (hd720: the resampler core's default lens)")->capture_default_str();
   cmd->add_option("--centre", o->centre, "centre of distortion X,Y in pixels (default: image centre)");
   cmd->add_option("--norm", o->norm, "where r_u^2 = 1: corner | edge")->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
   cmd->add_option("--interp", o->interp, "interpolator: four | cache1 | cache2")
       ->check(CLI::IsMember({"four", "cache1", "cache2"}))->capture_default_str();
-  cmd->add_option("--clock-mhz", o->clock_mhz, "FPGA core clock (SRAM, pipeline, interpolator) in MHz")
+  cmd->add_option("--clock-mhz", o->clock_mhz, "FPGA core clock (SRAM, pipeline, interpolator) in MHz (hd720: 105)")
       ->check(CLI::Range(1.0, 1000.0))->capture_default_str();
   cmd->add_option("--swap", o->swap, "bank swap policy: immediate | vsync")
       ->check(CLI::IsMember({"immediate", "vsync"}))->capture_default_str();
@@ -218,13 +204,30 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--config", o->config, "k, centre and norm from a lensvp calibrate file (--k/--centre/--norm override it)");
   cmd->add_option("--board", o->board, "chessboard (inner corners) whose straightness the last frame is measured for")
       ->capture_default_str();
+  auto* fps = cmd->add_option("--fps", o->fps, "hd720: source and sink frame rate, 50 | 60 (default 50)")
+                  ->check(CLI::IsMember({50, 60}));
+  auto* mesh = cmd->add_option("--mesh", o->mesh, "hd720: displacement mesh file instead of the barrel model");
+  auto* lines = cmd->add_option("--line-buffer", o->line_buffer, "hd720: line-buffer depth, lines")
+                    ->check(CLI::Range(1, 1024))->capture_default_str();
   cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar");
-  return [o, cmd] {
+  auto* k = cmd->get_option("--k");
+  auto* clock = cmd->get_option("--clock-mhz");
+  return [o, cmd, k, clock, fps, mesh, lines] {
     board_option(o->board);
-    if (!o->config.empty())
-      check_config_size(apply_config_file(o->config, *cmd, o->k, o->centre, o->norm), o->config, platform::Rc100::kWidth,
-                        platform::Rc100::kHeight);
+    const bool hd720 = o->platform == "hd720";
+    o->k_given = k->count() > 0;
+    o->clock_given = clock->count() > 0;
+    if (!o->config.empty()) {
+      if (hd720 && mesh->count()) throw UsageError("--config and --mesh both describe the lens: give one of them");
+      check_config_size(apply_config_file(o->config, *cmd, o->k, o->centre, o->norm), o->config,
+                        hd720 ? platform::Hd720::kWidth : platform::Rc100::kWidth,
+                        hd720 ? platform::Hd720::kHeight : platform::Rc100::kHeight);
+      o->k_given = true;
+    }
+    if (hd720) return run_hd720(*o);
+    if (fps->count() || mesh->count() || lines->count())
+      throw UsageError("--fps, --mesh and --line-buffer are options of --platform hd720");
     return run_rc100(*o);
   };
 }

@@ -1,0 +1,73 @@
+// What a display model (the VGA DAC, the 720p sink) does with the scanlines it is given: puts
+// each row into the frame being shown, checks its pixels against their display times (late
+// ones are underruns: counted, painted magenta, the first few reported with SC_REPORT_WARNING
+// under the display's id), and at the end of a frame counts rows that never came, notes the
+// input frame shown and whether it tore, checksums it (fnv1a64) and writes it as PNG.
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string>
+#include <tlm>
+#include <vector>
+
+#include "common/late_pixels.h"
+#include "common/scanline.h"
+
+namespace lensvp::models {
+
+struct DisplayedFrame {
+  int frame = 0;
+  std::uint64_t checksum = 0;   // fnv1a64 of the frame's bytes (row-major, C bytes a pixel)
+  std::uint64_t underruns = 0;  // pixels not ready in time
+  int source_frame = -1;        // input frame shown (-1: none decoded yet)
+  bool torn = false;            // rows of more than one input frame
+};
+
+class DisplayFrames {
+ public:
+  static constexpr int kMaxReports = 10;
+
+  DisplayFrames(int width, int height, int channels, std::string report_id);
+
+  // Row ext.row of frame ext.frame, `data` its width·channels bytes, `late` its late pixels.
+  void show_row(const ScanlineExt& ext, const std::uint8_t* data, const LatePixels& late);
+  // A scanline transaction on a raster (VgaTiming, Hd720Timing: pixel_time(f, y, x), pixel
+  // clock, h_active, v_active): checked (one row of pixels with a ScanlineExt, else a generic
+  // error), its late pixels found, shown.
+  template <class Timing>
+  void show_scanline(tlm::tlm_generic_payload& gp, const Timing& t) {
+    ScanlineExt* ext = nullptr;
+    gp.get_extension(ext);
+    const std::size_t bytes = std::size_t(t.h_active) * std::size_t(image_.channels());
+    if (!ext || !gp.is_write() || gp.get_data_length() != bytes || ext->row < 0 || ext->row >= t.v_active) {
+      gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+      return;
+    }
+    // Underruns: pixel x is ready at first_ready + x·interval, shown at pixel_time(f, y, x).
+    show_row(*ext, gp.get_data_ptr(),
+             late_pixels(ext->first_ready, ext->pixel_interval, t.pixel_time(ext->frame, ext->row, 0),
+                         t.pixel_clock.period(), t.h_active));
+    gp.set_response_status(tlm::TLM_OK_RESPONSE);
+  }
+  // Ends frame f: rows that never arrived are underruns; checksum, source, PNG.  Returns it.
+  const DisplayedFrame& end_frame(int f);
+
+  void set_output_dir(const std::string& dir) { out_dir_ = dir; }
+  const std::vector<DisplayedFrame>& frames() const { return frames_; }
+  const cv::Mat& last_image() const { return image_; }
+  std::uint64_t underruns() const { return underruns_; }
+
+ private:
+  std::string id_;
+  cv::Mat image_;
+  std::vector<std::uint8_t> row_seen_;
+  DisplayedFrame current_;
+  std::vector<int> sources_;
+  std::vector<DisplayedFrame> frames_;
+  std::uint64_t underruns_ = 0;
+  int reports_ = 0;
+  std::string out_dir_;
+};
+
+}  // namespace lensvp::models
