@@ -56,8 +56,6 @@ int run_rc100(const RunOptions& o) {
     throw UsageError("'" + o.stats + "' exists; pass --force to overwrite it");
 
   sc_core::sc_report_handler::set_actions("lensvp/video_decoder", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
-  // The board stops itself after --frames; the kernel's "stopped by user" note says nothing.
-  sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   std::unique_ptr<platform::Rc100> board;
   try {
     board = std::make_unique<platform::Rc100>("rc100", cfg);
@@ -215,6 +213,8 @@ Runner add_run_command(CLI::App& app) {
   auto* clock = cmd->get_option("--clock-mhz");
   return [o, cmd, k, clock, fps, mesh, lines] {
     board_option(o->board);
+    // Both boards stop themselves after --frames; the kernel's "stopped by user" says nothing.
+    sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     const bool hd720 = o->platform == "hd720";
     o->k_given = k->count() > 0;
     o->clock_given = clock->count() > 0;

@@ -192,6 +192,20 @@ expect_match("${ERR}" "hd720.mesh' exists; pass --force" "mesh not overwritten")
 run(TRUE calibrate hd_view.png hd_view_b.png --mesh-out barrel.mesh)  # from the fitted k
 expect_match("${OUT}" "k = 0\\.029[4-9]|k = 0\\.030[0-6]" "k of the 1280x720 board within 2 % of 0.03")
 expect_match("${OUT}" "mesh \\(one-parameter model, 20x12 squares of 64 px\\) written to barrel.mesh" "mesh from k")
+# The hd720 board takes a 1280x720 configuration (k and centre become its barrel mesh) and
+# refuses one made for 640x480.
+run(TRUE calibrate hd_view.png hd_view_b.png --config hd_cal.json --json)
+string(JSON hd_k GET "${OUT}" k)
+run(TRUE run --platform hd720 --frames 2 --quiet --config hd_cal.json --stats hd_run.json)
+file(READ ${WORK}/hd_run.json hd_stats)
+string(JSON run_k GET "${hd_stats}" k)
+if(NOT run_k STREQUAL hd_k)
+  message(FATAL_ERROR "run --platform hd720 --config ran k = ${run_k}, the file says ${hd_k}")
+endif()
+run(FALSE run --platform hd720 --frames 1 --config cal.json)
+expect_match("${ERR}" "640x480" "hd720 refuses a 640x480 configuration")
+run(FALSE run --platform hd720 --frames 1 --config hd_cal.json --mesh barrel.mesh)
+expect_match("${ERR}" "give one of them" "--config with --mesh")
 # The 640x480 camera displaces its corners by more than the mesh's 32 px.
 run(FALSE calibrate --opencv camera5.yaml --mesh-out big.mesh)
 expect_match("${ERR}" "--mesh-out: the correction does not fit the resampler's mesh" "mesh out of range")
