@@ -22,5 +22,5 @@ target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CM
 target_link_libraries(lensvp_models PUBLIC lensvp_core PkgConfig::SYSTEMC)
 
 # The fine-resampling unit (wraps the resampler core; used by the hd720 board).
-add_library(lensvp_resampling_unit STATIC resampling_unit/resampling_unit.cpp)
+add_library(lensvp_resampling_unit STATIC resampling_unit/resampling_unit.cpp resampling_unit/bram_budget.cpp)
 target_link_libraries(lensvp_resampling_unit PUBLIC lensvp_models lensvp_resampler_core)

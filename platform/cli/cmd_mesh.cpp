@@ -7,6 +7,7 @@
 
 #include "block_ram/bram_geometry.h"
 #include "calib/camera.h"
+#include "resampling_unit/bram_budget.h"
 #include "cli/commands.h"
 #include "resampler_core/fine_resampler.h"
 
@@ -88,10 +89,18 @@ Runner add_mesh_command(CLI::App& app) {
     const resampler::FineResampler r(m, bank, resampler::ResamplerConfig{2 * 33 + bank.taps});
     const int lines = r.lines_needed(), paper_lines = resampler::ResamplerConfig{}.line_buffer_lines;
     const models::BramDevice dev = models::virtex2_xc2v1000();
-    const int blocks = models::blocks_for_lines(dev, lines, m.width, 16);
-    const int blocks_rgb = models::blocks_for_lines(dev, lines, m.width, 48);
+    // Costed as the hd720 board builds it (models/resampling_unit/bram_budget.h): a line
+    // buffer of `taps` interleaved memories per channel, the coefficient memories, the FIR banks.
+    models::LineBufferGeometry buffer;
+    buffer.width = m.width;
+    buffer.lines = lines;
+    buffer.taps = bank.taps;
+    buffer.channels = 1;
     const int rects = m.cols * m.rows;
-    const int mesh_blocks = models::blocks_for(dev, rects, 2 * resampler::kCoeffBitsPerDirection).blocks;
+    const models::BramBudget grey = models::bram_budget(dev, buffer, rects, bank.phases);
+    buffer.channels = 3;
+    const models::BramBudget rgb = models::bram_budget(dev, buffer, rects, bank.phases);
+    const int blocks = grey.line_buffer, blocks_rgb = rgb.line_buffer, mesh_blocks = grey.mesh;
     if (!o->out.empty()) resampler::write_mesh(o->out, m);
 
     if (o->json) {
@@ -115,6 +124,9 @@ Runner add_mesh_command(CLI::App& app) {
       j["bram_blocks_rgb"] = blocks_rgb;
       j["mesh_bits"] = m.memory_bits();
       j["mesh_bram_blocks"] = mesh_blocks;
+      j["fir_bram_blocks"] = grey.fir_bank;
+      j["unit_bram_blocks"] = grey.total();
+      j["unit_bram_blocks_rgb"] = rgb.total();
       if (!o->out.empty()) j["out"] = o->out;
       std::cout << j.dump(2) << "\n";
       return 0;
@@ -130,10 +142,11 @@ Runner add_mesh_command(CLI::App& app) {
               << " taps); " << (lines <= paper_lines ? "fits" : "does NOT fit") << " the paper's " << paper_lines
               << "-line buffer\n"
               << "  " << dev.name << " 18-Kbit block RAMs (device has " << dev.blocks << "): " << blocks
-              << " for one 16-bit channel (" << lines << " lines x " << m.width << " x 16 bit, a memory per line), "
-              << blocks_rgb << " for RGB (48 bit)\n"
+              << " for the line buffer of one 16-bit channel (" << lines << " lines x " << m.width << " x 16 bit in "
+              << bank.taps << " interleaved memories), " << blocks_rgb << " for RGB\n"
               << "  mesh memory: " << m.memory_bits() << " bits (" << rects << " rectangles x 2 directions x "
-              << resampler::kCoeffBitsPerDirection << " bits), " << mesh_blocks << " block RAM(s)\n";
+              << resampler::kCoeffBitsPerDirection << " bits), " << mesh_blocks << " block RAM(s); FIR banks "
+              << grey.fir_bank << "; the unit in all: " << grey.total() << " (grey), " << rgb.total() << " (RGB)\n";
     if (!o->out.empty()) std::cout << "wrote " << o->out << "\n";
     return 0;
   };

@@ -48,7 +48,7 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
 
 // The paper's configuration costed the way this board is.
 nlohmann::json paper_configuration(const models::BramDevice& dev) {
-  const platform::BramBudget p = platform::paper_bram_budget(dev);
+  const models::BramBudget p = models::paper_bram_budget(dev);
   return {{"image", "256x1024 grey"}, {"line_buffer", p.line_buffer}, {"mesh", p.mesh}, {"fir_bank", p.fir_bank},
           {"total", p.total()}, {"paper_total", 20}};
 }

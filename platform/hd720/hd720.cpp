@@ -70,27 +70,9 @@ Hd720::Hd720(sc_core::sc_module_name name, const Hd720Config& c)
   unit.pixels_out.bind(sink.in);
 }
 
-BramBudget bram_budget(const models::BramDevice& dev, const models::LineBufferGeometry& buffer, int mesh_rects,
-                       int phases) {
-  BramBudget b;
-  b.line_buffer = buffer.blocks(dev);
-  b.mesh = 2 * models::blocks_for(dev, mesh_rects, resampler::kCoeffBitsPerDirection).blocks;
-  b.fir_bank = 2 * models::blocks_for(dev, phases * buffer.taps, 16).blocks;  // Q1.14 coefficients
-  return b;
-}
-
-BramBudget paper_bram_budget(const models::BramDevice& dev) {
-  models::LineBufferGeometry g;
-  g.width = 256;
-  g.lines = 31;
-  g.taps = 7;
-  g.channels = 1;
-  return bram_budget(dev, g, (256 / 64) * (1024 / 64), 16);
-}
-
-BramBudget Hd720::bram() const {
+models::BramBudget Hd720::bram() const {
   const auto& m = core->mesh();
-  return bram_budget(fpga, line_buffer.geometry(), m.cols * m.rows, core->bank().phases);
+  return models::bram_budget(fpga, line_buffer.geometry(), m.cols * m.rows, core->bank().phases);
 }
 
 }  // namespace lensvp::platform

@@ -20,6 +20,7 @@
 #include "hd_source/hd_source.h"
 #include "line_buffer/line_buffer.h"
 #include "resampler_core/mesh.h"
+#include "resampling_unit/bram_budget.h"
 #include "resampling_unit/resampling_unit.h"
 
 namespace lensvp::platform {
@@ -40,17 +41,6 @@ struct Hd720Config {
   std::string out_dir;  // PNG per displayed frame when set
 };
 
-// Block RAMs of a resampling unit: the line buffer, the two displacement units' coefficient
-// memories (rectangles x 41 bits: D0, DC0, DR, DDC) and the two FIR banks (phases x taps x 16).
-struct BramBudget {
-  int line_buffer = 0, mesh = 0, fir_bank = 0;
-  int total() const { return line_buffer + mesh + fir_bank; }
-};
-BramBudget bram_budget(const models::BramDevice& dev, const models::LineBufferGeometry& buffer, int mesh_rects,
-                       int phases);
-// The paper's configuration (Table 2: 256x1024 grey, 31 lines, 64-px squares, 7 taps x 16 phases):
-// 14 + 4 + 2 = 20 blocks of the XC2V1000's 40.
-BramBudget paper_bram_budget(const models::BramDevice& dev);
 
 // The barrel lens the configuration describes: the core's default lens with its k, centre, norm.
 core::CorrectionConfig hd720_lens(const Hd720Config& c);
@@ -76,7 +66,7 @@ class Hd720 : public sc_core::sc_module {
   models::HdSink sink;
   models::ResamplingUnit unit;
 
-  BramBudget bram() const;
+  models::BramBudget bram() const;
   int mesh_blocks() const { return bram().mesh; }
   int fir_blocks() const { return bram().fir_bank; }
   int bram_blocks_total() const { return bram().total(); }

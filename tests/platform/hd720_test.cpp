@@ -107,7 +107,7 @@ TEST(Hd720, BlockRamsOfTheLineBufferMeshAndFilters) {
   EXPECT_EQ(b.fir_blocks(), 2);
   EXPECT_GT(b.bram_blocks_total(), b.fpga.blocks) << "720p colour does not fit an XC2V1000";
   // Costed the same way, the paper's 256x1024 grey unit takes its Table 2 figure: 20 of 40.
-  const platform::BramBudget paper = platform::paper_bram_budget(b.fpga);
+  const models::BramBudget paper = models::paper_bram_budget(b.fpga);
   EXPECT_EQ(paper.line_buffer, 14);
   EXPECT_EQ(paper.mesh, 4);
   EXPECT_EQ(paper.fir_bank, 2);
