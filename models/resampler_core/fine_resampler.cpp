@@ -356,7 +356,7 @@ cv::Mat FineResampler::process(const cv::Mat& in) const {
       if (slot_row[slot] == r) continue;
       slot_row[slot] = r;
       const std::uint8_t* src = in.ptr<std::uint8_t>(r);
-      for (int i = 0; i < n; ++i) dst[i] = static_cast<std::uint16_t>(src[i] << 8);
+      widen_8_to_16(src, dst, std::size_t(n));
     }
     vertical_row(y, rows.data() + first, vert.data(), channels);
     if (depth == CV_16U) {
@@ -365,7 +365,7 @@ cv::Mat FineResampler::process(const cv::Mat& in) const {
     }
     horizontal_row(y, vert.data(), out_row.data(), channels);
     std::uint8_t* o = out.ptr<std::uint8_t>(y);
-    for (int i = 0; i < n; ++i) o[i] = static_cast<std::uint8_t>(std::min(255, (out_row[std::size_t(i)] + 128) >> 8));
+    narrow_16_to_8(out_row.data(), o, std::size_t(n));
   }
   return out;
 }

@@ -11,6 +11,8 @@
 // clamped to [0, 65535].  Rows and columns outside the image are the border ones (replicated).
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <utility>
@@ -26,6 +28,15 @@ namespace lensvp::resampler {
 struct ResamplerConfig {
   int line_buffer_lines = 31;  // input lines the line buffer holds (paper: 2 x 12 px + 7 taps)
 };
+
+// 8-bit video in the 16-bit datapath (the paper's pixel format): in as v << 8, out rounded,
+// min(255, (s + 128) >> 8).  n samples; plain loops the compiler vectorises.
+inline void widen_8_to_16(const std::uint8_t* in, std::uint16_t* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint16_t>(in[i] << 8);
+}
+inline void narrow_16_to_8(const std::uint16_t* in, std::uint8_t* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint8_t>(std::min(255, (int(in[i]) + 128) >> 8));
+}
 
 class FineResampler {
  public:
@@ -54,7 +65,7 @@ class FineResampler {
   void horizontal_row(int y, const std::uint16_t* vert, std::uint16_t* out, int channels) const;
 
   // Whole frame, per channel: CV_8UC1/CV_8UC3 or CV_16UC1/CV_16UC3 in, same type out.  8-bit
-  // samples enter the datapath as v << 8 and leave as min(255, (s + 128) >> 8).
+  // samples enter the datapath by widen_8_to_16 and leave by narrow_16_to_8.
   cv::Mat process(const cv::Mat& in) const;
 
  private:

@@ -71,13 +71,9 @@ sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {
   frame_read->b_transport(gp, delay);
   if (!gp.is_response_ok()) SC_REPORT_ERROR(kId, "frame-store read failed");
   const sc_time sram_end = sc_core::sc_time_stamp() + delay;
-  // Into the 16-bit datapath as the core takes 8-bit samples (v << 8), streamed into port B
-  // one clock behind the SRAM.
-  {
-    const std::uint8_t* in = line8_.data();  // (locals: the compiler vectorises what it cannot alias)
-    std::uint16_t* out = line16_.data();
-    for (std::size_t i = 0, n = line8_.size(); i < n; ++i) out[i] = std::uint16_t(in[i] << 8);
-  }
+  // Into the 16-bit datapath as the core takes 8-bit samples, streamed into port B one clock
+  // behind the SRAM.
+  resampler::widen_8_to_16(line8_.data(), line16_.data(), line8_.size());
   buffer_.set_fill_frame(store_.row_frame(bank, r));
   gp.set_command(tlm::TLM_WRITE_COMMAND);
   gp.set_address(std::uint64_t(r) * buffer_.row_bytes());
@@ -143,12 +139,8 @@ void ResamplingUnit::scan() {
       }
       core_->vertical_row(y, rows_.data(), vert_.data(), kChannels);
       core_->horizontal_row(y, vert_.data(), out16_.data(), kChannels);
-      // Out of the 16-bit datapath as the core gives 8-bit samples: min(255, (s + 128) >> 8).
-      {
-        const std::uint16_t* in = out16_.data();
-        std::uint8_t* out = out8_.data();
-        for (std::size_t i = 0, n = out16_.size(); i < n; ++i) out[i] = std::uint8_t(std::min(255, (int(in[i]) + 128) >> 8));
-      }
+      // Out of the 16-bit datapath as the core gives 8-bit samples.
+      resampler::narrow_16_to_8(out16_.data(), out8_.data(), out16_.size());
       buffer_.account_reads(std::uint64_t(w) * std::uint64_t(dp_.taps) * kChannels);
 
       ScanlineExt ext;
