@@ -97,6 +97,12 @@ class ResamplingUnit : public sc_core::sc_module {
   // The clock at which every pixel of the worst row is ready by its display time and no row
   // takes longer than a line period.
   double required_clock_mhz() const { return required_mhz_; }
+  // The frame rate this clock sustains on the same raster: the output's rate scaled by
+  // clock / required clock (both of the unit's limits, a row per line period and the worst
+  // row's last pixel by its display time, scale with the line period).
+  double sustainable_fps(double frame_rate, double clock_mhz) const {
+    return required_mhz_ > 0 ? frame_rate * clock_mhz / required_mhz_ : frame_rate;
+  }
   // Busiest frame's unit cycles (rows + waits for the fill), the frame in progress included.
   std::uint64_t max_frame_cycles() const { return std::max(max_frame_cycles_, frame_cycles_); }
   std::uint64_t fill_wait_cycles() const { return fill_wait_cycles_; }

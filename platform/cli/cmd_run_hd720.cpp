@@ -88,9 +88,12 @@ int run_hd720(const RunOptions& o) {
   for (const auto& f : frames) good += f.underruns == 0, torn += f.torn;
   const std::uint64_t total_cycles = b.fpga_clock.cycles_in(sc_core::sc_time_stamp());
   const double frame_rate = b.video.frame_rate();
-  const double sustainable = b.unit.max_frame_cycles()
-                                 ? std::min(frame_rate, cfg.clock_mhz * 1e6 / double(b.unit.max_frame_cycles()))
-                                 : frame_rate;
+  // Without an output buffer a row must be made within its line: the unit's per-line limit
+  // (what required_clock_mhz is set by), not its frame throughput, decides the rate.
+  const double sustainable = std::min(frame_rate, b.unit.sustainable_fps(frame_rate, cfg.clock_mhz));
+  // What the unit's throughput alone would allow, with a whole frame of output buffering.
+  const double frame_buffered_fps =
+      b.unit.max_frame_cycles() ? cfg.clock_mhz * 1e6 / double(b.unit.max_frame_cycles()) : frame_rate;
   const int lead = b.unit.lead_lines();
   const std::uint64_t latency_clocks = b.unit.latency_clocks(b.video.line_period());
 
@@ -115,6 +118,7 @@ int run_hd720(const RunOptions& o) {
   j["output_fps"] = good / sim_s;
   j["dac_fps"] = frame_rate;
   j["sustainable_fps"] = sustainable;
+  j["frame_buffered_fps"] = frame_buffered_fps;
   j["input_fps"] = b.source.frames_written() / sim_s;
   j["input_frames"] = b.source.frames_written();
   j["dropped_input_frames"] = b.source.frames_dropped();

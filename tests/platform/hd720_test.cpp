@@ -54,6 +54,19 @@ TEST(Hd720, CannotSustain720p60AndSaysByHowMuch) {
   EXPECT_LT(unit_fps(*b), 60.0);
   EXPECT_NEAR(unit_fps(*b), predicted, 0.01 * predicted);
   EXPECT_GT(b->unit.required_clock_mhz(), 105.0);
+  // Without an output buffer the limit is a row per line: 2560 clocks at 105 MHz a line of
+  // 750 a frame, 54.7 frames/s (less the pipeline's fill of the first pixel).
+  const double per_line = 105e6 / (2.0 * 1280 * 750);
+  EXPECT_NEAR(per_line, 54.69, 0.01);
+  EXPECT_LE(b->unit.sustainable_fps(60.0, 105.0), per_line);
+  EXPECT_GT(b->unit.sustainable_fps(60.0, 105.0), per_line - 1.0);
+}
+
+// The sustainable rate is a property of the unit and its clock, not of the rate it was run at.
+TEST(Hd720, SustainableRateIsTheSameMeasuredAtFiftyOrSixty) {
+  const double at50 = run(config(2, 50))->unit.sustainable_fps(50.0, 105.0);
+  EXPECT_GT(at50, 50.0);
+  EXPECT_LT(at50, 60.0);
 }
 
 TEST(Hd720, SixtyFramesASecondAtAFasterClock) {
