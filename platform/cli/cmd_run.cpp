@@ -1,17 +1,14 @@
 // lensvp run --platform rc100 [...]: the whole board, simulated.
-#include <chrono>
-#include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
 #include "cli/calib_options.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/run_common.h"
 #include "cli/run_options.h"
 #include "cli/stats_json.h"
 #include "hd720/hd720.h"
@@ -46,14 +43,7 @@ int run_rc100(const RunOptions& o) {
       throw UsageError(e.what());
     }
   }
-  if (!o.out.empty()) {
-    std::filesystem::create_directories(o.out);
-    if (!o.force && std::filesystem::exists(o.out + "/frame_00000.png"))
-      throw UsageError("'" + o.out + "' already holds frames; pass --force to overwrite them");
-    cfg.out_dir = o.out;
-  }
-  if (!o.stats.empty() && !o.force && std::filesystem::exists(o.stats))
-    throw UsageError("'" + o.stats + "' exists; pass --force to overwrite it");
+  cfg.out_dir = prepare_run_outputs(o);
 
   sc_core::sc_report_handler::set_actions("lensvp/video_decoder", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   std::unique_ptr<platform::Rc100> board;
@@ -64,54 +54,30 @@ int run_rc100(const RunOptions& o) {
   }
   // Temporal decoupling: one VGA line of lead at most.
   tlm::tlm_global_quantum::instance().set(board->vga.line_period());
-  const bool progress = !o.quiet && o.frames >= 30 && isatty(STDERR_FILENO);
-  board->pipeline.on_frame_done = [&](int f) {
-    if (!progress) return;
-    const int done = f + 1, bar = 30 * done / o.frames;
-    std::cerr << "\r[" << std::string(std::size_t(bar), '#') << std::string(std::size_t(30 - bar), '.') << "] " << done
-              << "/" << o.frames << " frames" << std::flush;
-  };
-
-  const auto wall0 = std::chrono::steady_clock::now();
-  sc_core::sc_start();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (progress) std::cerr << "\n";
+  const double wall = simulate(o, board->pipeline.on_frame_done);
 
   const platform::Rc100& b = *board;
   const double sim_s = sc_core::sc_time_stamp().to_seconds();
   const auto& frames = b.dac.frames();
   const core::InterpCounters n = b.interp.counters();
-  int good = 0, torn = 0;
-  for (const auto& f : frames) good += f.underruns == 0, torn += f.torn;
-  const std::uint64_t total_cycles = b.core_clock.cycles_in(sc_core::sc_time_stamp());
   const double frame_rate = b.vga.frame_rate();
   const double sustainable =
       b.interp.max_frame_cycles() ? std::min(frame_rate, o.clock_mhz * 1e6 / double(b.interp.max_frame_cycles())) : frame_rate;
 
   nlohmann::json j;
   j["platform"] = "rc100";
-  j["sim_time_s"] = sim_s;
-  j["output_frames"] = frames.size();
-  j["output_fps"] = good / sim_s;
+  const int good = add_frame_stats(j, frames, b.frame_store, b.core_clock.cycles_in(sc_core::sc_time_stamp()),
+                                   platform::Rc100::kWidth, platform::Rc100::kHeight, wall);
+  const int torn = j["torn_frames"].get<int>();
   j["dac_fps"] = frame_rate;
   j["sustainable_fps"] = sustainable;
   j["input_fps"] = b.decoder.frames_written() / sim_s;
   j["input_frames"] = b.decoder.frames_written();
   j["dropped_input_frames"] = b.decoder.frames_dropped();
   j["underruns"] = b.dac.underruns();
-  j["torn_frames"] = torn;
   j["framestore_reads_per_pixel"] = n.framestore_reads_per_pixel();
   j["interpolator"] = interp_counters_json(n);
   j["three_point_pixels"] = n.three_point_pixels;
-  nlohmann::json util = nlohmann::json::array();
-  std::uint64_t conflict_total = 0;
-  for (int bank = 0; bank < 2; ++bank) {
-    const auto s = b.frame_store.bank_stats(bank);
-    util.push_back(total_cycles ? double(s.busy_cycles) / double(total_cycles) : 0.0);
-    conflict_total += s.conflicts;
-  }
-  j["bank_utilisation"] = util;
-  j["bank_conflicts"] = conflict_total;
   j["bram_blocks"] = {{"correction", b.lut_ram.blocks()},
                       {"interpolation", b.interp.bram_blocks()},
                       {"total", b.lut_ram.blocks() + b.interp.bram_blocks()},
@@ -122,13 +88,6 @@ int run_rc100(const RunOptions& o) {
   j["latency_clocks"] = models::DistortionUnit::kLatencyClocks + models::InterpolationUnit::kLatencyClocks;
   j["clock_mhz"] = o.clock_mhz;
   j["required_clock_mhz"] = b.interp.required_clock_mhz();
-  j["sim_wall_s"] = wall;
-  j["sim_mpix_per_s"] = double(frames.size()) * platform::Rc100::kWidth * platform::Rc100::kHeight / wall / 1e6;
-  j["sim_frames_per_wall_s"] = double(frames.size()) / wall;
-  nlohmann::json sums = nlohmann::json::array(), sources = nlohmann::json::array();
-  for (const auto& f : frames) sums.push_back(hex64(f.checksum)), sources.push_back(f.source_frame);
-  j["output_checksums"] = sums;
-  j["output_sources"] = sources;
   j["interp"] = o.interp;
   j["swap"] = o.swap;
   j["k"] = o.k;
@@ -146,11 +105,7 @@ int run_rc100(const RunOptions& o) {
                      {"status", b.regs.peek(LENSVP_REG_STATUS)}};
   }
 
-  if (!o.stats.empty()) {
-    std::ofstream f(o.stats);
-    if (!f) throw UsageError("cannot write '" + o.stats + "'");
-    f << j.dump(2) << "\n";
-  }
+  write_stats(o, j);
   if (!o.quiet) {
     std::cout << std::fixed << std::setprecision(2) << "rc100: " << frames.size() << " output frames in " << sim_s * 1e3
               << " ms simulated (" << wall << " s wall, " << j["sim_frames_per_wall_s"].get<double>() << " frames/s, "

@@ -1,16 +1,13 @@
 // lensvp run --platform hd720 [...]: the 720p fine-resampling board, simulated.
-#include <chrono>
-#include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "cli/calib_options.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/run_common.h"
 #include "cli/run_options.h"
 #include "hd720/hd720.h"
 #include "line_buffer/line_buffer.h"
@@ -35,14 +32,7 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
   if (o.clock_given) c.clock_mhz = o.clock_mhz;
   c.line_buffer_lines = o.line_buffer;
   c.swap = models::swap_policy_from_string(o.swap);
-  if (!o.out.empty()) {
-    std::filesystem::create_directories(o.out);
-    if (!o.force && std::filesystem::exists(o.out + "/frame_00000.png"))
-      throw UsageError("'" + o.out + "' already holds frames; pass --force to overwrite them");
-    c.out_dir = o.out;
-  }
-  if (!o.stats.empty() && !o.force && std::filesystem::exists(o.stats))
-    throw UsageError("'" + o.stats + "' exists; pass --force to overwrite it");
+  c.out_dir = prepare_run_outputs(o);
   return c;
 }
 
@@ -67,26 +57,12 @@ int run_hd720(const RunOptions& o) {
   }
   // Temporal decoupling: one 720p line of lead at most.
   tlm::tlm_global_quantum::instance().set(board->video.line_period());
-  const bool progress = !o.quiet && o.frames >= 30 && isatty(STDERR_FILENO);
-  board->unit.on_frame_done = [&](int f) {
-    if (!progress) return;
-    const int done = f + 1, bar = 30 * done / o.frames;
-    std::cerr << "\r[" << std::string(std::size_t(bar), '#') << std::string(std::size_t(30 - bar), '.') << "] " << done
-              << "/" << o.frames << " frames" << std::flush;
-  };
-
-  const auto wall0 = std::chrono::steady_clock::now();
-  sc_core::sc_start();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (progress) std::cerr << "\n";
+  const double wall = simulate(o, board->unit.on_frame_done);
 
   const platform::Hd720& b = *board;
   const models::UnitDatapath& dp = b.unit.datapath();
   const double sim_s = sc_core::sc_time_stamp().to_seconds();
   const auto& frames = b.sink.frames();
-  int good = 0, torn = 0;
-  for (const auto& f : frames) good += f.underruns == 0, torn += f.torn;
-  const std::uint64_t total_cycles = b.fpga_clock.cycles_in(sc_core::sc_time_stamp());
   const double frame_rate = b.video.frame_rate();
   // Without an output buffer a row must be made within its line: the unit's per-line limit
   // (what required_clock_mhz is set by), not its frame throughput, decides the rate.
@@ -113,9 +89,9 @@ int run_hd720(const RunOptions& o) {
   nlohmann::json j;
   j["platform"] = "hd720";
   j["fps"] = cfg.fps;
-  j["sim_time_s"] = sim_s;
-  j["output_frames"] = frames.size();
-  j["output_fps"] = good / sim_s;
+  const int good = add_frame_stats(j, frames, b.frame_store, b.fpga_clock.cycles_in(sc_core::sc_time_stamp()),
+                                   platform::Hd720::kWidth, platform::Hd720::kHeight, wall);
+  const int torn = j["torn_frames"].get<int>();
   j["dac_fps"] = frame_rate;
   j["sustainable_fps"] = sustainable;
   j["frame_buffered_fps"] = frame_buffered_fps;
@@ -123,16 +99,6 @@ int run_hd720(const RunOptions& o) {
   j["input_frames"] = b.source.frames_written();
   j["dropped_input_frames"] = b.source.frames_dropped();
   j["underruns"] = b.sink.underruns();
-  j["torn_frames"] = torn;
-  nlohmann::json util = nlohmann::json::array();
-  std::uint64_t conflict_total = 0;
-  for (int bank = 0; bank < 2; ++bank) {
-    const auto s = b.frame_store.bank_stats(bank);
-    util.push_back(total_cycles ? double(s.busy_cycles) / double(total_cycles) : 0.0);
-    conflict_total += s.conflicts;
-  }
-  j["bank_utilisation"] = util;
-  j["bank_conflicts"] = conflict_total;
   const int total_blocks = b.bram_blocks_total();
   j["bram_blocks"] = {{"line_buffer", b.line_buffer.blocks()},
                       {"mesh", b.mesh_blocks()},
@@ -154,22 +120,11 @@ int run_hd720(const RunOptions& o) {
   j["mesh"] = mesh_j;
   j["clock_mhz"] = cfg.clock_mhz;
   j["required_clock_mhz"] = b.unit.required_clock_mhz();
-  j["sim_wall_s"] = wall;
-  j["sim_mpix_per_s"] = double(frames.size()) * platform::Hd720::kWidth * platform::Hd720::kHeight / wall / 1e6;
-  j["sim_frames_per_wall_s"] = double(frames.size()) / wall;
-  nlohmann::json sums = nlohmann::json::array(), sources = nlohmann::json::array();
-  for (const auto& f : frames) sums.push_back(hex64(f.checksum)), sources.push_back(f.source_frame);
-  j["output_checksums"] = sums;
-  j["output_sources"] = sources;
   j["swap"] = o.swap;
   j["k"] = cfg.mesh_file.empty() ? nlohmann::json(cfg.k) : nlohmann::json(nullptr);
   j["straightness"] = frame_straightness_json(b.sink.last_image(), o.board);
 
-  if (!o.stats.empty()) {
-    std::ofstream f(o.stats);
-    if (!f) throw UsageError("cannot write '" + o.stats + "'");
-    f << j.dump(2) << "\n";
-  }
+  write_stats(o, j);
   if (!o.quiet) {
     std::cout << std::fixed << std::setprecision(2) << "hd720: " << frames.size() << " output frames in "
               << sim_s * 1e3 << " ms simulated (" << wall << " s wall, " << j["sim_frames_per_wall_s"].get<double>()

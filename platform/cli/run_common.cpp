@@ -1,0 +1,77 @@
+#include "cli/run_common.h"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <systemc>
+#include <unistd.h>
+
+#include "cli/commands.h"
+
+namespace lensvp::cli {
+
+std::string prepare_run_outputs(const RunOptions& o) {
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    if (!o.force && std::filesystem::exists(o.out + "/frame_00000.png"))
+      throw UsageError("'" + o.out + "' already holds frames; pass --force to overwrite them");
+  }
+  if (!o.stats.empty() && !o.force && std::filesystem::exists(o.stats))
+    throw UsageError("'" + o.stats + "' exists; pass --force to overwrite it");
+  return o.out;
+}
+
+double simulate(const RunOptions& o, std::function<void(int)>& on_frame_done) {
+  const bool progress = !o.quiet && o.frames >= 30 && isatty(STDERR_FILENO);
+  on_frame_done = [&o, progress](int f) {
+    if (!progress) return;
+    const int done = f + 1, bar = 30 * done / o.frames;
+    std::cerr << "\r[" << std::string(std::size_t(bar), '#') << std::string(std::size_t(30 - bar), '.') << "] " << done
+              << "/" << o.frames << " frames" << std::flush;
+  };
+  const auto wall0 = std::chrono::steady_clock::now();
+  sc_core::sc_start();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (progress) std::cerr << "\n";
+  return wall;
+}
+
+int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>& frames,
+                    const models::FrameStore& store, std::uint64_t elapsed_cycles, int width, int height, double wall_s) {
+  const double sim_s = sc_core::sc_time_stamp().to_seconds();
+  int good = 0, torn = 0;
+  nlohmann::json sums = nlohmann::json::array(), sources = nlohmann::json::array();
+  for (const auto& f : frames) {
+    good += f.underruns == 0, torn += f.torn;
+    sums.push_back(hex64(f.checksum)), sources.push_back(f.source_frame);
+  }
+  j["sim_time_s"] = sim_s;
+  j["output_frames"] = frames.size();
+  j["output_fps"] = good / sim_s;
+  j["torn_frames"] = torn;
+  nlohmann::json util = nlohmann::json::array();
+  std::uint64_t conflict_total = 0;
+  for (int bank = 0; bank < 2; ++bank) {
+    const auto s = store.bank_stats(bank);
+    util.push_back(elapsed_cycles ? double(s.busy_cycles) / double(elapsed_cycles) : 0.0);
+    conflict_total += s.conflicts;
+  }
+  j["bank_utilisation"] = util;
+  j["bank_conflicts"] = conflict_total;
+  j["sim_wall_s"] = wall_s;
+  j["sim_mpix_per_s"] = double(frames.size()) * width * height / wall_s / 1e6;
+  j["sim_frames_per_wall_s"] = double(frames.size()) / wall_s;
+  j["output_checksums"] = sums;
+  j["output_sources"] = sources;
+  return good;
+}
+
+void write_stats(const RunOptions& o, const nlohmann::json& j) {
+  if (o.stats.empty()) return;
+  std::ofstream f(o.stats);
+  if (!f) throw UsageError("cannot write '" + o.stats + "'");
+  f << j.dump(2) << "\n";
+}
+
+}  // namespace lensvp::cli

@@ -1,0 +1,34 @@
+// What every board's `lensvp run` does alike: check the outputs before simulating, run the
+// simulation with a progress bar, and the stats both boards report the same way.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/run_options.h"
+#include "common/display_frames.h"
+#include "frame_store/frame_store.h"
+
+namespace lensvp::cli {
+
+// The --out directory (created; empty when not asked for), refusing to overwrite frames or
+// --stats without --force.
+std::string prepare_run_outputs(const RunOptions& o);
+
+// Runs the elaborated board to its end, drawing a progress bar on a terminal from the
+// board's frame-done callback (which this sets); returns the wall-clock seconds.
+double simulate(const RunOptions& o, std::function<void(int)>& on_frame_done);
+
+// Keys from the displayed frames and the frame store, as README lists them: output_frames,
+// output_fps, torn_frames, output_checksums, output_sources, bank_utilisation, bank_conflicts,
+// sim_time_s, sim_wall_s, sim_mpix_per_s, sim_frames_per_wall_s.  Returns the frames shown
+// without an underrun.
+int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>& frames,
+                    const models::FrameStore& store, std::uint64_t elapsed_cycles, int width, int height, double wall_s);
+
+// --stats FILE, when asked for.
+void write_stats(const RunOptions& o, const nlohmann::json& j);
+
+}  // namespace lensvp::cli
