@@ -1,17 +1,5 @@
 # Drives the lensvp tool as a user would; fails on the first unexpected result.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-function(run expect_ok)
-  execute_process(COMMAND ${LENSVP} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(expect_ok AND NOT rc EQUAL 0)
-    message(FATAL_ERROR "lensvp ${ARGN} failed (${rc}): ${out}${err}")
-  elseif(NOT expect_ok AND rc EQUAL 0)
-    message(FATAL_ERROR "lensvp ${ARGN} should have failed: ${out}")
-  endif()
-  set(OUT "${out}" PARENT_SCOPE)
-  set(ERR "${err}" PARENT_SCOPE)
-endfunction()
-
+include(${CMAKE_CURRENT_LIST_DIR}/lensvp_cli.cmake)
 run(TRUE lut --dump ${WORK}/lut.csv)
 if(NOT OUT MATCHES "worst-case accuracy: (1[5-9]|2[0-9])\\.[0-9]+ bits")
   message(FATAL_ERROR "lut printed no accuracy >= 15 bits: ${OUT}")

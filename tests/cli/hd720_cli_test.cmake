@@ -1,17 +1,5 @@
 # Drives `lensvp run --platform hd720` as a user would; fails on the first unexpected result.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-function(run expect_ok)
-  execute_process(COMMAND ${LENSVP} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(expect_ok AND NOT rc EQUAL 0)
-    message(FATAL_ERROR "lensvp ${ARGN} failed (${rc}): ${out}${err}")
-  elseif(NOT expect_ok AND NOT rc EQUAL 2)
-    message(FATAL_ERROR "lensvp ${ARGN} should have failed with status 2 (got ${rc}): ${out}${err}")
-  endif()
-  set(OUT "${out}" PARENT_SCOPE)
-  set(ERR "${err}" PARENT_SCOPE)
-endfunction()
-
+include(${CMAKE_CURRENT_LIST_DIR}/lensvp_cli.cmake)
 # 720p50: the stats keys scripts use, zero underruns, the figures the unit's clock gives.
 run(TRUE run --platform hd720 --frames 3 --quiet --stats ${WORK}/a.json --out ${WORK}/frames)
 file(READ ${WORK}/a.json a)

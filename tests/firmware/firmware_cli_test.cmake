@@ -1,16 +1,7 @@
 # lensvp run --firmware as a user drives it: key script, bus trace, stats; errors exit 2.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-function(run expect_rc)
-  execute_process(COMMAND ${LENSVP} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL expect_rc)
-    message(FATAL_ERROR "lensvp ${ARGN}: exit ${rc}, expected ${expect_rc}: ${out}${err}")
-  endif()
-  set(OUT "${out}" PARENT_SCOPE)
-endfunction()
-
+include(${CMAKE_CURRENT_LIST_DIR}/../cli/lensvp_cli.cmake)
 file(WRITE ${WORK}/keys.txt "# time_ms key\n40 +\n\n60 + # again\n")
-run(0 run --firmware --frames 6 --keys ${WORK}/keys.txt --trace-bus ${WORK}/trace.log --stats ${WORK}/s.json)
+run(TRUE run --firmware --frames 6 --keys ${WORK}/keys.txt --trace-bus ${WORK}/trace.log --stats ${WORK}/s.json)
 if(NOT OUT MATCHES "firmware: booted in")
   message(FATAL_ERROR "no firmware line in the summary: ${OUT}")
 endif()
@@ -26,8 +17,8 @@ if(NOT first MATCHES "^[0-9.]+ us R 0x40000000 0x4c565031$")
 endif()
 
 # Booted by the firmware or by the boot master: the same displayed frames.
-run(0 run --firmware --frames 6 --quiet --stats ${WORK}/fw.json)
-run(0 run --frames 6 --quiet --stats ${WORK}/bm.json)
+run(TRUE run --firmware --frames 6 --quiet --stats ${WORK}/fw.json)
+run(TRUE run --frames 6 --quiet --stats ${WORK}/bm.json)
 file(READ ${WORK}/fw.json fw)
 file(READ ${WORK}/bm.json bm)
 string(JSON fw_sums GET "${fw}" output_checksums)
@@ -37,6 +28,6 @@ if(NOT fw_sums STREQUAL bm_sums)
 endif()
 
 file(WRITE ${WORK}/bad.txt "10 ++\n")
-run(2 run --firmware --frames 1 --keys ${WORK}/bad.txt)
-run(2 run --firmware --frames 1 --keys ${WORK}/missing.txt)
-run(2 run --frames 1 --keys ${WORK}/keys.txt)  # needs --firmware
+run(FALSE run --firmware --frames 1 --keys ${WORK}/bad.txt)
+run(FALSE run --firmware --frames 1 --keys ${WORK}/missing.txt)
+run(FALSE run --frames 1 --keys ${WORK}/keys.txt)  # needs --firmware
