@@ -3,6 +3,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "frame_store/row_writer.h"
+
 namespace lensvp::models {
 
 using sc_core::sc_time;
@@ -21,7 +23,6 @@ HdSource::HdSource(sc_core::sc_module_name name, std::shared_ptr<FrameSource> so
 void HdSource::capture() {
   const int w = store_.width(), h = store_.height(), c = store_.channels();
   const std::size_t row_bytes = std::size_t(w) * std::size_t(c);
-  tlm::tlm_generic_payload gp;
   for (int n = 0;; ++n) {
     // The bank is chosen when the frame's first row arrives.
     qk_.set(row_arrival(n, 0) - sc_core::sc_time_stamp());
@@ -38,19 +39,8 @@ void HdSource::capture() {
     store_.begin_input_frame(n);
     sc_time last;
     for (int y = 0; y < h; ++y) {
-      sc_time delay = row_arrival(n, y) - sc_core::sc_time_stamp();
-      gp.set_command(tlm::TLM_WRITE_COMMAND);
-      gp.set_address(store_.bank_base(bank) + std::uint64_t(y) * row_bytes);
-      gp.set_data_ptr(frame.ptr<std::uint8_t>(y));
-      gp.set_data_length(unsigned(row_bytes));
-      gp.set_streaming_width(unsigned(row_bytes));
-      gp.set_byte_enable_ptr(nullptr);
-      gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-      out->b_transport(gp, delay);
-      if (!gp.is_response_ok()) SC_REPORT_ERROR("lensvp/hd_source", "frame-store write failed");
-      last = sc_core::sc_time_stamp() + delay;
-      qk_.set(delay);
-      if (qk_.need_sync()) qk_.sync();
+      last = write_row(out, qk_, store_.bank_base(bank) + std::uint64_t(y) * row_bytes, frame.ptr<std::uint8_t>(y),
+                       unsigned(row_bytes), row_arrival(n, y), "lensvp/hd_source");
     }
     qk_.set(last - sc_core::sc_time_stamp());
     qk_.sync();  // end of frame is an event others see at its time

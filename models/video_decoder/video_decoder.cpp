@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "frame_store/row_writer.h"
+
 namespace lensvp::models {
 
 using sc_core::sc_time;
@@ -23,7 +25,6 @@ void VideoDecoder::capture() {
   // The captured segment of a line has fully arrived this long after the line starts.
   const sc_time segment_done = timing_.sample_clock.cycles(std::uint64_t(timing_.active_offset_samples + win.x + w));
 
-  tlm::tlm_generic_payload gp;
   std::vector<std::uint8_t> line(std::size_t(w) * std::size_t(c));
   for (int n = 0;; ++n) {
     const sc_time frame_t0 = timing_.frame_period() * double(n);
@@ -49,19 +50,8 @@ void VideoDecoder::capture() {
     for (int r : order) {
       const int row = r - win.y;
       std::memcpy(line.data(), pal.ptr<std::uint8_t>(r) + std::size_t(win.x) * 3, line.size());
-      sc_time delay = time_of(r) - sc_core::sc_time_stamp();
-      gp.set_command(tlm::TLM_WRITE_COMMAND);
-      gp.set_address(std::uint64_t(bank) * FrameStore::kBankStride + std::uint64_t(row) * line.size());
-      gp.set_data_ptr(line.data());
-      gp.set_data_length(unsigned(line.size()));
-      gp.set_streaming_width(unsigned(line.size()));
-      gp.set_byte_enable_ptr(nullptr);
-      gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-      out->b_transport(gp, delay);
-      if (!gp.is_response_ok()) SC_REPORT_ERROR("lensvp/video_decoder", "frame-store write failed");
-      last = sc_core::sc_time_stamp() + delay;
-      qk_.set(delay);
-      if (qk_.need_sync()) qk_.sync();
+      last = write_row(out, qk_, store_.bank_base(bank) + std::uint64_t(row) * line.size(), line.data(),
+                       unsigned(line.size()), time_of(r), "lensvp/video_decoder");
     }
     qk_.set(last - sc_core::sc_time_stamp());
     qk_.sync();  // end of frame is an event others see at its time
