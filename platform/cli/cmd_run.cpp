@@ -162,11 +162,17 @@ Runner add_run_command(CLI::App& app) {
   auto* mesh = cmd->add_option("--mesh", o->mesh, "hd720: displacement mesh file instead of the barrel model");
   auto* lines = cmd->add_option("--line-buffer", o->line_buffer, "hd720: line-buffer depth, lines")
                     ->check(CLI::Range(1, 1024))->capture_default_str();
+  auto* taps = cmd->add_option("--taps", o->taps, "hd720: FIR taps (both units)")->check(CLI::Range(2, 16))
+                   ->capture_default_str();
+  auto* phases = cmd->add_option("--phases", o->phases, "hd720: FIR sub-pixel phases")->check(CLI::Range(2, 256))
+                     ->capture_default_str();
+  auto* window = cmd->add_option("--window", o->window, "hd720: FIR window: lanczos | hann | blackman")
+                     ->check(CLI::IsMember({"lanczos", "hann", "blackman"}))->capture_default_str();
   cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar");
   auto* k = cmd->get_option("--k");
   auto* clock = cmd->get_option("--clock-mhz");
-  return [o, cmd, k, clock, fps, mesh, lines] {
+  return [o, cmd, k, clock, fps, mesh, lines, taps, phases, window] {
     board_option(o->board);
     // Both boards stop themselves after --frames; the kernel's "stopped by user" says nothing.
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
@@ -181,8 +187,8 @@ Runner add_run_command(CLI::App& app) {
       o->k_given = true;
     }
     if (hd720) return run_hd720(*o);
-    if (fps->count() || mesh->count() || lines->count())
-      throw UsageError("--fps, --mesh and --line-buffer are options of --platform hd720");
+    if (fps->count() || mesh->count() || lines->count() || taps->count() || phases->count() || window->count())
+      throw UsageError("--fps, --mesh, --line-buffer, --taps, --phases and --window are options of --platform hd720");
     return run_rc100(*o);
   };
 }

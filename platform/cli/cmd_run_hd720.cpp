@@ -31,6 +31,9 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
   c.norm = core::normalisation_from_string(o.norm);
   if (o.clock_given) c.clock_mhz = o.clock_mhz;
   c.line_buffer_lines = o.line_buffer;
+  c.taps = o.taps;
+  c.phases = o.phases;
+  c.window = resampler::window_from_string(o.window);
   c.swap = models::swap_policy_from_string(o.swap);
   c.out_dir = prepare_run_outputs(o);
   return c;
@@ -107,6 +110,7 @@ int run_hd720(const RunOptions& o) {
                       {"device", b.fpga.blocks},
                       {"fits_device", total_blocks <= b.fpga.blocks},
                       {"paper_configuration", paper_configuration(b.fpga)}};
+  j["fir"] = {{"taps", b.core->bank().taps}, {"phases", b.core->bank().phases}, {"window", o.window}};
   j["line_buffer_lines"] = cfg.line_buffer_lines;
   j["lines_needed"] = b.core->lines_needed();
   j["latency_lines"] = lead;

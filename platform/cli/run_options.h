@@ -22,6 +22,8 @@ struct RunOptions {
   int fps = 0;           // 50 | 60 (0: not given; hd720 runs 50)
   std::string mesh;      // mesh file instead of the barrel model
   int line_buffer = 31;  // line-buffer depth, lines
+  int taps = 7, phases = 16;  // FIR bank
+  std::string window = "lanczos";
   bool k_given = false, clock_given = false;  // (the boards' defaults differ)
 };
 

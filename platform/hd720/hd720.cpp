@@ -30,7 +30,8 @@ namespace {
 std::shared_ptr<const resampler::FineResampler> make_core(const Hd720Config& c) {
   resampler::ResamplerConfig rc;
   rc.line_buffer_lines = c.line_buffer_lines;
-  return std::make_shared<const resampler::FineResampler>(hd720_mesh(c), resampler::make_fir_bank(), rc);
+  return std::make_shared<const resampler::FineResampler>(hd720_mesh(c), resampler::make_fir_bank(c.taps, c.phases, c.window),
+                                                        rc);
 }
 models::LineBufferGeometry buffer_geometry(const Hd720Config& c, const resampler::FineResampler& core) {
   models::LineBufferGeometry g;

@@ -19,6 +19,7 @@
 #include "hd_sink/hd_sink.h"
 #include "hd_source/hd_source.h"
 #include "line_buffer/line_buffer.h"
+#include "resampler_core/fir_bank.h"
 #include "resampler_core/mesh.h"
 #include "resampling_unit/bram_budget.h"
 #include "resampling_unit/resampling_unit.h"
@@ -35,6 +36,9 @@ struct Hd720Config {
   double centre_x = -1, centre_y = -1;  // < 0: image centre
   core::Normalisation norm = core::Normalisation::corner;
   int square = resampler::kDefaultSquare;
+  // The FIR bank (both units): the paper's 7-tap Lanczos, 16 phases, unless changed.
+  int taps = 7, phases = 16;
+  resampler::Window window = resampler::Window::lanczos;
   double clock_mhz = 105.0;
   int line_buffer_lines = 31;
   models::SwapPolicy swap = models::SwapPolicy::immediate;

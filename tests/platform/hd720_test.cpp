@@ -77,6 +77,27 @@ TEST(Hd720, SixtyFramesASecondAtAFasterClock) {
   EXPECT_GE(unit_fps(*b), 60.0);
 }
 
+// A bank other than the paper's reaches both units and the line buffer (one memory a tap), and
+// the output is still the core's, bit for bit, with that bank.
+TEST(Hd720, AnotherFirBankIsCarriedThroughBitExactly) {
+  platform::Hd720Config c = config(4, 50);
+  c.taps = 9;
+  c.phases = 32;
+  c.window = resampler::Window::hann;
+  const auto b = run(c);
+  EXPECT_EQ(b->line_buffer.geometry().taps, 9);
+  EXPECT_EQ(b->sink.underruns(), 0u);
+  resampler::ResamplerConfig rc;
+  rc.line_buffer_lines = c.line_buffer_lines;
+  const resampler::FineResampler ref(platform::hd720_mesh(c), resampler::make_fir_bank(9, 32, resampler::Window::hann),
+                                     rc);
+  const resampler::FineResampler paper(platform::hd720_mesh(c), resampler::make_fir_bank(), rc);
+  models::FrameSource source("@pattern", {1280, 720}, 16.0 / 9.0);
+  const cv::Mat in = source.frame(b->sink.frames().back().source_frame);
+  EXPECT_EQ(cv::norm(b->sink.last_image(), ref.process(in), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(b->sink.last_image(), paper.process(in), cv::NORM_INF), 0.0);
+}
+
 TEST(Hd720, DisplayedFramesAreBitIdenticalToTheCore) {
   const auto b = run(config(7, 50));
   models::FrameSource source("@pattern", {1280, 720}, 16.0 / 9.0);
