@@ -42,9 +42,11 @@ CameraModel read_camera(const std::string& path, bool need_size) {
                                 " values; allowed 4, 5, 8, 12 or 14 (OpenCV's pin-hole model; not fisheye)");
   cam.dist_coeffs = cam.dist_coeffs.reshape(1, 1);
   cam.dist_coeffs.convertTo(cam.dist_coeffs, CV_64F);
-  if ((need_size || !cam.size.empty()) && (cam.size.width < 2 || cam.size.height < 2))
+  if ((need_size || !cam.size.empty()) &&
+      (cam.size.width < 2 || cam.size.height < 2 || cam.size.width > core::kMaxDimension ||
+       cam.size.height > core::kMaxDimension))
     throw std::invalid_argument("'" + path + "': image_width x image_height " + std::to_string(cam.size.width) + "x" +
-                                std::to_string(cam.size.height) + " is not an image size");
+                                std::to_string(cam.size.height) + " is not an image size (each side 2.." + std::to_string(core::kMaxDimension) + ")");
   const double fx = cam.camera_matrix.at<double>(0, 0), fy = cam.camera_matrix.at<double>(1, 1);
   if (!(fx > 0 && fy > 0)) throw std::invalid_argument("'" + path + "': camera_matrix has no positive fx, fy");
   return cam;

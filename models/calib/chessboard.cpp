@@ -84,18 +84,27 @@ CornerSearch find_corners(const cv::Mat& image, BoardSize board, bool identify_o
   // At least 4 px a square (OpenCV's detector asserts on tiny images).
   if (grey.cols < 4 * (board.cols + 3) || grey.rows < 4 * (board.rows + 3)) return r;
   std::vector<cv::Point2f> pts;
-  r.found = cv::findChessboardCorners(grey, board.cv(), pts, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+  // Without identify_other (a frame merely looked at for a board) the quick check first: a
+  // frame with no board then costs milliseconds, not the full search.
+  const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | (identify_other ? 0 : cv::CALIB_CB_FAST_CHECK);
+  r.found = cv::findChessboardCorners(grey, board.cv(), pts, flags);
   if (!r.found) {
     if (!identify_other) return r;
     cv::Mat meta;
     std::vector<cv::Point2f> any;
     try {
-      if (cv::findChessboardCornersSB(grey, {3, 3}, any, cv::CALIB_CB_LARGER, meta) && !meta.empty())
-        r.other_size = BoardSize{meta.cols, meta.rows};
+      if (cv::findChessboardCornersSB(grey, {3, 3}, any, cv::CALIB_CB_LARGER, meta) && !meta.empty()) {
+        if (meta.cols == board.cols && meta.rows == board.rows && int(any.size()) == board.cols * board.rows) {
+          r.found = true;  // the sector-based detector found the very board asked for: take it
+          pts = any;
+        } else {
+          r.other_size = BoardSize{meta.cols, meta.rows};
+        }
+      }
     } catch (const cv::Exception&) {
       // no board of any size to name
     }
-    return r;
+    if (!r.found) return r;
   }
   // Refinement window: a quarter of the smallest corner spacing, 2..11 px.
   double spacing = 1e9;

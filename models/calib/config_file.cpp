@@ -75,6 +75,10 @@ core::CorrectionConfig read_config(const std::string& path) {
   }
   if (std::round(2 * cfg.centre_x) != 2 * cfg.centre_x || std::round(2 * cfg.centre_y) != 2 * cfg.centre_y)
     throw std::invalid_argument(where + ": \"centre\" is not in half pixels");
+  // (a negative centre would mean "the image centre" to the core: not what the file says)
+  if (cfg.centre_x < 0 || cfg.centre_y < 0)
+    throw std::invalid_argument(where + ": \"centre\" [" + std::to_string(cfg.centre_x) + ", " +
+                                std::to_string(cfg.centre_y) + "] is outside the image");
   nlohmann::json fw;
   try {
     fw = firmware_json(cfg);  // validates k, centre, size

@@ -6,6 +6,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <unsupported/Eigen/NumericalDiff>
 
@@ -40,8 +43,18 @@ struct ModelCost {
   }
 };
 
-// A centre coordinate as the CENTRE register holds it: half pixels, inside 0..n-1.
-inline double half_pixel(double v, int n) { return std::clamp(std::round(2.0 * v) / 2.0, 0.0, double(n - 1)); }
+// A centre coordinate as the CENTRE register holds it: half pixels, inside 0..n-1 (a fitted
+// centre outside the image is refused, not pinned to the border).
+inline double half_pixel(double v, int n) {
+  const double h = std::round(2.0 * v) / 2.0;
+  if (!(h >= 0 && h <= n - 1)) {
+    std::ostringstream m;
+    m << "the fitted centre (" << v << ") lies outside the image (0.." << n - 1
+      << "): give more views of the board, or drop --fit-centre";
+    throw std::invalid_argument(m.str());
+  }
+  return h;
+}
 
 template <class Cost>
 int levenberg_marquardt(const Cost& cost, Eigen::VectorXd& x) {
@@ -50,8 +63,13 @@ int levenberg_marquardt(const Cost& cost, Eigen::VectorXd& x) {
   lm.parameters.xtol = 1e-12;
   lm.parameters.ftol = 1e-12;
   lm.parameters.maxfev = 2000;
-  lm.minimize(x);
-  return int(lm.nfev);
+  const Eigen::LevenbergMarquardtSpace::Status status = lm.minimize(x);
+  if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters ||
+      status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation || !x.allFinite())
+    throw std::invalid_argument("the fit did not converge (Levenberg-Marquardt status " + std::to_string(int(status)) +
+                                "): the boards give too little to fit");
+  // cost evaluations: the steps' and the numerical Jacobians' (n + 1 each, forward differences)
+  return int(lm.nfev + lm.njev * (x.size() + 1));
 }
 
 // k from k0 with the centre at cost.base's; with fit_centre the centre as well, then rounded

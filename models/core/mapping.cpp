@@ -22,8 +22,6 @@ std::uint64_t norm_radius2_q2(int width, int height, Normalisation n) {
 
 namespace {
 
-constexpr int kMaxDimension = 8192;
-
 std::int32_t half_pixels(double v) { return static_cast<std::int32_t>(std::lround(2.0 * v)); }
 
 // s = k·r_u² in Q0.16 for a position relative to the centre (Q.1), stages 2 and 3.
@@ -57,6 +55,10 @@ PipelineParams make_pipeline_params(const CorrectionConfig& cfg) {
   }
   if (!std::isfinite(cfg.k) || cfg.k < 0) {
     err << "k = " << cfg.k << " is not supported: the LUT holds the barrel branch, k >= 0";
+    throw RangeError(err.str());
+  }
+  if (cfg.k >= 65536.0) {  // the K register is Q16.16: a larger k would wrap round
+    err << "k = " << cfg.k << " does not fit the K register (unsigned Q16.16, k < 65536)";
     throw RangeError(err.str());
   }
   const double cx = cfg.cx(), cy = cfg.cy();

@@ -35,6 +35,9 @@ enum class Normalisation { corner, edge };
 const char* to_string(Normalisation n);
 Normalisation normalisation_from_string(const std::string& s);  // "corner" | "edge"
 
+// Largest image side the mapping takes (the coordinate registers' range).
+constexpr int kMaxDimension = 8192;
+
 // What a user configures.
 struct CorrectionConfig {
   int width = 640;

@@ -118,7 +118,14 @@ void ResamplingUnit::scan() {
     frame_cycles_ = 0;
     sc_time unit_free = vsync, fill_free = vsync, filled = vsync;
     int next_row = 0, prev_first = 0;
+    // The next vsync resets the unit: rows it has not started by then are never made (the
+    // sink counts them as underruns), so a frame's lag never reaches the next one.
+    const sc_time next_vsync = t.frame_start(f + 1);
     for (int y = 0; y < h; ++y) {
+      if (unit_free >= next_vsync) {
+        frame_cycles_ += std::uint64_t(h - y) * std::uint64_t(w) * std::uint64_t(ii);  // the work the frame needed
+        break;
+      }
       const auto [first, last] = core_->input_rows(y);
       // Fills run beside the previous row's processing unless they overwrite a row it reads.
       for (; next_row <= last; ++next_row) {

@@ -59,9 +59,14 @@ nlohmann::json write_mesh_out(const std::string& path, const core::CorrectionCon
 // of them would overwrite a file without --force).
 void write_outputs(const CalibrateOptions& o, const core::CorrectionConfig& cfg, const nlohmann::json& provenance,
                    nlohmann::json& j, const calib::CameraModel* cam = nullptr) {
-  for (const std::string* path : {&o.config, &o.fw_header, &o.mesh_out})
-    if (!path->empty() && !o.force && std::filesystem::exists(*path))
-      throw UsageError("'" + *path + "' exists; pass --force to overwrite it");
+  const std::string* outputs[] = {&o.config, &o.fw_header, &o.mesh_out};
+  for (const std::string* path : outputs) {
+    if (path->empty()) continue;
+    if (!o.force && std::filesystem::exists(*path)) throw UsageError("'" + *path + "' exists; pass --force to overwrite it");
+    for (const std::string* other : outputs)
+      if (other != path && !other->empty() && std::filesystem::weakly_canonical(*other) == std::filesystem::weakly_canonical(*path))
+        throw UsageError("--config, --fw-header and --mesh-out name the same file '" + *path + "': give each its own");
+  }
   if (!o.mesh_out.empty()) j["mesh"] = write_mesh_out(o.mesh_out, cfg, cam);
   if (!o.config.empty()) {
     calib::write_config(o.config, calib::config_json(cfg, provenance), true);

@@ -13,8 +13,17 @@
 // setting wins).
 static const bool kQuietBanner = setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "DISABLE", 0) == 0;
 
+// The model's reports (warnings such as underruns, errors) are diagnostics: to stderr, so
+// that stdout carries only a command's results (its summary, --json).  The other actions
+// (log file, stop, abort, throw) stay SystemC's.
+void report_to_stderr(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) {
+  if (actions & sc_core::SC_DISPLAY) std::cerr << "\n" << sc_core::sc_report_compose_message(rep) << std::endl;
+  sc_core::sc_report_handler::default_handler(rep, actions & ~sc_core::sc_actions(sc_core::SC_DISPLAY));
+}
+
 int sc_main(int argc, char** argv) {
   (void)kQuietBanner;
+  sc_core::sc_report_handler::set_handler(report_to_stderr);
   CLI::App app{"lensvp - virtual platform of FPGA lens-distortion correction hardware"};
   app.require_subcommand(1);
   std::map<std::string, lensvp::cli::Runner> runners;

@@ -48,6 +48,12 @@ TEST(Hd720, CannotSustain720p60AndSaysByHowMuch) {
   const auto b = run(config(4, 60));
   EXPECT_GT(b->sink.underruns(), 0u);
   for (const auto& f : b->sink.frames()) EXPECT_GT(f.underruns, 0u) << "frame " << f.frame;
+  // The unit restarts at every vsync: each frame falls behind by the same amount, the lag of
+  // one frame never reaches the next, and the run ends with its last frame.
+  const auto& frames = b->sink.frames();
+  ASSERT_EQ(frames.size(), 4u);
+  for (std::size_t i = 1; i < frames.size(); ++i) EXPECT_EQ(frames[i].underruns, frames[0].underruns) << "frame " << i;
+  EXPECT_NEAR(sc_core::sc_time_stamp().to_seconds(), 4 / 60.0, 1e-3);
   // 52.5 Mpix/s over 1280 x 720 pixels a frame: 56.97 frames/s, below 60.
   const double predicted = b->unit.datapath().pixel_rate() / (1280.0 * 720.0);
   EXPECT_NEAR(predicted, 56.97, 0.01);
