@@ -240,6 +240,11 @@ TEST(CalibConfig, RoundTripCarriesTheFirmwareValues) {
   edited["k"] = 0.25;
   write_config(path, edited, true);
   EXPECT_THROW(read_config(path), std::invalid_argument);
+  // A negative centre (which the core would take for "the image centre") is refused.
+  edited = j;
+  edited["centre"] = {-1.0, -1.0};
+  write_config(path, edited, true);
+  EXPECT_THROW(read_config(path), std::invalid_argument);
 }
 
 }  // namespace

@@ -55,6 +55,8 @@ TEST(PipelineParams, RefusesKOutsideTheTableWithTheLargestAllowedK) {
   }
   cfg.k = -0.1;
   EXPECT_THROW(make_pipeline_params(cfg), RangeError);
+  cfg.k = 65536.1;  // would wrap round the Q16.16 K register to 0.1
+  EXPECT_THROW(make_pipeline_params(cfg), RangeError);
   cfg.k = 0.3;
   cfg.norm = Normalisation::edge;
   cfg.centre_x = 0;  // far corner now 2x as far: k r^2 > 1
