@@ -198,6 +198,11 @@ FineResampler::FineResampler(DisplacementMesh mesh, FirBank bank, ResamplerConfi
       const std::size_t i = std::size_t(y) * w + x;
       hstart_[i] = x + ip + bank_.first_tap(p);
       hphase_[i] = static_cast<std::uint8_t>(p);
+      if (x > 0) {
+        const int step = hstart_[i] - hstart_[i - 1];
+        min_hstep_ = (x == 1 && y == 0) ? step : std::min(min_hstep_, step);
+        max_hstep_ = (x == 1 && y == 0) ? step : std::max(max_hstep_, step);
+      }
     }
   }
   prepare_simd();

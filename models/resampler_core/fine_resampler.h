@@ -52,6 +52,9 @@ class FineResampler {
 
   int lines_needed() const { return lines_needed_; }  // 2 * reach + taps
   int max_row_reach() const { return reach_; }          // max |row offset of a filter's centre tap|
+  // Smallest and largest step of the horizontal filter's window from one output pixel to the
+  // next along a row (the samples the horizontal unit's shift register must take a pixel).
+  std::pair<int, int> horizontal_steps() const { return {min_hstep_, max_hstep_}; }
   std::pair<int, int> input_rows(int y) const;          // input rows [first, last] row y reads (clamped)
 
   // Vertical unit: the intermediate row of output row y, one sample per input column.
@@ -78,6 +81,7 @@ class FineResampler {
   FirBank bank_;
   ResamplerConfig cfg_;
   int reach_ = 0, lines_needed_ = 0;
+  int min_hstep_ = 0, max_hstep_ = 0;
   std::vector<std::vector<VerticalRun>> vruns_;   // per output row
   std::vector<std::int32_t> hstart_;              // per output pixel: first tap column, unclamped
   std::vector<std::uint8_t> hphase_;              // per output pixel: phase (phases <= 256)

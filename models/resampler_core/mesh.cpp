@@ -316,12 +316,12 @@ DisplacementMesh read_mesh(const std::string& path) {
   auto keyed = [&](const char* key) {
     int v = 0;
     std::string w;
-    if (!next(s) || !(s >> w >> v) || w != key) throw bad(std::string("expected '") + key + " N'");
+    if (!next(s) || !(s >> w >> v) || w != key || (s >> w)) throw bad(std::string("expected '") + key + " N'");
     return v;
   };
   const int width = keyed("width"), height = keyed("height"), square = keyed("square");
   int nc = 0, nr = 0;
-  if (!next(s) || !(s >> word >> nc >> nr) || word != "nodes") throw bad("expected 'nodes COLS ROWS'");
+  if (!next(s) || !(s >> word >> nc >> nr) || word != "nodes" || (s >> word)) throw bad("expected 'nodes COLS ROWS'");
   check_raster(width, height, square);
   const int cols = (width + square - 1) / square, rows = (height + square - 1) / square;
   if (nc != cols + 1 || nr != rows + 1)

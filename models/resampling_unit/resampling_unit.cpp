@@ -44,6 +44,14 @@ ResamplingUnit::ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapa
     throw std::invalid_argument("resampling unit: the mesh needs " + std::to_string(core_->lines_needed()) +
                                 " buffer lines, the line buffer holds " + std::to_string(g.lines));
   dp_.initiation_interval();  // validates
+  // The horizontal unit's shift register moves forward 0..max_shift samples a pixel: a mesh
+  // whose window steps back, or further, is not what this datapath (and its II) can do.
+  const auto [min_step, max_step] = core_->horizontal_steps();
+  if (min_step < 0 || max_step > dp_.max_shift)
+    throw std::invalid_argument("resampling unit: the mesh moves the horizontal filter window by " +
+                                std::to_string(min_step) + ".." + std::to_string(max_step) +
+                                " samples a pixel; the shift register takes 0.." + std::to_string(dp_.max_shift) +
+                                " (a smoother mesh, or a datapath with a larger max_shift)");
   for (int y = 0; y < h; ++y) lead_lines_ = std::max(lead_lines_, core_->input_rows(y).second - y);
   const std::size_t n = std::size_t(w) * kChannels;
   line8_.resize(n);

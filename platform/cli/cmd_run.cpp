@@ -186,7 +186,14 @@ Runner add_run_command(CLI::App& app) {
                         hd720 ? platform::Hd720::kHeight : platform::Rc100::kHeight);
       o->k_given = true;
     }
-    if (hd720) return run_hd720(*o);
+    if (hd720) {
+      for (const char* rc100_only : {"--interp", "--k-step"})
+        if (cmd->get_option(rc100_only)->count())
+          throw UsageError(std::string(rc100_only) + " is an option of --platform rc100");
+      if (mesh->count() && cmd->get_option("--norm")->count())
+        throw UsageError("--mesh describes the lens: give it without --norm");
+      return run_hd720(*o);
+    }
     if (fps->count() || mesh->count() || lines->count() || taps->count() || phases->count() || window->count())
       throw UsageError("--fps, --mesh, --line-buffer, --taps, --phases and --window are options of --platform hd720");
     return run_rc100(*o);

@@ -181,6 +181,21 @@ TEST(FineResampler, DefaultLensNeedsAtMost31Lines) {
   }
 }
 
+// The horizontal window steps 0, 1 or 2 samples a pixel on the default lens (what the hd720
+// unit's shift register takes), and a constant shift steps exactly 1 everywhere.
+TEST(FineResampler, HorizontalWindowStepsFitTheShiftRegister) {
+  const FineResampler lens(mesh_from_barrel(default_lens(), kDefaultSquare), make_fir_bank());
+  const auto [lo, hi] = lens.horizontal_steps();
+  EXPECT_GE(lo, 0);
+  EXPECT_LE(hi, 2);
+  EXPECT_LT(lo, hi);  // a barrel lens compresses and stretches: not every step is 1
+  const int cols = (128 + 63) / 64 + 1, rows = (96 + 63) / 64 + 1;
+  const FineResampler shift(mesh_from_nodes(128, 96, 64, std::vector<double>(std::size_t(cols * rows), 2.5),
+                                            std::vector<double>(std::size_t(cols * rows), 0.0)),
+                            make_fir_bank());
+  EXPECT_EQ(shift.horizontal_steps(), std::make_pair(1, 1));
+}
+
 TEST(FineResampler, ProcessIsTheRowUnitsAssembledByHand) {
   const int w = 320, h = 240;
   const FineResampler r(barrel(w, h, 0.1), make_fir_bank());

@@ -93,14 +93,18 @@ struct Board {
 // raster), width pixels from one row's first ready pixel to the next's.
 double delivered_rate(const Board& b) {
   const auto& l = b.tap.lines;
-  const int a = 300, z = 700;  // well into the frame: every row waits only for the one before
+  const int a = 100, z = 500;  // well into frame 0: every row waits only for the one before
   return 1280.0 * (z - a) / (l[std::size_t(z)].first_ready - l[std::size_t(a)].first_ready).to_seconds();
 }
 
 TEST(ResamplingUnit, DeliversHalfAPixelAClockAt105MHz) {
   Board b(105.0, 60, 2);
   sc_core::sc_start();
-  ASSERT_EQ(b.tap.lines.size(), 2u * 720);
+  // Lagging the 60 Hz raster, the unit makes the rows it starts before the next vsync (which
+  // resets it); the rest of each frame is never sent.
+  ASSERT_GT(b.tap.lines.size(), 2u * 600);
+  ASSERT_LT(b.tap.lines.size(), 2u * 720);
+  EXPECT_EQ(b.tap.lines.back().frame, 1);
   EXPECT_NEAR(delivered_rate(b) / 1e6, 52.5, 1e-3);
   EXPECT_EQ(b.tap.lines[5].pixel_interval, b.clk.cycles(2));
   EXPECT_GT(b.sink.underruns(), 0u);
