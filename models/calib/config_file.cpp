@@ -100,14 +100,14 @@ std::string firmware_header(const core::CorrectionConfig& cfg, const std::string
     << p.cy2 / 2.0 << " px, " << cfg.width << "x" << cfg.height << ".\n"
     << " * At boot the firmware derives NORM = " << p.norm << ", NORM_SHIFT = " << p.norm_shift << " from the size. */\n"
     << "#ifndef LENSVP_FW_CALIBRATED_H\n#define LENSVP_FW_CALIBRATED_H\n\n#include \"lensvp_fw.h\"\n#include \"lensvp_regs.h\"\n\n"
-    << "#define LENSVP_FW_CALIBRATED_CONFIG { \\\n"
-    << "    .width = " << cfg.width << "u, .height = " << cfg.height << "u, \\\n"
-    << "    .norm_mode = " << (cfg.norm == core::Normalisation::edge ? "LENSVP_FW_NORM_EDGE" : "LENSVP_FW_NORM_CORNER")
-    << ", \\\n"
-    << "    .cx2 = " << p.cx2 << ", .cy2 = " << p.cy2 << ", /* centre, Q.1 half pixels */ \\\n"
-    << "    .k_q16 = " << p.k_q16 << "u, /* k, Q16.16 */ \\\n"
-    << "    .k_step_q16 = 3277u, /* 0.05 per key press */ \\\n"
-    << "    .interp = LENSVP_INTERP_CACHE1, .swap_vsync = 0, .fault_enable_before_lut = 0 }\n\n"
+    << "/* Sets the calibrated fields of a boot configuration; the rest keep lensvp_fw_default_config's. */\n"
+    << "#define LENSVP_FW_CALIBRATED_APPLY(c) do { \\\n"
+    << "    (c)->width = " << cfg.width << "u; (c)->height = " << cfg.height << "u; \\\n"
+    << "    (c)->norm_mode = " << (cfg.norm == core::Normalisation::edge ? "LENSVP_FW_NORM_EDGE" : "LENSVP_FW_NORM_CORNER")
+    << "; \\\n"
+    << "    (c)->cx2 = " << p.cx2 << "; (c)->cy2 = " << p.cy2 << "; /* centre, Q.1 half pixels */ \\\n"
+    << "    (c)->k_q16 = " << p.k_q16 << "u; /* k, Q16.16 */ \\\n"
+    << "  } while (0)\n\n"
     << "#endif /* LENSVP_FW_CALIBRATED_H */\n";
   return h.str();
 }

@@ -25,9 +25,9 @@ void write_config(const std::string& path, const nlohmann::json& j, bool force);
 // key, or its firmware values disagree with its k / centre / norm (hand-edited: regenerate).
 core::CorrectionConfig read_config(const std::string& path);
 
-// A C header for building a firmware image: LENSVP_FW_CALIBRATED_CONFIG, an initializer of
-// struct lensvp_fw_config (sw/include/lensvp_fw.h) with these k, centre and normalisation
-// (the other fields as lensvp_fw_default_config sets them).
+// A C header for building a firmware image: LENSVP_FW_CALIBRATED_APPLY(c) sets the size,
+// normalisation, centre and k of a struct lensvp_fw_config (sw/include/lensvp_fw.h) that
+// lensvp_fw_default_config filled (the other fields stay its defaults).
 std::string firmware_header(const core::CorrectionConfig& cfg, const std::string& provenance);
 
 // Writes text to a new file (refuses an existing one unless `force`).

@@ -4,14 +4,16 @@
 #include "lensvp_fw.h"
 #ifdef LENSVP_FW_CALIBRATED
 #include LENSVP_FW_CALIBRATED
+#ifndef LENSVP_FW_CALIBRATED_APPLY
+#error "LENSVP_FW_CALIBRATED names a header without LENSVP_FW_CALIBRATED_APPLY (write it with lensvp calibrate --fw-header)"
+#endif
 #endif
 
 void lensvp_start(void) {
-#ifdef LENSVP_FW_CALIBRATED_CONFIG
-  struct lensvp_fw_config c = LENSVP_FW_CALIBRATED_CONFIG;
-#else
   struct lensvp_fw_config c;
   lensvp_fw_default_config(&c);
+#ifdef LENSVP_FW_CALIBRATED
+  LENSVP_FW_CALIBRATED_APPLY(&c);  /* k, centre, size, normalisation; the rest stay the defaults */
 #endif
   lensvp_fw_main(&c);
 }

@@ -129,7 +129,7 @@ run(FALSE run --board 4 --frames 1)
 expect_match("${ERR}" "--board" "run with a bad board")
 
 # The firmware header: a C initializer of struct lensvp_fw_config with the file's values.
-file(WRITE ${WORK}/fw_check.c "#include <stdio.h>\n#include \"fw.h\"\nint main(void) { struct lensvp_fw_config c = LENSVP_FW_CALIBRATED_CONFIG; printf(\"%u %d %d %u\", (unsigned)c.k_q16, (int)c.cx2, (int)c.cy2, c.norm_mode); return 0; }\n")
+file(WRITE ${WORK}/fw_check.c "#include <stdio.h>\n#include \"fw.h\"\nint main(void) { struct lensvp_fw_config c = {0}; LENSVP_FW_CALIBRATED_APPLY(&c); printf(\"%u %d %d %u\", (unsigned)c.k_q16, (int)c.cx2, (int)c.cy2, c.norm_mode); return 0; }\n")
 execute_process(COMMAND ${CC} -std=c11 -Wall -Wextra -Werror -I${SW_INCLUDE} -I${WORK} ${WORK}/fw_check.c -o ${WORK}/fw_check
                 RESULT_VARIABLE rc ERROR_VARIABLE cerr)
 if(NOT rc EQUAL 0)
