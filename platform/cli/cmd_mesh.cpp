@@ -67,8 +67,12 @@ Runner add_mesh_command(CLI::App& app) {
       km = cam.camera_matrix;
       dist = cam.dist_coeffs;
       if (!width->count() && !cam.size.empty()) o->width = cam.size.width, o->height = cam.size.height;
-      m = resampler::mesh_from_camera(km, dist, {o->width, o->height}, o->square);
-      err = resampler::mesh_error(m, resampler::exact_camera_map(km, dist, {o->width, o->height}));
+      // One exact map over the raster extended to the last node serves the nodes and the error.
+      const int ext_w = (o->width + o->square - 1) / o->square * o->square + 1;
+      const int ext_h = (o->height + o->square - 1) / o->square * o->square + 1;
+      const resampler::ExactMap exact = resampler::exact_camera_map(km, dist, {ext_w, ext_h});
+      m = resampler::mesh_from_map(exact, o->width, o->height, o->square);
+      err = resampler::mesh_error(m, exact);
       have_error = true;
       source = "camera model " + o->camera;
     } else {
@@ -83,7 +87,9 @@ Runner add_mesh_command(CLI::App& app) {
       s << "barrel k=" << o->k << (k->count() ? "" : " (the hd720 default)");
       source = s.str();
     }
-    const auto [max_dx, max_dy] = resampler::max_displacement(m);
+    // (mesh_error already ran Algorithm 1 over the raster: only a mesh file needs the pass)
+    const auto [max_dx, max_dy] =
+        have_error ? std::make_pair(err.max_abs_dx, err.max_abs_dy) : resampler::max_displacement(m);
     const resampler::FirBank bank = resampler::make_fir_bank();
     // Sized to the mesh (any mesh within Table 1 fits 2 x 32 + taps), to report what it needs.
     const resampler::FineResampler r(m, bank, resampler::ResamplerConfig{2 * 33 + bank.taps});
