@@ -15,6 +15,10 @@ add_library(lensvp_models STATIC
   vga_dac/vga_dac.cpp
   distortion_pipeline/distortion_unit.cpp
   interp_cache/interp_unit.cpp
+  interp_cache/unit_schedule.cpp
+  output_fifo/fifo_timing.cpp
+  output_fifo/display_path.cpp
+  output_fifo/output_fifo.cpp
   hd_source/hd_source.cpp
   hd_sink/hd_sink.cpp
   line_buffer/line_buffer.cpp)
@@ -22,5 +26,6 @@ target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CM
 target_link_libraries(lensvp_models PUBLIC lensvp_core PkgConfig::SYSTEMC)
 
 # The fine-resampling unit (wraps the resampler core; used by the hd720 board).
-add_library(lensvp_resampling_unit STATIC resampling_unit/resampling_unit.cpp resampling_unit/bram_budget.cpp)
+add_library(lensvp_resampling_unit STATIC resampling_unit/resampling_unit.cpp resampling_unit/bram_budget.cpp
+  resampling_unit/row_schedule.cpp)
 target_link_libraries(lensvp_resampling_unit PUBLIC lensvp_models lensvp_resampler_core)

@@ -34,6 +34,9 @@ lensvp_add_sc_test(control_regs_tests SOURCES models/control_regs/control_regs_t
 
 # Whole-board runs of the RC100 platform (each test its own process).
 lensvp_add_sc_test(rc100_tests SOURCES platform/rc100_test.cpp LIBS lensvp_rc100)
+# The display path (lock-step or output FIFO) of both boards against whole-board runs, each
+# point simulated in a child process.
+lensvp_add_sc_test(display_path_tests SOURCES platform/display_path_test.cpp LIBS lensvp_rc100 lensvp_hd720)
 
 # Shared test support (tests/support/*.h: the stimulus initiator) for every SystemC test.
 target_include_directories(sc_gtest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

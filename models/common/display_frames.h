@@ -45,9 +45,11 @@ class DisplayFrames {
       return;
     }
     // Underruns: pixel x is ready at first_ready + x·interval, shown at pixel_time(f, y, x).
+    const sc_core::sc_time shown_0 = t.pixel_time(ext->frame, ext->row, 0);
+    const double pixel_ps = 1e6 / t.pixel_clock.mhz;
     show_row(*ext, gp.get_data_ptr(),
-             late_pixels(ext->first_ready, ext->pixel_interval, t.pixel_time(ext->frame, ext->row, 0),
-                         t.pixel_clock.period(), t.h_active));
+             ext->ready_ps ? late_pixels(ext->first_ready, ext->ready_ps, shown_0, pixel_ps, t.h_active)
+                           : late_pixels(ext->first_ready, ext->pixel_interval_ps, shown_0, pixel_ps, t.h_active));
     gp.set_response_status(tlm::TLM_OK_RESPONSE);
   }
   // Ends frame f: rows that never arrived are underruns; checksum, source, PNG.  Returns it.

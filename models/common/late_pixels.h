@@ -1,7 +1,8 @@
 // Real-time check of one delivered scanline, shared by the display models: pixel x is ready at
-// first_ready + x·interval and shown at shown_0 + x·pixel_period; a pixel ready after its
-// display time is late (an underrun).  Computed per line, not per pixel: the late pixels of a
-// line are the x where the (linear) slack is negative.
+// first_ready + x·interval (or first_ready + ready_ps[x]) and shown at shown_0 + x·pixel_period;
+// a pixel ready after its display time is late (an underrun).  Evenly spaced pixels are checked
+// per line, not per pixel: the late pixels are the x where the (linear) slack is negative.
+// kOnTimeTolerancePs of rounding is not late (on_time.h).
 #pragma once
 
 #include <algorithm>
@@ -9,28 +10,50 @@
 #include <cstdint>
 #include <systemc>
 
+#include "common/on_time.h"
+
 namespace lensvp::models {
 
 struct LatePixels {
+  static constexpr double kTolerancePs = kOnTimeTolerancePs;
   std::uint64_t count = 0;  // late pixels of the line
   int first = -1;           // first late x (-1: none)
-  bool late(int x) const { return slack0 + step * x < -0.5; }
-  double slack0 = 0, step = 0;  // ps: slack of pixel 0, slack change per pixel
+  bool late(int x) const {
+    return (ready_ps ? slack0 + step * x - ready_ps[x] : slack0 + step * x) < -kTolerancePs;
+  }
+  double slack0 = 0, step = 0;  // ps: slack of pixel 0, slack change per pixel (pixel period
+                                // less the interval; with ready_ps: the pixel period)
+  const double* ready_ps = nullptr;
 };
 
-inline LatePixels late_pixels(const sc_core::sc_time& first_ready, const sc_core::sc_time& interval,
-                              const sc_core::sc_time& shown_0, const sc_core::sc_time& pixel_period, int width) {
-  // In picoseconds as doubles (sc_time is unsigned: differences may be negative here); half a
-  // ps of rounding is not late.
+// Pixel x ready at first_ready + ready_ps[x] ps: checked pixel by pixel.
+// pixel_ps: the display's pixel period, exact (1e6 / MHz), not an sc_time rounded to 1 ps.
+inline LatePixels late_pixels(const sc_core::sc_time& first_ready, const double* ready_ps,
+                              const sc_core::sc_time& shown_0, double pixel_ps, int width) {
+  LatePixels l;
+  l.slack0 = (shown_0.to_seconds() - first_ready.to_seconds()) * 1e12;
+  l.step = pixel_ps;
+  l.ready_ps = ready_ps;
+  for (int x = 0; x < width; ++x)
+    if (l.late(x)) {
+      if (l.first < 0) l.first = x;
+      ++l.count;
+    }
+  return l;
+}
+
+inline LatePixels late_pixels(const sc_core::sc_time& first_ready, double interval_ps,
+                              const sc_core::sc_time& shown_0, double pixel_ps, int width) {
+  // In picoseconds as doubles (sc_time is unsigned: differences may be negative here).
   const auto ps = [](const sc_core::sc_time& t) { return t.to_seconds() * 1e12; };
   LatePixels l;
   l.slack0 = ps(shown_0) - ps(first_ready);
-  l.step = ps(pixel_period) - ps(interval);
+  l.step = pixel_ps - interval_ps;
   // The slack is linear in x: the late pixels are one run at the start (step > 0) or at the end
   // (step < 0) of the line.  Its edge from the division, then settled with late() itself.
   int lo = 0, hi = width;  // late pixels: [lo, hi)
   if (l.step > 0 || l.step < 0) {
-    const double edge = (-0.5 - l.slack0) / l.step;  // slack0 + step·edge = -0.5
+    const double edge = (-LatePixels::kTolerancePs - l.slack0) / l.step;  // slack0 + step·edge = -tolerance
     int e = int(std::clamp(std::floor(edge), -1.0, double(width - 1)));
     if (l.step > 0) {  // late while x < edge
       while (e >= 0 && !l.late(e)) --e;

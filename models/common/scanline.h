@@ -18,7 +18,14 @@ struct ScanlineExt : tlm::tlm_extension<ScanlineExt> {
   int bank = 0;               // frame-store bank the row is read from
   sc_core::sc_time start;     // absolute time the unit may start on this line (h-blanking)
   sc_core::sc_time first_ready;     // absolute time pixel 0 is ready (set by the interpolator)
-  sc_core::sc_time pixel_interval;  // time between consecutive ready pixels
+  double pixel_interval_ps = 0;     // time between consecutive ready pixels, ps (exact: not
+                                    // rounded to the time resolution, so a whole line adds up)
+  // When pixel x is ready, if not evenly spaced: first_ready + ready_ps[x] picoseconds
+  // (ready_ps[0] = 0; owned by the sender, valid during the call).  Null: the pair above.
+  const double* ready_ps = nullptr;
+  // Set by an output FIFO on the way back: how long its back-pressure held the sender up over
+  // this line (the sender's next line starts that much later).
+  sc_core::sc_time backpressure;
   int source_frame = -1;      // input frame the pixels came from (-1: nothing decoded yet)
   bool mixed_source = false;  // rows of more than one input frame were read (a tear)
 

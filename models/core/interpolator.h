@@ -141,8 +141,7 @@ class Interpolator {
       line_ = la_->last_line();
       return sync_lookahead();
     }
-    // four: pixel 0 waits for its own 4 reads; cache1: for the 4 line-start loads.
-    line_ = variant_ == InterpVariant::four ? LineTiming{3, 4 * pixels, 0} : LineTiming{4, 4 + pixels, 0};
+    line_ = affine_timing(pace_, pixels);
     if (variant_ == InterpVariant::four) {
       if (f_ == kCommonF) four_point_line<kCommonF>(coords, n, out, read);
       else four_point_line<0>(coords, n, out, read);
@@ -155,10 +154,26 @@ class Interpolator {
   const InterpCounters& counters() const { return n_; }
   void reset_counters() {
     n_ = InterpCounters{};
-    if (la_) la_ = std::make_unique<LookaheadInterpolator<C>>(w_, h_, f_);
+    if (la_) {
+      la_ = std::make_unique<LookaheadInterpolator<C>>(w_, h_, f_);
+      la_->set_pacing(int(pace_));
+    }
   }
-  // Clocks of the last scanline (or priming pass): lead before pixel 0, total, stalls.
+  // Clocks of the last scanline (or priming pass): lead before pixel 0, total, stalls, and
+  // when each pixel entered the interpolator.
   const LineTiming& last_line() const { return line_; }
+  // Clocks per pixel slot (lookahead_interpolator.h, LineTiming): 1, the default, runs as fast
+  // as the reads allow; N paces the unit to a display clocked at the core clock / N.
+  void set_pacing(int clocks_per_pixel) {
+    pace_ = std::uint64_t(std::max(clocks_per_pixel, 1));
+    if (la_) la_->set_pacing(clocks_per_pixel);
+  }
+  int pacing() const { return int(pace_); }
+  // The last scanline's timing had it been paced at N clocks a pixel (nothing else changes).
+  LineTiming timing_at(int clocks_per_pixel, int n) {
+    if (la_) return la_->timing_at(clocks_per_pixel, n);
+    return affine_timing(std::uint64_t(std::max(clocks_per_pixel, 1)), std::uint64_t(std::max(n, 0)));
+  }
 
   // cache1 runs its steady pixels in a loop of their own (steady_run); off, every pixel
   // goes through the one general loop.  The results are the same bit for bit (a test
@@ -546,6 +561,14 @@ class Interpolator {
     return three_point ? PixelKind::three_point : PixelKind::degraded;
   }
 
+  // four: pixel 0 waits for its own 4 reads, then 4 reads a pixel (or its slot, if longer);
+  // cache1: pixel 0 waits for the 4 line-start loads, then one read a pixel, in its slot.
+  LineTiming affine_timing(std::uint64_t pace, std::uint64_t pixels) const {
+    const std::uint64_t lead = variant_ == InterpVariant::four ? 3 : 4;
+    const std::uint64_t step = variant_ == InterpVariant::four ? std::max<std::uint64_t>(4, pace) : pace;
+    return {lead, pixels ? lead + step * (pixels - 1) + 1 : lead, 0, step, nullptr};
+  }
+
   // cache2's counters in the common form: fetches in the lead are the blanking reads.
   void sync_lookahead() {
     const auto& st = la_->stats();
@@ -562,6 +585,7 @@ class Interpolator {
 
   std::unique_ptr<LookaheadInterpolator<C>> la_;  // cache2
   LineTiming line_;
+  std::uint64_t pace_ = 1;
   InterpVariant variant_;
   int w_, h_, f_;
   bool steady_loop_ = true;

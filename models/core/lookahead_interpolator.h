@@ -39,11 +39,18 @@ struct LookaheadSchedule {
   int coord_fifo = 8;    // how far ahead of the interpolator the fetch unit can see
 };
 
-// What one scanline took, in clocks from the start of its lead.
+// What one scanline took, in clocks from the start of its lead.  Pixel p enters the
+// interpolator at clock go(p): lead + step·p, or go_clocks[p] when the schedule is not affine
+// (cache2's stalls).  With a pacing of N clocks a pixel (the display's clock is the core's / N,
+// no buffer between them) pixel p's slot is clock lead + N·p; a pixel after its slot is late.
 struct LineTiming {
-  std::uint64_t lead = 0;    // clocks before pixel 0 (fetches only)
+  std::uint64_t lead = 0;    // clocks before pixel 0 (its loads or fetches)
   std::uint64_t cycles = 0;  // clocks until the last pixel is out of the interpolator's input
-  std::uint64_t stalls = 0;  // clocks the interpolator waited for a fetch
+  std::uint64_t stalls = 0;  // clocks the interpolator waited for a fetch past its slot
+  std::uint64_t step = 1;    // clocks a pixel, when go_clocks is null
+  const std::uint32_t* go_clocks = nullptr;  // per pixel, or null: affine
+
+  std::uint64_t go(int p) const { return go_clocks ? go_clocks[p] : lead + step * std::uint64_t(p); }
 };
 
 template <int C>
@@ -56,7 +63,18 @@ class LookaheadInterpolator {
   };
 
   LookaheadInterpolator(int width, int height, int frac_bits, LookaheadSchedule s = {})
-      : w_(width), h_(height), f_(frac_bits), s_(s), slots_(std::size_t(width) * 2), need_(std::size_t(width)) {}
+      : w_(width), h_(height), f_(frac_bits), s_(s), slots_(std::size_t(width) * 2), need_(std::size_t(width)),
+        go_(std::size_t(width)) {}
+
+  // Clocks per pixel slot: 1 runs as fast as the fetches allow; N > 1 paces the interpolator
+  // to one pixel per N clocks (the fetch unit keeps one read a clock).
+  void set_pacing(int clocks_per_pixel) { pace_ = std::uint64_t(std::max(clocks_per_pixel, 1)); }
+  // The last line's timing at another pacing (its fetch list replayed; nothing else changes).
+  LineTiming timing_at(int clocks_per_pixel, int n) {
+    scratch_.resize(go_.size());
+    std::uint64_t lead_issued = 0;
+    return replay(std::uint64_t(std::max(clocks_per_pixel, 1)), n, scratch_.data(), &lead_issued);
+  }
 
   void begin_frame() {
     for (auto& sl : slots_) sl.valid = 0;
@@ -172,28 +190,34 @@ class LookaheadInterpolator {
   }
 
   // Replays the line's fetch list through the (lead, FIFO depth) schedule: one fetch a clock,
-  // for pixels at most coord_fifo ahead of the one being interpolated.
-  void schedule(int n) {
+  // for pixels at most coord_fifo ahead of the one being interpolated; pixel p no earlier than
+  // its slot, lead + pace·p.  go[p] gets the clock pixel p went.
+  LineTiming replay(std::uint64_t pace, int n, std::uint32_t* go, std::uint64_t* lead_issued) const {
     const std::uint64_t total = n ? need_[std::size_t(n - 1)] : 0;
     const std::uint64_t lead = std::uint64_t(s_.lead_clocks);
-    std::uint64_t issued = 0, lead_issued = 0, stalls = 0, t = 0;
+    std::uint64_t issued = 0, stalls = 0, t = 0;
     int p = 0, owner = 0;  // pixel being interpolated; pixel owning the next fetch
     while (p < n) {
-      // Interpolator: from clock `lead` on, pixel p goes once its fetches are in.
-      if (t >= lead) {
-        if (need_[std::size_t(p)] <= issued) ++p;
+      // Interpolator: from its slot on, pixel p goes once its fetches are in.
+      if (t >= lead + pace * std::uint64_t(p)) {
+        if (need_[std::size_t(p)] <= issued) go[p++] = std::uint32_t(t);
         else ++stalls;
       }
       // Fetch unit.
       while (owner < n && need_[std::size_t(owner)] <= issued) ++owner;
       if (issued < total && owner <= p + s_.coord_fifo) {
         ++issued;
-        if (t < lead) ++lead_issued;
+        if (t < lead) ++*lead_issued;
       }
       ++t;
     }
-    line_ = {lead, t, stalls};
-    st_.stalls += stalls;
+    return {lead, t, stalls, pace, go};
+  }
+
+  void schedule(int n) {
+    std::uint64_t lead_issued = 0;
+    line_ = replay(pace_, n, go_.data(), &lead_issued);
+    st_.stalls += line_.stalls;
     st_.lead_fetches += lead_issued;
   }
 
@@ -201,6 +225,8 @@ class LookaheadInterpolator {
   LookaheadSchedule s_;
   std::vector<Slot> slots_;
   std::vector<std::uint64_t> need_;  // fetches needed up to and including pixel i
+  std::vector<std::uint32_t> go_, scratch_;  // clock each pixel entered the interpolator
+  std::uint64_t pace_ = 1;
   std::uint64_t fetched_ = 0;
   Stats st_;
   LineTiming line_;

@@ -60,7 +60,7 @@ std::optional<core::PipelineParams> DistortionUnit::latch_config() {
   return good_;
 }
 
-void DistortionUnit::send(std::vector<core::Coord>& coords, ScanlineExt& ext) {
+sc_time DistortionUnit::send(std::vector<core::Coord>& coords, ScanlineExt& ext) {
   tlm::tlm_generic_payload gp;
   gp.set_command(tlm::TLM_WRITE_COMMAND);
   gp.set_address(std::uint64_t(ext.row < 0 ? 0 : ext.row));
@@ -68,12 +68,15 @@ void DistortionUnit::send(std::vector<core::Coord>& coords, ScanlineExt& ext) {
   gp.set_data_length(unsigned(coords.size() * sizeof(core::Coord)));
   gp.set_streaming_width(gp.get_data_length());
   gp.set_extension(&ext);
-  sc_time delay = ext.start - sc_core::sc_time_stamp();
+  const sc_time now = sc_core::sc_time_stamp();
+  sc_time delay = ext.start > now ? ext.start - now : sc_core::SC_ZERO_TIME;
   coords_out->b_transport(gp, delay);
   gp.clear_extension(&ext);
   if (!gp.is_response_ok()) SC_REPORT_ERROR("lensvp/distortion", "interpolator refused a scanline");
-  qk_.set(ext.start - sc_core::sc_time_stamp());
+  const sc_time next = now + delay;
+  qk_.set(std::max(ext.start, next) - now);
   if (qk_.need_sync()) qk_.sync();
+  return next;
 }
 
 void DistortionUnit::scan() {
@@ -81,7 +84,8 @@ void DistortionUnit::scan() {
   const int w = store_.width(), h = store_.height();
   std::vector<core::Coord> coords(static_cast<std::size_t>(w));
   for (int f = 0; f < frames_; ++f) {
-    qk_.set(vga.frame_start(f) - sc_core::sc_time_stamp());
+    qk_.set(vga.frame_start(f) > sc_core::sc_time_stamp() ? vga.frame_start(f) - sc_core::sc_time_stamp()
+                                                            : sc_core::SC_ZERO_TIME);
     qk_.sync();  // vsync: what the registers hold now is what this frame runs with
     const int bank = store_.begin_output_frame(sc_core::sc_time_stamp());
     regs_.set_banks(store_.write_bank() < 0 ? 1 - bank : store_.write_bank(), bank);
@@ -92,25 +96,31 @@ void DistortionUnit::scan() {
     ScanlineExt ext;
     ext.frame = f;
     ext.bank = p ? bank : -1;  // -1: disabled, the interpolator sends black
+    sc_time next = vga.line_start(f, 0) - vga.line_period() * 2.0;  // decoupled: when the unit is free
     if (pipe) {  // priming: the first row once more, in the vertical blanking
       pipe->scanline(0, coords.data());
       ext.row = -1;
-      ext.start = vga.line_start(f, 0) - vga.line_period() * 2.0;
-      send(coords, ext);
+      ext.start = next;
+      next = send(coords, ext);
     }
+    const sc_time next_vsync = vga.frame_start(f + 1);
     for (int y = 0; y < h; ++y) {
+      // Decoupled, the next vsync resets the path: rows not started by then are never made.
+      if (decoupled_ && next >= next_vsync) break;
       if (pipe) {
         pipe->scanline(y, coords.data());
         lut_.account(0, std::uint64_t(w), 0);  // entry idx on port A
         lut_.account(1, std::uint64_t(w), 0);  // entry idx+1 (or idx-1) on port B
       }
       ext.row = y;
-      ext.start = vga.line_start(f, y);  // the line's horizontal blanking
+      ext.start = decoupled_ ? next : vga.line_start(f, y);  // lock-step: the line's horizontal blanking
       // With the immediate policy a swap takes effect from the next line (a tear).
       if (p) ext.bank = store_.bank_for_line(ext.start);
-      send(coords, ext);
+      next = send(coords, ext);
     }
-    qk_.set(vga.pixel_time(f, h - 1, w - 1) + vga.pixel_clock.period() - sc_core::sc_time_stamp());
+    const sc_time frame_end = vga.pixel_time(f, h - 1, w - 1) + vga.pixel_clock.period();
+    const sc_time now = sc_core::sc_time_stamp();
+    qk_.set(frame_end > now ? frame_end - now : sc_core::SC_ZERO_TIME);
     qk_.sync();
     dac_.end_frame(f);
     ++frames_run_;

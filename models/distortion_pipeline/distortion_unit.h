@@ -5,7 +5,9 @@
 // read, untimed), sends the first row twice (priming, in vertical blanking),
 // then for every active row computes the distorted coordinates with the core's
 // DistortionPipeline and sends them as one scanline transaction to the interpolator, timed to
-// start in that row's horizontal blanking.  Each coordinate reads two LUT words (the block
+// start in that row's horizontal blanking — or, when an output FIFO decouples the correction
+// path from the display (set_decoupled), as soon as the interpolator can take it (the time the
+// interpolator's b_transport hands back), up to the next vsync.  Each coordinate reads two LUT words (the block
 // RAM's two ports, entries idx and idx+1): booked on the LUT block RAM per line.
 #pragma once
 
@@ -40,6 +42,9 @@ class DistortionUnit : public sc_core::sc_module {
   std::function<void(int frame)> on_frame_done;
   // Called with the registers latched at each vsync (the board applies variant and policy).
   std::function<void(const ControlRegs::Config&)> on_latch;
+  // An output FIFO decouples the path from the display: lines follow the interpolator, not
+  // the scan.
+  void set_decoupled(bool d) { decoupled_ = d; }
   int frames_run() const { return frames_run_; }
   std::uint64_t config_errors() const { return config_errors_; }
 
@@ -48,7 +53,8 @@ class DistortionUnit : public sc_core::sc_module {
   // Latches registers + LUT; returns the parameters to run with (the previous good ones if
   // the new configuration is refused), or nothing while disabled.
   std::optional<core::PipelineParams> latch_config();
-  void send(std::vector<core::Coord>& coords, ScanlineExt& ext);
+  // Sends a line at ext.start; returns when the interpolator can take the next one.
+  sc_core::sc_time send(std::vector<core::Coord>& coords, ScanlineExt& ext);
 
   Clock clk_;
   ControlRegs& regs_;
@@ -59,6 +65,7 @@ class DistortionUnit : public sc_core::sc_module {
   tlm_utils::tlm_quantumkeeper qk_;
   std::vector<std::uint16_t> lut_latch_;
   std::optional<core::PipelineParams> good_;
+  bool decoupled_ = false;
   int frames_run_ = 0;
   std::uint64_t config_errors_ = 0;
 };

@@ -1,19 +1,29 @@
 #include "interp_cache/interp_unit.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "distortion_pipeline/distortion_unit.h"
+#include "output_fifo/output_fifo.h"
 
 namespace lensvp::models {
 
 using sc_core::sc_time;
 
+namespace {
+constexpr int kOut = 1 + FrameDemand::kInterpStages;  // a pixel's own clock and the interpolation stages
+double ps(const sc_time& t) { return t.to_seconds() * 1e12; }
+}  // namespace
+
 InterpolationUnit::InterpolationUnit(sc_core::sc_module_name name, Clock core_clock, VgaTiming vga,
-                                     FrameStore& store, core::InterpVariant variant, const BramDevice& device)
+                                     FrameStore& store, core::InterpVariant variant, const BramDevice& device,
+                                     DisplayPath path)
     : sc_module(name), coords_in("coords_in"), frame_read("frame_read"), pixels_out("pixels_out"), clk_(core_clock),
-      vga_(vga), store_(store), variant_(variant), device_(device),
-      pixels_(std::size_t(store.width()) * kChannels) {
+      vga_(vga), store_(store), variant_(variant), path_(path), device_(device),
+      pixels_(std::size_t(store.width()) * kChannels), ready_(std::size_t(store.width())) {
+  static_assert(DistortionUnit::kLatencyClocks == FrameDemand::kPipelineClocks, "one pipeline latency");
   coords_in.register_b_transport(this, &InterpolationUnit::b_transport);
+  demand_.width = store.width();
   set_variant(variant);
 }
 
@@ -33,6 +43,7 @@ void InterpolationUnit::set_variant(core::InterpVariant v) {
   if (interp_) retired_ += interp_->counters();
   variant_ = v;
   interp_ = std::make_unique<core::Interpolator<kChannels>>(v, store_.width(), store_.height(), kCoordFracBits);
+  interp_->set_pacing(path_.lockstep() ? path_.clocks_per_pixel : 1);
   if (sc_core::sc_get_status() == sc_core::SC_ELABORATION) make_rams(device_);
 }
 
@@ -47,7 +58,7 @@ const std::uint8_t* InterpolationUnit::bank_ptr(int bank) {
     tlm::tlm_generic_payload gp;
     tlm::tlm_dmi dmi;
     gp.set_command(tlm::TLM_READ_COMMAND);
-    gp.set_address(std::uint64_t(bank) * FrameStore::kBankStride);
+    gp.set_address(store_.bank_base(bank));
     if (!frame_read->get_direct_mem_ptr(gp, dmi) || !dmi.is_read_allowed())
       SC_REPORT_FATAL("lensvp/interp", "frame store refused DMI");
     dmi_[bank] = dmi.get_dmi_ptr();
@@ -56,16 +67,68 @@ const std::uint8_t* InterpolationUnit::bank_ptr(int bank) {
 }
 
 sc_time InterpolationUnit::book_reads(int bank, sc_time start, std::uint64_t cycles) {
-  // A timing-only burst: the data went by DMI, the port cycles are booked here.
-  tlm::tlm_generic_payload gp;
-  gp.set_command(tlm::TLM_IGNORE_COMMAND);
-  gp.set_address(std::uint64_t(bank) * FrameStore::kBankStride);
-  gp.set_data_length(unsigned(cycles * kChannels));
-  gp.set_streaming_width(gp.get_data_length());
-  gp.set_data_ptr(nullptr);
-  sc_time delay = start - sc_core::sc_time_stamp();
-  frame_read->b_transport(gp, delay);
-  return sc_core::sc_time_stamp() + delay;
+  // The data went by DMI; the port cycles are booked on the bank (arbitrated with the decoder).
+  sc_time waited;
+  store_.reserve(bank, FrameStore::kDisplay, start, cycles, &waited);
+  return waited;
+}
+
+int InterpolationUnit::line_clocks_per_pixel(int width) {
+  switch (variant_) {
+    case core::InterpVariant::cache1: return 1;  // one read a pixel
+    case core::InterpVariant::four: return 4;    // four reads a pixel on one port
+    default: break;
+  }
+  // cache2: the fewest clocks a pixel at which the look-ahead never stalls this line.
+  for (int n = 1; n < path_.clocks_per_pixel; ++n)
+    if (interp_->timing_at(n, width).stalls == 0) return n;
+  if (interp_->last_line().stalls == 0) return path_.clocks_per_pixel;
+  for (int n = path_.clocks_per_pixel + 1;; ++n)
+    if (interp_->timing_at(n, width).stalls == 0) return n;  // 4 fetches a pixel at most: ends by 4
+}
+
+void InterpolationUnit::time_pixels(const core::LineTiming& lt, sc_time start, ScanlineExt& ext) {
+  const double tps = 1e6 / clk_.mhz;
+  const std::uint64_t go0 = lt.go(0);
+  ext.first_ready = start + clk_.cycles(go0 + kOut);
+  if (lt.go_clocks) {
+    for (std::size_t p = 0; p < ready_.size(); ++p) ready_[p] = double(lt.go_clocks[p] - go0) * tps;
+    ext.ready_ps = ready_.data();
+  } else {
+    ext.pixel_interval_ps = double(lt.step) * tps;
+    ext.ready_ps = nullptr;
+  }
+}
+
+void InterpolationUnit::record_line(const core::LineTiming& lt, int width) {
+  LineDemand l;
+  l.lead = std::uint32_t(lt.lead);
+  l.step = std::uint32_t(lt.step);
+  l.cycles = std::uint32_t(lt.cycles);
+  if (lt.go_clocks) {
+    l.go = std::int64_t(demand_.go.size());
+    demand_.go.insert(demand_.go.end(), lt.go_clocks, lt.go_clocks + width);
+  }
+  demand_.lines.push_back(l);
+}
+
+void InterpolationUnit::close_frame() const {
+  if (path_.lockstep() || demand_.lines.empty()) return;
+  const std::uint64_t fp = demand_.fingerprint();
+  if (std::find(replayed_.begin(), replayed_.end(), fp) != replayed_.end()) return;
+  replayed_.push_back(fp);
+  const DisplayRaster raster = display_raster(vga_);
+  const double frame_ps = ps(vga_.frame_period());
+  const double mhz = lowest_clock_mhz(
+      [&](double f) { return late_pixels_through_fifo(demand_, f, path_.fifo_depth, raster, frame_ps) == 0; }, 1.0,
+      4000.0, kRequiredClockTolerance);
+  fifo_required_mhz_ = std::max(fifo_required_mhz_, mhz > 0 ? mhz : std::numeric_limits<double>::infinity());
+}
+
+double InterpolationUnit::required_clock_mhz() const {
+  if (path_.lockstep()) return lockstep_clocks_needed_ * vga_.pixel_clock.mhz;
+  close_frame();
+  return fifo_required_mhz_;
 }
 
 void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay) {
@@ -79,19 +142,31 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
   const auto* coords = reinterpret_cast<const core::Coord*>(gp.get_data_ptr());
   const sc_time tclk = clk_.period();
   const sc_time earliest = ext->start + tclk * double(DistortionUnit::kLatencyClocks);
+  sc_time start = std::max(earliest, free_at_);  // the interpolator's first clock on the line
+  std::uint64_t cycles = 0;                      // clocks the line holds the unit
 
-  if (ext->bank < 0) {  // correction disabled: black, on time
+  if (ext->bank < 0) {  // correction disabled: black, one pixel a clock (lock-step: on time)
     std::fill(pixels_.begin(), pixels_.end(), 0);
-    ext->first_ready = earliest;
-    ext->pixel_interval = sc_core::SC_ZERO_TIME;
     ext->source_frame = -1;
+    ext->ready_ps = nullptr;
+    if (path_.lockstep()) {
+      ext->first_ready = vga_.pixel_time(ext->frame, std::max(ext->row, 0), 0);
+      ext->pixel_interval_ps = 1e6 / vga_.pixel_clock.mhz;
+    } else {
+      ext->first_ready = start + clk_.cycles(kOut);
+      ext->pixel_interval_ps = 1e6 / clk_.mhz;
+      cycles = std::uint64_t(w);
+    }
   } else {
     BankReader reader{bank_ptr(ext->bank), w * kChannels};
     const core::InterpCounters before = interp_->counters();
     if (ext->row < 0) {  // priming: the unit restarts with the frame
+      close_frame();
+      demand_.clear();
+      demand_.prime_start_ps = ps(ext->start - vga_.frame_start(ext->frame));
       interp_->begin_frame();
       interp_->prime(coords, w, reader);
-      free_at_ = earliest;
+      start = free_at_ = earliest;
       max_frame_cycles_ = std::max(max_frame_cycles_, frame_cycles_);
       frame_cycles_ = 0;
     } else {
@@ -99,16 +174,19 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
     }
     const core::InterpCounters& after = interp_->counters();
     // Port cycles: every frame-store read of the line (loads in blanking, fetches, priming).
-    const std::uint64_t reads = (after.blanking_reads - before.blanking_reads) +
-                                (after.priming_reads - before.priming_reads) +
-                                (after.framestore_reads - before.framestore_reads);
-    // Clocks: the core's schedule of the line (lead before pixel 0, then the pixels).
+    std::uint64_t reads = (after.blanking_reads - before.blanking_reads) +
+                          (after.priming_reads - before.priming_reads) +
+                          (after.framestore_reads - before.framestore_reads);
     const core::LineTiming lt = interp_->last_line();
-    const sc_time start = std::max(earliest, free_at_);
-    const sc_time booked = book_reads(ext->bank, start, reads);
-    const std::uint64_t waited = clk_.cycles_in(booked - start) - std::min(clk_.cycles_in(booked - start), reads);
-    const std::uint64_t cycles = lt.cycles + waited;
-    free_at_ = start + tclk * double(cycles);
+    if (ext->row >= 0 && path_.lockstep()) {
+      // Scan-driven: pixel 0 out in its display clock; the port is the line's for one line
+      // period at most (the next line starts on time whatever this one did).
+      start = vga_.pixel_time(ext->frame, ext->row, 0) - clk_.cycles(lt.lead + kOut);
+      reads = std::min(reads, clk_.cycles_in(vga_.line_period()));
+    }
+    const std::uint64_t waited = clk_.cycles_in(book_reads(ext->bank, start, reads));
+    cycles = lt.cycles + waited;
+    start += clk_.cycles(waited);
     busy_cycles_ += reads;
     wait_cycles_ += waited;
     frame_cycles_ += cycles;
@@ -116,14 +194,13 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
       const std::uint64_t cr = after.cache_reads - before.cache_reads, cw = after.cache_writes - before.cache_writes;
       for (auto& ram : rams_) ram->account(0, cr, 0), ram->account(1, 0, cw);
     }
-    if (ext->row >= 0) {
-      ext->first_ready = start + tclk * double(lt.lead + 1 + kLatencyClocks);
-      ext->pixel_interval = tclk * (double(cycles - lt.lead) / double(w));
-      // The clock this line needs: every pixel by its display time, from the row's h-blank.
-      const double avail_last = (vga_.pixel_time(ext->frame, ext->row, w - 1) - ext->start).to_seconds();
-      // (its own work; waiting behind a lagging earlier line is not this line's demand)
-      const double need = double(DistortionUnit::kLatencyClocks + kLatencyClocks + lt.cycles);
-      required_mhz_ = std::max(required_mhz_, need / avail_last / 1e6);
+    if (ext->row < 0) {
+      demand_.prime_cycles = lt.cycles;
+      free_at_ = start + clk_.cycles(cycles);
+    } else {
+      time_pixels(lt, start, *ext);
+      if (path_.lockstep()) lockstep_clocks_needed_ = std::max(lockstep_clocks_needed_, line_clocks_per_pixel(w));
+      else record_line(lt, w);
       // Which input frame the pixels came from: the rows the line touched.
       int ymin = store_.height(), ymax = 0;
       for (int x = 0; x < w; x += 8) {
@@ -145,10 +222,18 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
     out.set_data_ptr(pixels_.data());
     out.set_data_length(unsigned(pixels_.size()));
     out.set_streaming_width(unsigned(pixels_.size()));
+    out.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    ext->backpressure = sc_core::SC_ZERO_TIME;
     out.set_extension(ext);
     pixels_out->b_transport(out, delay);
     out.clear_extension(ext);
-    if (!out.is_response_ok()) SC_REPORT_ERROR("lensvp/interp", "DAC refused a scanline");
+    if (!out.is_response_ok()) SC_REPORT_ERROR("lensvp/interp", "display path refused a scanline");
+    if (!path_.lockstep()) free_at_ = start + clk_.cycles(cycles) + ext->backpressure;
+  }
+  // Decoupled, the pipeline presents the next line once the unit is free for it.
+  if (!path_.lockstep()) {
+    const sc_time next = free_at_ - std::min(free_at_, tclk * double(DistortionUnit::kLatencyClocks));
+    delay = next > sc_core::sc_time_stamp() ? next - sc_core::sc_time_stamp() : sc_core::SC_ZERO_TIME;
   }
   gp.set_response_status(tlm::TLM_OK_RESPONSE);
 }

@@ -2,19 +2,28 @@
 // Interpolator (same bits, no second copy of the arithmetic) with ports and time.
 //
 // A scanline of coordinates arrives from the distortion pipeline; the unit reads the frame
-// store's current read bank (data by DMI; its port cycles booked on the bank with a
-// TLM_IGNORE_COMMAND burst, so conflicts with the decoder are arbitrated in time), keeps its
-// row cache in block RAM (reads on port A, writes on port B, booked per line) and sends the
-// pixel line to the DAC with the time its first pixel is ready and the pixel interval.
+// store's current read bank (data by DMI; its port cycles booked on the bank with
+// FrameStore::reserve, so conflicts with the decoder are arbitrated in time), keeps its row
+// cache in block RAM (reads on port A, writes on port B, booked per line) and sends the
+// pixel line on (to the DAC, or to an output FIFO) with when each pixel leaves the unit.
 //
 // Timing, in cycles of the core clock (the frame store's SRAM clock), from the core's
-// schedule of the line (core::LineTiming):
-//   line start  = max(start of the row's horizontal blanking + 5 pipeline stages, unit free)
-//   lead        = clocks before pixel 0: the line-start loads (cache1: 4 reads), the
-//                 look-ahead fetches (cache2: 16 clocks), or pixel 0's own reads (four: 3)
-//   line clocks = lead + the pixels (1 clock each; 4 for four; + look-ahead stalls)
-//                 + any wait for the bank port (all the line's reads booked as one burst)
-//   pixel 0     ready after the lead and the 4 interpolation stages; the rest evenly after.
+// schedule of the line (core::LineTiming: pixel p enters the interpolator at clock go_p of the
+// line; lead = the line-start loads (cache1: 4), the look-ahead fetches (cache2: 16) or pixel
+// 0's own reads (four: 3)); a pixel leaves the unit go_p + 1 + 4 clocks (its clock and the 4
+// interpolation stages) after the line's start, which is 5 pipeline clocks after the
+// pipeline's.  Any wait for the bank port (all the line's reads booked as one burst) delays the
+// whole line.  Two display couplings (display_path.h):
+//   lock-step  no buffer: the display clock is the core clock / N.  The pipeline starts each
+//              line lead + 10 clocks before the line's first active pixel ("starting the
+//              pipeline calculations during the horizontal blanking period", 2003), so pixel 0
+//              comes out in its display clock; the core paces pixel p to clock lead + N·p, and
+//              one that needs longer (four reads in one clock, a cache2 stall) is late.  Each
+//              line starts at its own time: nothing carries over.
+//   fifo       an output FIFO takes the pixels: the unit runs as fast as its reads allow (pacing
+//              1), line after line, held up only by the FIFO's back-pressure
+//              (ScanlineExt::backpressure); the pipeline presents the next line when the unit
+//              is free.
 // The unit is re-synchronised at every frame (priming); lag never carries into the next frame.
 #pragma once
 
@@ -30,6 +39,8 @@
 #include "common/scanline.h"
 #include "core/interpolator.h"
 #include "frame_store/frame_store.h"
+#include "interp_cache/unit_schedule.h"
+#include "output_fifo/display_path.h"
 #include "vga_dac/vga_timing.h"
 
 namespace lensvp::models {
@@ -37,18 +48,20 @@ namespace lensvp::models {
 class InterpolationUnit : public sc_core::sc_module {
  public:
   static constexpr int kChannels = 3;
-  static constexpr int kLatencyClocks = 4;  // the 2004 paper's four interpolation stages
+  static constexpr int kLatencyClocks = FrameDemand::kInterpStages;  // the 2004 paper's four stages
 
   tlm_utils::simple_target_socket<InterpolationUnit> coords_in;
   tlm_utils::simple_initiator_socket<InterpolationUnit> frame_read;  // frame store read port
-  tlm_utils::simple_initiator_socket<InterpolationUnit> pixels_out;  // to the DAC
+  tlm_utils::simple_initiator_socket<InterpolationUnit> pixels_out;  // to the DAC or the output FIFO
 
+  // vga: the display's timing (its pixel clock the core clock / N in lock-step).
   InterpolationUnit(sc_core::sc_module_name name, Clock core_clock, VgaTiming vga, FrameStore& store,
-                    core::InterpVariant variant, const BramDevice& device);
+                    core::InterpVariant variant, const BramDevice& device, DisplayPath path = {});
 
   // Switching at run time keeps the block RAMs built for the variant at elaboration.
   void set_variant(core::InterpVariant v);
   core::InterpVariant variant() const { return variant_; }
+  const DisplayPath& display_path() const { return path_; }
   core::InterpCounters counters() const {
     core::InterpCounters n = retired_;
     return n += interp_->counters();
@@ -57,8 +70,11 @@ class InterpolationUnit : public sc_core::sc_module {
   const std::vector<std::unique_ptr<BlockRam>>& cache_rams() const { return rams_; }
   int bram_blocks() const;
 
-  // Timing figures over the run.
-  double required_clock_mhz() const { return required_mhz_; }
+  // The lowest core clock at which every pixel of every frame seen is ready by its display
+  // time with this display path (lock-step: N_min times the pixel clock, N_min the fewest
+  // clocks a pixel every line needs; fifo: found by replaying the frames' demand through the
+  // FIFO, to kRequiredClockTolerance).  Frame-store port waits are not included.
+  double required_clock_mhz() const;
   std::uint64_t busy_cycles() const { return busy_cycles_; }
   std::uint64_t wait_cycles() const { return wait_cycles_; }
   // (the frame in progress included: the last frame is never closed by a priming pass)
@@ -75,19 +91,31 @@ class InterpolationUnit : public sc_core::sc_module {
   const std::uint8_t* bank_ptr(int bank);
   sc_core::sc_time book_reads(int bank, sc_core::sc_time start, std::uint64_t cycles);
   void make_rams(const BramDevice& device);
+  // The fewest clocks a pixel at which the last line is on time (lock-step).
+  int line_clocks_per_pixel(int width);
+  // Timing of a line whose pipeline starts at line_start: pixel p out at first_ready + ready_[p].
+  void time_pixels(const core::LineTiming& lt, sc_core::sc_time start, ScanlineExt& ext);
+  void record_line(const core::LineTiming& lt, int width);
+  void close_frame() const;  // the frame's demand into the required clock (fifo)
 
   Clock clk_;
   VgaTiming vga_;
   FrameStore& store_;
   core::InterpVariant variant_;
+  DisplayPath path_;
   std::unique_ptr<core::Interpolator<kChannels>> interp_;
   std::vector<std::unique_ptr<BlockRam>> rams_;
   BramDevice device_;
   const std::uint8_t* dmi_[2] = {nullptr, nullptr};
   std::vector<std::uint8_t> pixels_;
+  std::vector<double> ready_;
   core::InterpCounters retired_;  // counters of variants switched away from
   sc_core::sc_time free_at_;
-  double required_mhz_ = 0;
+  int lockstep_clocks_needed_ = 1;
+  // fifo: the demand of the frame in progress, and the frames already replayed
+  mutable FrameDemand demand_;
+  mutable std::vector<std::uint64_t> replayed_;
+  mutable double fifo_required_mhz_ = 0;
   std::uint64_t busy_cycles_ = 0, wait_cycles_ = 0, frame_cycles_ = 0, max_frame_cycles_ = 0;
 };
 

@@ -1,8 +1,12 @@
 #include "resampling_unit/resampling_unit.h"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+
+#include "output_fifo/output_fifo.h"
+#include "resampling_unit/row_schedule.h"
 
 namespace lensvp::models {
 
@@ -30,9 +34,13 @@ int UnitDatapath::fir_stages() const {
 
 ResamplingUnit::ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapath,
                                std::shared_ptr<const resampler::FineResampler> core, FrameStore& store,
-                               LineBuffer& buffer, HdSink& sink, int frames)
+                               LineBuffer& buffer, HdSink& sink, int frames, DisplayPath path)
     : sc_module(name), frame_read("frame_read"), fill("fill"), buffer_read("buffer_read"), pixels_out("pixels_out"),
-      dp_(datapath), core_(std::move(core)), store_(store), buffer_(buffer), sink_(sink), frames_(frames) {
+      dp_(datapath), path_(path), core_(std::move(core)), store_(store), buffer_(buffer), sink_(sink), frames_(frames) {
+  if (path_.lockstep() &&
+      clock_multiple(dp_.clock.mhz, sink.timing().pixel_clock.mhz) != path_.clocks_per_pixel)
+    throw std::invalid_argument("resampling unit: lock-step needs the unit clock " +
+                                std::to_string(path_.clocks_per_pixel) + " times the sample clock");
   const int w = core_->width(), h = core_->height();
   const LineBufferGeometry& g = buffer.geometry();
   if (w != store.width() || h != store.height() || w != sink.timing().h_active || h != sink.timing().v_active ||
@@ -61,6 +69,24 @@ ResamplingUnit::ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapa
   out8_.resize(n);
   SC_HAS_PROCESS(ResamplingUnit);
   SC_THREAD(scan);
+}
+
+double ResamplingUnit::required_clock_mhz() const {
+  if (required_mhz_ >= 0) return required_mhz_;
+  if (path_.lockstep()) return required_mhz_ = dp_.initiation_interval() * sink_.timing().pixel_clock.mhz;
+  RowWork w;
+  w.width = core_->width();
+  w.ii = dp_.initiation_interval();
+  w.latency = dp_.latency_clocks();
+  w.buffer_lines = buffer_.geometry().capacity();
+  for (int y = 0; y < core_->height(); ++y) w.input_rows.push_back(core_->input_rows(y));
+  const Hd720Timing& t = sink_.timing();
+  const DisplayRaster raster = display_raster(t);
+  const double frame_ps = t.frame_period().to_seconds() * 1e12;
+  const double mhz = lowest_clock_mhz(
+      [&](double f) { return late_pixels_through_fifo(w, f, path_.fifo_depth, raster, frame_ps) == 0; }, 1.0, 4000.0,
+      kRequiredClockTolerance);
+  return required_mhz_ = mhz > 0 ? mhz : std::numeric_limits<double>::infinity();
 }
 
 sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {
@@ -109,11 +135,9 @@ void ResamplingUnit::scan() {
       SC_REPORT_FATAL(kId, "line buffer refused DMI");
     lb_ = reinterpret_cast<const std::uint16_t*>(dmi.get_dmi_ptr());
   }
-  const sc_time row_time = clk.cycles(std::uint64_t(w) * std::uint64_t(ii));
-  // The clock every row needs: its last pixel by its display time, and a row per line period.
-  required_mhz_ = std::max(double(lat + (w - 1) * ii) /
-                               (t.pixel_time(0, 0, w - 1) - t.line_start(0, 0)).to_seconds() / 1e6,
-                           double(w) * ii / t.line_period().to_seconds() / 1e6);
+  // Clocks a pixel: II, or in lock-step the N clocks of a sample if that is longer.
+  const int step = path_.lockstep() ? std::max(ii, path_.clocks_per_pixel) : ii;
+  const sc_time row_time = clk.cycles(std::uint64_t(w) * std::uint64_t(step));
 
   tlm::tlm_generic_payload gp;
   for (int f = 0; f < frames_; ++f) {
@@ -141,7 +165,9 @@ void ResamplingUnit::scan() {
         const bool in_use = overwritten >= 0 && overwritten >= prev_first;
         fill_free = filled = fill_row(next_row, in_use ? std::max(fill_free, unit_free) : fill_free);
       }
-      const sc_time trigger = std::max(t.line_start(f, y), unit_free);
+      // Lock-step: the row's first sample comes out in its own sample clock; fifo: at once.
+      const sc_time trigger =
+          path_.lockstep() ? t.pixel_time(f, y, 0) - clk.cycles(std::uint64_t(lat)) : unit_free;
       const sc_time start = std::max(trigger, filled);
       if (start > trigger && y > 0) fill_wait_cycles_ += clk.cycles_in(start - trigger);
       frame_cycles_ += std::uint64_t(w) * std::uint64_t(ii) + (y > 0 ? clk.cycles_in(start - trigger) : 0);
@@ -163,7 +189,7 @@ void ResamplingUnit::scan() {
       ext.row = y;
       ext.start = t.line_start(f, y);
       ext.first_ready = start + clk.cycles(std::uint64_t(lat));
-      ext.pixel_interval = clk.cycles(std::uint64_t(ii));
+      ext.pixel_interval_ps = 1e6 / clk.mhz * step;
       ext.source_frame = buffer_.row_frame(first);
       for (int r = first + 1; r <= last; ++r)
         if (buffer_.row_frame(r) != ext.source_frame) ext.mixed_source = true;
@@ -179,7 +205,7 @@ void ResamplingUnit::scan() {
       gp.clear_extension(&ext);
       if (!gp.is_response_ok()) SC_REPORT_ERROR(kId, "sink refused a scanline");
       ++rows_out_;
-      unit_free = start + row_time;
+      unit_free = start + row_time + ext.backpressure;
       prev_first = first;
       qk_.set(rel(start));
       if (qk_.need_sync()) qk_.sync();

@@ -3,7 +3,15 @@
 // addition a pixel) and the vertical and horizontal FIR resampling units.  The pixels are the
 // core's (resampler::FineResampler::vertical_row / horizontal_row: same bits, no second copy
 // of the arithmetic); this module gives them ports and time, and is the scan master of the
-// output: for every output row it starts at the row's horizontal blanking on the sink's raster.
+// output.  How it meets the 720p output (display_path.h):
+//   lock-step  no buffer: the FPGA clock is N times the 74.25 MHz sample clock, each row starts
+//              `latency` clocks before its first active sample and pixel x must be out by its
+//              own sample clock, N·x clocks later; the unit makes one every max(II, N) clocks
+//              (late when II > N).
+//   fifo       the output FIFO takes the pixels (the paper's 52.5 Mpix/s → 720p50 argument
+//              needs one: a row is made in 2 × 1280 clocks, over the whole line period, but
+//              shown in the 1280 active samples): the unit starts each row as soon as it is
+//              free and its rows are in, held up only by the FIFO's back-pressure.
 //
 // Per output row y (unit clock cycles):
 //   fill        the input rows up to input_rows(y).last not yet in the line buffer: each a
@@ -11,8 +19,10 @@
 //               on the bank's SRAM port, booked against the source's writes) streamed into
 //               the line buffer's port B (+1 clock).  A fill that would overwrite a row the
 //               unit is still reading waits for the end of that row.
-//   start       max(row's h-blank on the sink raster, unit free, its rows filled)
-//   row         width · II clocks; pixel x is ready at start + latency + x·II.
+//   start       lock-step: max(the row's first sample - latency, its rows filled);
+//               fifo: max(unit free (after any back-pressure), its rows filled)
+//   row         width · II clocks; pixel x leaves the unit at start + latency + x·II (lock-step:
+//               x·max(II, N)).
 // II, the initiation interval (clocks per output pixel), comes from the datapath's resources:
 // the horizontal unit's shift register takes 0, 1 or 2 intermediate samples per output pixel
 // (the paper: "shift factor 0, 1 or 2"), so the vertical unit must be able to deliver
@@ -40,6 +50,7 @@
 #include "frame_store/frame_store.h"
 #include "hd_sink/hd_sink.h"
 #include "line_buffer/line_buffer.h"
+#include "output_fifo/display_path.h"
 #include "resampler_core/fine_resampler.h"
 
 namespace lensvp::models {
@@ -76,11 +87,14 @@ class ResamplingUnit : public sc_core::sc_module {
   tlm_utils::simple_initiator_socket<ResamplingUnit> buffer_read; // line buffer port A (DMI)
   tlm_utils::simple_initiator_socket<ResamplingUnit> pixels_out;  // to the sink
 
+  // path: lock-step needs the unit's clock a whole multiple of the sink's sample clock
+  // (std::invalid_argument otherwise).
   ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapath,
                  std::shared_ptr<const resampler::FineResampler> core, FrameStore& store, LineBuffer& buffer,
-                 HdSink& sink, int frames);
+                 HdSink& sink, int frames, DisplayPath path);
 
   const UnitDatapath& datapath() const { return dp_; }
+  const DisplayPath& display_path() const { return path_; }
   const resampler::FineResampler& core() const { return *core_; }
   // Called after each output frame (progress display).
   std::function<void(int frame)> on_frame_done;
@@ -94,15 +108,11 @@ class ResamplingUnit : public sc_core::sc_module {
   std::uint64_t latency_clocks(const sc_core::sc_time& input_line) const {
     return std::uint64_t(lead_lines_) * dp_.clock.cycles_in(input_line) + std::uint64_t(dp_.latency_clocks());
   }
-  // The clock at which every pixel of the worst row is ready by its display time and no row
-  // takes longer than a line period.
-  double required_clock_mhz() const { return required_mhz_; }
-  // The frame rate this clock sustains on the same raster: the output's rate scaled by
-  // clock / required clock (both of the unit's limits, a row per line period and the worst
-  // row's last pixel by its display time, scale with the line period).
-  double sustainable_fps(double frame_rate, double clock_mhz) const {
-    return required_mhz_ > 0 ? frame_rate * clock_mhz / required_mhz_ : frame_rate;
-  }
+  // The lowest clock at which every pixel of a frame is ready by its display time with this
+  // display path: lock-step, II times the sample clock; fifo, found by replaying a frame's
+  // rows and fills through the FIFO (row_schedule.h) to kRequiredClockTolerance.  Frame-store
+  // port waits are not included.
+  double required_clock_mhz() const;
   // Busiest frame's unit cycles (rows + waits for the fill), the frame in progress included.
   std::uint64_t max_frame_cycles() const { return std::max(max_frame_cycles_, frame_cycles_); }
   std::uint64_t fill_wait_cycles() const { return fill_wait_cycles_; }
@@ -118,6 +128,7 @@ class ResamplingUnit : public sc_core::sc_module {
   }
 
   UnitDatapath dp_;
+  DisplayPath path_;
   std::shared_ptr<const resampler::FineResampler> core_;
   FrameStore& store_;
   LineBuffer& buffer_;
@@ -130,7 +141,7 @@ class ResamplingUnit : public sc_core::sc_module {
   std::vector<std::uint8_t> out8_;
   std::vector<const std::uint16_t*> rows_;
   int lead_lines_ = 0, frames_run_ = 0;
-  double required_mhz_ = 0;
+  mutable double required_mhz_ = -1;  // computed on first use
   std::uint64_t frame_cycles_ = 0, max_frame_cycles_ = 0, fill_wait_cycles_ = 0, rows_out_ = 0;
 };
 

@@ -31,6 +31,7 @@ int run_rc100(const RunOptions& o) {
   cfg.interp = core::interp_variant_from_string(o.interp);
   cfg.swap = models::swap_policy_from_string(o.swap);
   cfg.clock_mhz = o.clock_mhz;
+  cfg.output_fifo = o.output_fifo < 0 ? 0 : o.output_fifo;
   if ((!o.keys.empty() || !o.trace_bus.empty()) && !o.firmware)
     throw UsageError("--keys and --trace-bus need --firmware (the CPU model runs the firmware)");
   cfg.firmware = o.firmware;
@@ -61,8 +62,7 @@ int run_rc100(const RunOptions& o) {
   const auto& frames = b.dac.frames();
   const core::InterpCounters n = b.interp.counters();
   const double frame_rate = b.vga.frame_rate();
-  const double sustainable =
-      b.interp.max_frame_cycles() ? std::min(frame_rate, o.clock_mhz * 1e6 / double(b.interp.max_frame_cycles())) : frame_rate;
+  const double required = b.interp.required_clock_mhz();
 
   nlohmann::json j;
   j["platform"] = "rc100";
@@ -70,6 +70,8 @@ int run_rc100(const RunOptions& o) {
                                    platform::Rc100::kWidth, platform::Rc100::kHeight, wall);
   const int torn = j["torn_frames"].get<int>();
   j["dac_fps"] = frame_rate;
+  const double sustainable =
+      sustainable_fps(frame_rate, o.clock_mhz, required, b.dac.underruns(), j["output_fps"].get<double>());
   j["sustainable_fps"] = sustainable;
   j["input_fps"] = b.decoder.frames_written() / sim_s;
   j["input_frames"] = b.decoder.frames_written();
@@ -78,16 +80,21 @@ int run_rc100(const RunOptions& o) {
   j["framestore_reads_per_pixel"] = n.framestore_reads_per_pixel();
   j["interpolator"] = interp_counters_json(n);
   j["three_point_pixels"] = n.three_point_pixels;
+  const int fifo_blocks = b.fifo ? b.fifo->bram_blocks() : 0;
+  const int total_blocks = b.lut_ram.blocks() + b.interp.bram_blocks() + fifo_blocks;
   j["bram_blocks"] = {{"correction", b.lut_ram.blocks()},
                       {"interpolation", b.interp.bram_blocks()},
-                      {"total", b.lut_ram.blocks() + b.interp.bram_blocks()},
+                      {"output_fifo", fifo_blocks},
+                      {"total", total_blocks},
                       // with the paper's decoder/VGA (4) and keyboard (1) blocks beside them
-                      {"fits_device", b.lut_ram.blocks() + b.interp.bram_blocks() + 5 <= b.fpga.blocks},
+                      {"fits_device", total_blocks + 5 <= b.fpga.blocks},
                       {"device", b.fpga.blocks},
                       {"paper_table1", {{"correction", 1}, {"interpolation", 3}, {"video_decoder_vga", 4}, {"keyboard", 1}, {"total", 9}}}};
   j["latency_clocks"] = models::DistortionUnit::kLatencyClocks + models::InterpolationUnit::kLatencyClocks;
   j["clock_mhz"] = o.clock_mhz;
-  j["required_clock_mhz"] = b.interp.required_clock_mhz();
+  j["pixel_clock_mhz"] = b.vga.pixel_clock.mhz;
+  j["required_clock_mhz"] = required;
+  j["output_fifo"] = output_fifo_json(b.path, b.fifo.get());
   j["interp"] = o.interp;
   j["swap"] = o.swap;
   j["k"] = o.k;
@@ -116,10 +123,12 @@ int run_rc100(const RunOptions& o) {
               << frame_rate << "), underruns " << b.dac.underruns() << ", torn " << torn << "\n"
               << "  interpolator " << o.interp << ": " << std::setprecision(3) << n.framestore_reads_per_pixel()
               << " frame-store reads/pixel, three-point " << n.three_point_pixels << "; sustainable "
-              << std::setprecision(2) << sustainable << " fps, needs " << b.interp.required_clock_mhz() << " MHz (runs at "
+              << std::setprecision(2) << sustainable << " fps, needs " << required << " MHz (runs at "
               << o.clock_mhz << ")\n"
+              << "  display path: " << display_path_line(b.path, b.fifo.get(), b.vga.pixel_clock.mhz) << "\n"
               << "  block RAMs: correction " << b.lut_ram.blocks() << ", interpolation " << b.interp.bram_blocks()
-              << " of " << b.fpga.blocks << " (paper: 1 and 3)\n"
+              << (b.fifo ? ", output FIFO " + std::to_string(fifo_blocks) : std::string()) << " of " << b.fpga.blocks
+              << " (paper: 1 and 3)\n"
               << straightness_line(j["straightness"], "the last frame");
     if (b.cpu)
       std::cout << "  firmware: booted in " << std::setprecision(1) << b.cpu->boot_done_time().to_seconds() * 1e6
@@ -146,6 +155,10 @@ Runner add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"four", "cache1", "cache2"}))->capture_default_str();
   cmd->add_option("--clock-mhz", o->clock_mhz, "FPGA core clock (SRAM, pipeline, interpolator) in MHz (hd720: 105)")
       ->check(CLI::Range(1.0, 1000.0))->capture_default_str();
+  cmd->add_option("--output-fifo", o->output_fifo,
+                  "pixels of FIFO between the correction unit and the display, crossing from the core clock to the "
+                  "pixel clock (rc100 default 0: none, lock-step; hd720 default 512)")
+      ->check(CLI::Range(0, models::kMaxOutputFifo));
   cmd->add_option("--swap", o->swap, "bank swap policy: immediate | vsync")
       ->check(CLI::IsMember({"immediate", "vsync"}))->capture_default_str();
   cmd->add_option("--out", o->out, "directory for the displayed frames (PNG)");

@@ -30,6 +30,7 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
   if (!o.centre.empty()) std::tie(c.centre_x, c.centre_y) = parse_centre(o.centre);
   c.norm = core::normalisation_from_string(o.norm);
   if (o.clock_given) c.clock_mhz = o.clock_mhz;
+  if (o.output_fifo >= 0) c.output_fifo = o.output_fifo;
   c.line_buffer_lines = o.line_buffer;
   c.taps = o.taps;
   c.phases = o.phases;
@@ -67,9 +68,7 @@ int run_hd720(const RunOptions& o) {
   const double sim_s = sc_core::sc_time_stamp().to_seconds();
   const auto& frames = b.sink.frames();
   const double frame_rate = b.video.frame_rate();
-  // Without an output buffer a row must be made within its line: the unit's per-line limit
-  // (what required_clock_mhz is set by), not its frame throughput, decides the rate.
-  const double sustainable = std::min(frame_rate, b.unit.sustainable_fps(frame_rate, cfg.clock_mhz));
+  const double required = b.unit.required_clock_mhz();
   // What the unit's throughput alone would allow, with a whole frame of output buffering.
   const double frame_buffered_fps =
       b.unit.max_frame_cycles() ? cfg.clock_mhz * 1e6 / double(b.unit.max_frame_cycles()) : frame_rate;
@@ -96,6 +95,8 @@ int run_hd720(const RunOptions& o) {
                                    platform::Hd720::kWidth, platform::Hd720::kHeight, wall);
   const int torn = j["torn_frames"].get<int>();
   j["dac_fps"] = frame_rate;
+  const double sustainable =
+      sustainable_fps(frame_rate, cfg.clock_mhz, required, b.sink.underruns(), j["output_fps"].get<double>());
   j["sustainable_fps"] = sustainable;
   j["frame_buffered_fps"] = frame_buffered_fps;
   j["input_fps"] = b.source.frames_written() / sim_s;
@@ -106,6 +107,7 @@ int run_hd720(const RunOptions& o) {
   j["bram_blocks"] = {{"line_buffer", b.line_buffer.blocks()},
                       {"mesh", b.mesh_blocks()},
                       {"fir_bank", b.fir_blocks()},
+                      {"output_fifo", b.fifo_blocks()},
                       {"total", total_blocks},
                       {"device", b.fpga.blocks},
                       {"fits_device", total_blocks <= b.fpga.blocks},
@@ -123,7 +125,9 @@ int run_hd720(const RunOptions& o) {
   j["mesh_error_px"] = mesh_error;
   j["mesh"] = mesh_j;
   j["clock_mhz"] = cfg.clock_mhz;
-  j["required_clock_mhz"] = b.unit.required_clock_mhz();
+  j["required_clock_mhz"] = required;
+  j["pixel_clock_mhz"] = b.video.pixel_clock.mhz;
+  j["output_fifo"] = output_fifo_json(b.path, b.fifo.get());
   j["swap"] = o.swap;
   j["k"] = cfg.mesh_file.empty() ? nlohmann::json(cfg.k) : nlohmann::json(nullptr);
   j["straightness"] = frame_straightness_json(b.sink.last_image(), o.board);
@@ -139,13 +143,13 @@ int run_hd720(const RunOptions& o) {
               << frame_rate << "), underruns " << b.sink.underruns() << ", torn " << torn << "\n"
               << "  unit at " << cfg.clock_mhz << " MHz: " << dp.initiation_interval() << " clocks/pixel = "
               << dp.pixel_rate() / 1e6 << " Mpix/s for " << b.video.active_pixel_rate() / 1e6
-              << " Mpix/s active; sustainable " << sustainable << " fps, needs " << b.unit.required_clock_mhz()
-              << " MHz\n"
+              << " Mpix/s active; sustainable " << sustainable << " fps, needs " << required << " MHz\n"
+              << "  display path: " << display_path_line(b.path, b.fifo.get(), b.video.pixel_clock.mhz) << "\n"
               << "  latency " << lead << " lines + " << dp.latency_clocks() << " pipeline clocks = " << latency_clocks
               << " clocks; line buffer " << cfg.line_buffer_lines << " lines (mesh needs " << b.core->lines_needed()
               << ")\n"
-              << "  block RAMs: line buffer " << b.line_buffer.blocks() << ", mesh " << b.mesh_blocks() << ", FIR "
-              << b.fir_blocks() << " = " << total_blocks << " of " << b.fpga.blocks << " (" << b.fpga.name << ")\n"
+ << "  block RAMs: line buffer " << b.line_buffer.blocks() << ", mesh " << b.mesh_blocks() << ", FIR "
+              << b.fir_blocks() << ", output FIFO " << b.fifo_blocks() << " = " << total_blocks << " of " << b.fpga.blocks << " (" << b.fpga.name << ")\n"
               << "  mesh " << mesh.cols << "x" << mesh.rows << " squares of " << mesh.square << " px, "
               << mesh.memory_bits() << " bits";
     if (!mesh_error.is_null()) std::cout << ", worst error " << std::setprecision(4) << mesh_error.get<double>() << " px";

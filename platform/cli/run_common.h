@@ -10,6 +10,8 @@
 #include "cli/run_options.h"
 #include "common/display_frames.h"
 #include "frame_store/frame_store.h"
+#include "output_fifo/display_path.h"
+#include "output_fifo/output_fifo.h"
 
 namespace lensvp::cli {
 
@@ -27,6 +29,21 @@ double simulate(const RunOptions& o, std::function<void(int)>& on_frame_done);
 // without an underrun.
 int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>& frames,
                     const models::FrameStore& store, std::uint64_t elapsed_cycles, int width, int height, double wall_s);
+
+// `output_fifo` of --stats: depth, max_fill, bram_blocks, width_bits, sync_clocks,
+// backpressure_cycles, coupling ("lockstep" with clocks_per_pixel, or "fifo").  fifo: null in
+// lock-step.
+nlohmann::json output_fifo_json(const models::DisplayPath& path, const models::OutputFifo* fifo);
+
+// The summary's line about the display path: lock-step N clocks a pixel, or the FIFO.
+std::string display_path_line(const models::DisplayPath& path, const models::OutputFifo* fifo, double pixel_mhz);
+
+// The frame rate the display path sustains on its raster at this clock: frame_rate ×
+// clock / required clock, at most frame_rate (below it whenever the clock is short of the
+// required one); a run with underruns never reports the full frame_rate: if the required
+// clock does not explain them (bank-port conflicts), output_fps is reported.
+double sustainable_fps(double frame_rate, double clock_mhz, double required_mhz, std::uint64_t underruns,
+                       double output_fps);
 
 // --stats FILE, when asked for.
 void write_stats(const RunOptions& o, const nlohmann::json& j);

@@ -24,6 +24,7 @@ struct RunOptions {
   int line_buffer = 31;  // line-buffer depth, lines
   int taps = 7, phases = 16;  // FIR bank
   std::string window = "lanczos";
+  int output_fifo = -1;  // pixels between the unit and the display (-1: the board's default)
   bool k_given = false, clock_given = false;  // (the boards' defaults differ)
 };
 

@@ -54,6 +54,7 @@ Hd720::Hd720(sc_core::sc_module_name name, const Hd720Config& c)
       cfg(c),
       fpga_clock{"fpga", c.clock_mhz},
       video(models::hd720_timing(c.fps)),
+      path(models::display_path(c.clock_mhz, video.pixel_clock.mhz, c.output_fifo, "resampling unit")),
       fpga(models::virtex2_xc2v1000()),
       core(make_core(c)),
       frame_store("frame_store", kWidth, kHeight, 3, fpga_clock, c.swap, kBankStride),
@@ -62,13 +63,20 @@ Hd720::Hd720(sc_core::sc_module_name name, const Hd720Config& c)
              frame_store, video),
       line_buffer("line_buffer", buffer_geometry(c, *core), fpga, fpga_clock),
       sink("sink", video),
-      unit("unit", datapath(c, *core), core, frame_store, line_buffer, sink, c.frames) {
+      unit("unit", datapath(c, *core), core, frame_store, line_buffer, sink, c.frames, path) {
   if (!c.out_dir.empty()) sink.set_output_dir(c.out_dir);
   source.out.bind(frame_store.write_port);
   unit.frame_read.bind(frame_store.read_port);
   unit.fill.bind(line_buffer.fill);
   unit.buffer_read.bind(line_buffer.read);
-  unit.pixels_out.bind(sink.in);
+  if (path.lockstep()) {
+    unit.pixels_out.bind(sink.in);
+  } else {
+    fifo = std::make_unique<models::OutputFifo>("output_fifo", path.fifo_depth, models::ResamplingUnit::kChannels,
+                                                fpga_clock, models::display_raster(video), video.frame_period(), fpga);
+    unit.pixels_out.bind(fifo->in);
+    fifo->out.bind(sink.in);
+  }
 }
 
 models::BramBudget Hd720::bram() const {

@@ -3,11 +3,15 @@
 //
 //   720p source --(write port)--> frame store (2 SRAM banks) --(read port)--> resampling unit
 //   resampling unit --(fill, port B)--> line buffer (block RAMs) --(DMI, port A)--> resampling unit
-//   resampling unit --(scanlines of pixels)--> 720p sink
+//   resampling unit --(scanlines of pixels)--> output FIFO --(scanlines of pixels)--> 720p sink
+//   (with --output-fifo 0 the unit drives the sink directly, in lock-step)
 //
 // Clocks: the FPGA clock (default 105 MHz, the paper's) drives the SRAM banks' ports, the
 // line buffer and the resampling unit; the source and the sink run at the 74.25 MHz 720p
-// sample clock (SMPTE 296M, 50 or 60 frames/s, the same for both: a genlocked camera).
+// sample clock (SMPTE 296M, 50 or 60 frames/s, the same for both: a genlocked camera).  The
+// output FIFO crosses from the FPGA clock to the sample clock; it is what lets a unit that
+// makes a row over a whole line period (2 clocks a pixel at 105 MHz) feed a sink that shows
+// it in the active part of the line.  Without it the FPGA clock must be N × 74.25 MHz.
 #pragma once
 
 #include <memory>
@@ -19,6 +23,7 @@
 #include "hd_sink/hd_sink.h"
 #include "hd_source/hd_source.h"
 #include "line_buffer/line_buffer.h"
+#include "output_fifo/output_fifo.h"
 #include "resampler_core/fir_bank.h"
 #include "resampler_core/mesh.h"
 #include "resampling_unit/bram_budget.h"
@@ -40,6 +45,10 @@ struct Hd720Config {
   int taps = 7, phases = 16;
   resampler::Window window = resampler::Window::lanczos;
   double clock_mhz = 105.0;
+  // Pixels of output FIFO between the unit and the sink (0: none, lock-step).  The default
+  // holds the paper's 720p50 at 105 MHz: one 512 x 36 block.
+  int output_fifo = kDefaultOutputFifo;
+  static constexpr int kDefaultOutputFifo = 512;
   int line_buffer_lines = 31;
   models::SwapPolicy swap = models::SwapPolicy::immediate;
   std::string out_dir;  // PNG per displayed frame when set
@@ -61,6 +70,7 @@ class Hd720 : public sc_core::sc_module {
   const Hd720Config cfg;
   models::Clock fpga_clock;
   models::Hd720Timing video;
+  models::DisplayPath path;
   models::BramDevice fpga;
   std::shared_ptr<const resampler::FineResampler> core;
 
@@ -69,11 +79,13 @@ class Hd720 : public sc_core::sc_module {
   models::LineBuffer line_buffer;
   models::HdSink sink;
   models::ResamplingUnit unit;
+  std::unique_ptr<models::OutputFifo> fifo;  // unless --output-fifo 0
 
   models::BramBudget bram() const;
   int mesh_blocks() const { return bram().mesh; }
   int fir_blocks() const { return bram().fir_bank; }
-  int bram_blocks_total() const { return bram().total(); }
+  int fifo_blocks() const { return fifo ? fifo->bram_blocks() : 0; }
+  int bram_blocks_total() const { return bram().total() + fifo_blocks(); }
 };
 
 }  // namespace lensvp::platform

@@ -14,6 +14,15 @@ core::CorrectionConfig sized(core::CorrectionConfig c) {
   c.height = Rc100::kHeight;
   return c;
 }
+models::DisplayPath rc100_path(const Rc100Config& c) {
+  return models::display_path(c.clock_mhz, models::VgaTiming{}.pixel_clock.mhz, c.output_fifo, "interpolation unit");
+}
+// Lock-step, the DAC's pixel clock is the core clock / N (one clock domain).
+models::VgaTiming rc100_vga(const Rc100Config& c, const models::DisplayPath& p) {
+  models::VgaTiming v;
+  if (p.lockstep()) v.pixel_clock.mhz = c.clock_mhz / p.clocks_per_pixel;
+  return v;
+}
 }  // namespace
 
 lensvp_fw_config firmware_config(const Rc100Config& c) {
@@ -39,13 +48,15 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
     : sc_module(name),
       cfg(c),
       core_clock{"fpga_core", c.clock_mhz},
+      path(rc100_path(c)),
+      vga(rc100_vga(c, path)),
       fpga(models::spartan2_xc2s200()),
       regs("regs", core_clock),
       lut_ram("lut_ram", fpga, core::MagnificationLut::kEntries, core::MagnificationLut::kStoredBits, core_clock),
       frame_store("frame_store", kWidth, kHeight, 3, core_clock, c.swap),
       decoder("decoder", std::make_shared<models::FrameSource>(c.input), frame_store),
       dac("dac", vga, 3),
-      interp("interp", core_clock, vga, frame_store, c.interp, fpga),
+      interp("interp", core_clock, vga, frame_store, c.interp, fpga, path),
       pipeline("pipeline", core_clock, regs, lut_ram, frame_store, dac, c.frames),
       bus("bus"),
       irq("irq") {
@@ -54,7 +65,15 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
   decoder.out.bind(frame_store.write_port);
   interp.frame_read.bind(frame_store.read_port);
   pipeline.coords_out.bind(interp.coords_in);
-  interp.pixels_out.bind(dac.in);
+  if (path.lockstep()) {
+    interp.pixels_out.bind(dac.in);
+  } else {
+    fifo = std::make_unique<models::OutputFifo>("output_fifo", path.fifo_depth, 3, core_clock,
+                                                models::display_raster(vga), vga.frame_period(), fpga);
+    interp.pixels_out.bind(fifo->in);
+    fifo->out.bind(dac.in);
+    pipeline.set_decoupled(true);
+  }
   regs.irq.bind(irq);
 
   // Control bus: the boot master or the firmware CPU reaches registers and block RAMs.

@@ -3,12 +3,16 @@
 //
 //   PAL decoder --(write port)--> frame store (2 single-port SRAM banks) --(read port)-->
 //   interpolation unit <--(scanlines of coordinates)-- distortion pipeline (scan master)
-//   interpolation unit --(scanlines of pixels)--> VGA DAC
+//   interpolation unit --(scanlines of pixels)--> VGA DAC, or with --output-fifo N:
+//   interpolation unit --(scanlines of pixels)--> output FIFO --(scanlines of pixels)--> VGA DAC
 //   boot master or firmware CPU --> router --> control registers | LUT block RAM | row-cache block RAM
 //
 // Clocks: the FPGA core clock (default 25.175 MHz, the VGA pixel clock, as on the board)
-// drives the SRAM banks, the pipeline and the interpolator; the DAC runs at 25.175 MHz;
-// the decoder delivers samples at 13.5 MHz.
+// drives the SRAM banks, the pipeline and the interpolator; the decoder delivers samples at
+// 13.5 MHz.  Without an output FIFO (the paper's design) the DAC is clocked from the core
+// clock: the core clock is N times the pixel clock (N = 1 on the board) and the path runs in
+// lock-step with the scan; any other core clock is refused.  With a FIFO the DAC runs at
+// 25.175 MHz and the FIFO crosses the clock domains.
 #pragma once
 
 #include <fstream>
@@ -21,6 +25,7 @@
 #include "distortion_pipeline/distortion_unit.h"
 #include "frame_store/frame_store.h"
 #include "interp_cache/interp_unit.h"
+#include "output_fifo/output_fifo.h"
 #include "rc100/boot_master.h"
 #include "rc100/fw_cpu.h"
 #include "rc100/keyboard.h"
@@ -36,6 +41,7 @@ struct Rc100Config {
   core::CorrectionConfig correction;  // k, centre, normalisation (width/height: 640x480)
   core::InterpVariant interp = core::InterpVariant::cache1;
   double clock_mhz = 25.175;
+  int output_fifo = 0;  // pixels between the interpolator and the DAC; 0: none (lock-step)
   models::SwapPolicy swap = models::SwapPolicy::immediate;
   std::string out_dir;  // PNG per displayed frame when set
 
@@ -59,6 +65,7 @@ class Rc100 : public sc_core::sc_module {
 
   const Rc100Config cfg;
   models::Clock core_clock;
+  models::DisplayPath path;  // lock-step (N core clocks a pixel) or through the output FIFO
   models::VgaTiming vga;
   models::BramDevice fpga;
 
@@ -68,6 +75,7 @@ class Rc100 : public sc_core::sc_module {
   models::VideoDecoder decoder;
   models::VgaDac dac;
   models::InterpolationUnit interp;
+  std::unique_ptr<models::OutputFifo> fifo;  // with --output-fifo N
   models::DistortionUnit pipeline;
   models::Router bus;
   std::unique_ptr<BootMaster> boot;  // without firmware

@@ -6,18 +6,41 @@
 
 #include "common/checksum.h"
 #include "hd720/hd720.h"
+#include "resampling_unit/row_schedule.h"
+#include <cstdio>
 
 using namespace lensvp;
 
 namespace {
 
-platform::Hd720Config config(int frames, int fps, double clock = 105.0) {
+platform::Hd720Config config(int frames, int fps, double clock = 105.0, int fifo = platform::Hd720Config::kDefaultOutputFifo) {
   platform::Hd720Config c;
   c.frames = frames;
   c.fps = fps;
   c.clock_mhz = clock;
+  c.output_fifo = fifo;
   return c;
 }
+
+// The unit's work over a frame, for replaying it through an output FIFO (row_schedule.h).
+models::RowWork row_work(const platform::Hd720& b) {
+  models::RowWork w;
+  w.width = b.core->width();
+  w.ii = b.unit.datapath().initiation_interval();
+  w.latency = b.unit.datapath().latency_clocks();
+  w.buffer_lines = b.line_buffer.geometry().capacity();
+  for (int y = 0; y < b.core->height(); ++y) w.input_rows.push_back(b.core->input_rows(y));
+  return w;
+}
+
+std::uint64_t late_at(const platform::Hd720& b, const models::Hd720Timing& t, double mhz, int depth) {
+  return models::late_pixels_through_fifo(row_work(b), mhz, depth, models::display_raster(t),
+                                          t.frame_period().to_seconds() * 1e12);
+}
+
+// The smallest output FIFO with which the paper's unit holds 720p50 at 105 MHz (found by
+// bisection over the replay in Hd720.SmallestFifoFor720p50At105MHz).
+constexpr int kMinFifo720p50 = 378;
 
 std::unique_ptr<platform::Hd720> run(const platform::Hd720Config& c) {
   sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
@@ -59,20 +82,90 @@ TEST(Hd720, CannotSustain720p60AndSaysByHowMuch) {
   EXPECT_NEAR(predicted, 56.97, 0.01);
   EXPECT_LT(unit_fps(*b), 60.0);
   EXPECT_NEAR(unit_fps(*b), predicted, 0.01 * predicted);
+  // On average the unit needs 2 x 1280 clocks a line period of 1650 samples: 115.2 MHz.
+  const double average = 2.0 * 1280 * 74.25 / 1650;
+  EXPECT_NEAR(average, 115.2, 0.01);
   EXPECT_GT(b->unit.required_clock_mhz(), 105.0);
-  // Without an output buffer the limit is a row per line: 2560 clocks at 105 MHz a line of
-  // 750 a frame, 54.7 frames/s (less the pipeline's fill of the first pixel).
-  const double per_line = 105e6 / (2.0 * 1280 * 750);
-  EXPECT_NEAR(per_line, 54.69, 0.01);
-  EXPECT_LE(b->unit.sustainable_fps(60.0, 105.0), per_line);
-  EXPECT_GT(b->unit.sustainable_fps(60.0, 105.0), per_line - 1.0);
+  EXPECT_NEAR(b->unit.required_clock_mhz(), average, 0.01 * average);
 }
 
-// The sustainable rate is a property of the unit and its clock, not of the rate it was run at.
-TEST(Hd720, SustainableRateIsTheSameMeasuredAtFiftyOrSixty) {
-  const double at50 = run(config(2, 50))->unit.sustainable_fps(50.0, 105.0);
-  EXPECT_GT(at50, 50.0);
-  EXPECT_LT(at50, 60.0);
+// No depth of output FIFO makes 720p60 at 105 MHz: the unit's average rate is too low (a FIFO
+// of a whole frame and more included).
+TEST(Hd720, Sixty720pFramesFailAtAnyFifoDepth) {
+  const platform::Hd720 b("hd720", config(1, 60));
+  const models::Hd720Timing t60 = models::hd720_timing(60);
+  for (int depth : {1, 64, 512, 4096, 65536, 1280 * 720, models::kMaxOutputFifo})
+    EXPECT_GT(late_at(b, t60, 105.0, depth), 0u) << "depth " << depth;
+}
+
+TEST(Hd720, Sixty720pFramesFailWithAWholeFrameOfFifo) {
+  const auto b = run(config(2, 60, 105.0, 1280 * 720));
+  for (const auto& f : b->sink.frames()) EXPECT_GT(f.underruns, 0u) << "frame " << f.frame;
+}
+
+// The buffering the paper's 52.5 Mpix/s -> 720p50 argument needs: the unit makes a row over the
+// whole line period, the sink shows it in the 1280 active samples.
+TEST(Hd720, SmallestFifoFor720p50At105MHz) {
+  const platform::Hd720 b("hd720", config(1, 50));
+  const models::Hd720Timing t50 = models::hd720_timing(50);
+  int lo = 1, hi = 4096;  // late at lo, on time at hi
+  ASSERT_GT(late_at(b, t50, 105.0, lo), 0u);
+  ASSERT_EQ(late_at(b, t50, 105.0, hi), 0u);
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    (late_at(b, t50, 105.0, mid) ? lo : hi) = mid;
+  }
+  std::printf("smallest output FIFO for 720p50 at 105 MHz: %d pixels\n", hi);
+  EXPECT_EQ(hi, kMinFifo720p50);
+  EXPECT_LE(hi, platform::Hd720Config::kDefaultOutputFifo) << "the default holds 720p50";
+  EXPECT_EQ(late_at(b, t50, 105.0, platform::Hd720Config::kDefaultOutputFifo), 0u);
+}
+
+// The whole board agrees with the replay on both sides of that depth.
+TEST(Hd720, HoldsAt720p50WithTheSmallestFifo) {
+  EXPECT_EQ(run(config(2, 50, 105.0, kMinFifo720p50))->sink.underruns(), 0u);
+}
+TEST(Hd720, UnderrunsAt720p50WithOnePixelLessFifo) {
+  EXPECT_GT(run(config(2, 50, 105.0, kMinFifo720p50 - 1))->sink.underruns(), 0u);
+}
+
+// The required clock is the edge: no underrun just above it, underruns just below (the
+// clock found from the replay, before the board is built).
+double required_by_replay(const platform::Hd720Config& c) {
+  resampler::ResamplerConfig rc;
+  rc.line_buffer_lines = c.line_buffer_lines;
+  const resampler::FineResampler core(platform::hd720_mesh(c), resampler::make_fir_bank(c.taps, c.phases, c.window), rc);
+  models::RowWork w;
+  w.width = core.width();
+  w.ii = 2;
+  w.latency = models::UnitDatapath{}.latency_clocks();
+  models::LineBufferGeometry g;
+  g.lines = c.line_buffer_lines;
+  w.buffer_lines = g.capacity();
+  for (int y = 0; y < core.height(); ++y) w.input_rows.push_back(core.input_rows(y));
+  const models::Hd720Timing t = models::hd720_timing(c.fps);
+  return models::lowest_clock_mhz(
+      [&](double f) {
+        return models::late_pixels_through_fifo(w, f, c.output_fifo, models::display_raster(t),
+                                                t.frame_period().to_seconds() * 1e12) == 0;
+      },
+      1.0, 4000.0, models::kRequiredClockTolerance);
+}
+
+TEST(Hd720, NoUnderrunJustAboveTheRequiredClock) {
+  platform::Hd720Config c = config(2, 50);
+  const double need = required_by_replay(c);
+  c.clock_mhz = need * (1 + 2 * models::kRequiredClockTolerance);
+  const auto b = run(c);
+  EXPECT_EQ(b->sink.underruns(), 0u);
+  EXPECT_NEAR(b->unit.required_clock_mhz(), need, need * models::kRequiredClockTolerance);
+  EXPECT_LT(need, 105.0);
+}
+
+TEST(Hd720, UnderrunsJustBelowTheRequiredClock) {
+  platform::Hd720Config c = config(2, 50);
+  c.clock_mhz = required_by_replay(c) * (1 - 2 * models::kRequiredClockTolerance);
+  EXPECT_GT(run(c)->sink.underruns(), 0u);
 }
 
 TEST(Hd720, SixtyFramesASecondAtAFasterClock) {

@@ -42,7 +42,7 @@ TEST(Rc100, OneRowCacheKeepsUpAtThePixelClock) {
   EXPECT_EQ(n.framestore_reads, n.output_pixels) << "exactly one frame-store read per output pixel";
   EXPECT_EQ(n.output_pixels, std::uint64_t(12) * 640 * 480) << "the boot is done before the first vsync";
   EXPECT_NEAR(sc_core::sc_time_stamp().to_seconds(), 12 / 59.94, 1e-3);
-  EXPECT_LE(b->interp.required_clock_mhz(), 25.175);
+  EXPECT_DOUBLE_EQ(b->interp.required_clock_mhz(), 25.175) << "lock-step: the pixel clock itself";
   EXPECT_EQ(b->frame_store.bank_stats(0).conflicts + b->frame_store.bank_stats(1).conflicts, 0u);
 }
 
@@ -70,16 +70,23 @@ TEST(Rc100, DisplayedFramesAreBitIdenticalToTheCore) {
 
 TEST(Rc100, FourReadInterpolatorCannotKeepUpOnSinglePortSram) {
   const auto b = run(config(4, core::InterpVariant::four));
-  EXPECT_GT(b->dac.underruns(), 100000u);
-  for (std::size_t i = 1; i < b->dac.frames().size(); ++i) EXPECT_GT(b->dac.frames()[i].underruns, 0u);
-  // Four reads a pixel: it needs about 3.2x the pixel clock.
-  EXPECT_NEAR(b->interp.required_clock_mhz(), 80.9, 1.0);
+  // Lock-step at the pixel clock: only each line's first pixel is on time.
+  for (const auto& f : b->dac.frames()) EXPECT_EQ(f.underruns, 639u * 480) << "frame " << f.frame;
+  // Four reads a pixel on one port: four clocks a pixel at the pixel rate.
+  EXPECT_DOUBLE_EQ(b->interp.required_clock_mhz(), 4 * 25.175);
   EXPECT_EQ(b->interp.counters().framestore_reads, 4 * b->interp.counters().output_pixels);
 }
 
 TEST(Rc100, FourReadInterpolatorKeepsUpAtTheClockItNeeds) {
-  const auto b = run(config(4, core::InterpVariant::four, models::SwapPolicy::immediate, 82.0));
+  const auto b = run(config(4, core::InterpVariant::four, models::SwapPolicy::immediate, 4 * 25.175));
+  EXPECT_EQ(b->path.clocks_per_pixel, 4);
+  EXPECT_DOUBLE_EQ(b->vga.pixel_clock.mhz, 25.175) << "the DAC's clock: the core clock / 4";
   EXPECT_EQ(b->dac.underruns(), 0u);
+}
+
+TEST(Rc100, FourReadInterpolatorFallsShortAtThreeClocksAPixel) {
+  const auto b = run(config(2, core::InterpVariant::four, models::SwapPolicy::immediate, 3 * 25.175));
+  for (const auto& f : b->dac.frames()) EXPECT_GT(f.underruns, 600u * 480) << "frame " << f.frame;
 }
 
 TEST(Rc100, ImmediateSwapTearsAndShowsEachInputFrameTwoOrThreeTimesInOrder) {

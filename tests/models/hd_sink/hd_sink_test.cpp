@@ -46,13 +46,13 @@ TEST(LatePixels, TheRunOfLatePixelsIsWhatAPixelByPixelCheckFinds) {
   for (int ready_ns : {0, 4900, 5000, 5001, 5013, 5500, 9000, 14000, 35000})
     for (int interval_ps : {0, 6000, 13467, 13468, 13469, 19048, 40000}) {
       const sc_time shown(10, sc_core::SC_US), ready = shown - sc_time(5, sc_core::SC_US) + sc_time(ready_ns, sc_core::SC_NS);
-      const LatePixels l = late_pixels(ready, sc_time(interval_ps, sc_core::SC_PS), shown, px, 1280);
+      const LatePixels l = late_pixels(ready, double(interval_ps), shown, px.to_seconds() * 1e12, 1280);
       std::uint64_t n = 0;
       int first = -1;
       for (int x = 0; x < 1280; ++x) {
         const double slack = (shown.to_seconds() + x * px.to_seconds() -
                               ready.to_seconds() - x * interval_ps * 1e-12) * 1e12;
-        if (slack < -0.5) n += 1, first = first < 0 ? x : first;
+        if (slack < -LatePixels::kTolerancePs) n += 1, first = first < 0 ? x : first;
       }
       EXPECT_EQ(l.count, n) << ready_ns << " ns, " << interval_ps << " ps";
       EXPECT_EQ(l.first, first) << ready_ns << " ns, " << interval_ps << " ps";
@@ -74,7 +74,7 @@ tlm::tlm_response_status send(test::TestInitiator& init, int y, std::uint8_t val
   ext.frame = 0;
   ext.row = y;
   ext.first_ready = first_ready;
-  ext.pixel_interval = interval;
+  ext.pixel_interval_ps = interval.to_seconds() * 1e12;
   ext.source_frame = 4;
   tlm::tlm_generic_payload gp;
   gp.set_command(tlm::TLM_WRITE_COMMAND);

@@ -18,6 +18,7 @@
 #include "core/correction.h"
 #include "frame_store/frame_store.h"
 #include "interp_cache/interp_unit.h"
+#include "output_fifo/output_fifo.h"
 #include "support/test_initiator.h"
 #include "vga_dac/vga_dac.h"
 
@@ -47,12 +48,21 @@ core::CorrectionConfig correction() {
   return c;
 }
 
+// Lock-step (no FIFO): the display's pixel clock is the core clock / N.
+VgaTiming vga_for(double mhz, const DisplayPath& path) {
+  VgaTiming v;
+  if (path.lockstep()) v.pixel_clock.mhz = mhz / path.clocks_per_pixel;
+  return v;
+}
+
 struct Bench {
   Clock core_clock;
+  DisplayPath path;
   VgaTiming vga;
   FrameStore store;
   VgaDac dac;
   InterpolationUnit interp;
+  std::unique_ptr<OutputFifo> fifo;
   Initiator scan{"scan"};        // in the distortion pipeline's place
   Initiator decoder{"decoder"};  // on the frame store's write port
   std::vector<std::unique_ptr<TieOff>> ties;
@@ -62,14 +72,24 @@ struct Bench {
   core::DistortionPipeline pipe{params, lut.table().data()};
   std::vector<core::Coord> coords = std::vector<core::Coord>(kW);
 
-  explicit Bench(core::InterpVariant v, double mhz = 25.175)
+  // fifo_depth 0: lock-step, mhz a whole multiple of 25.175 (display_path refuses others).
+  explicit Bench(core::InterpVariant v, double mhz = 25.175, int fifo_depth = 0)
       : core_clock{"core", mhz},
+        path(display_path(mhz, 25.175, fifo_depth, "interpolation unit")),
+        vga(vga_for(mhz, path)),
         store("store", kW, kH, 3, core_clock, SwapPolicy::immediate),
         dac("dac", vga, 3),
-        interp("interp", core_clock, vga, store, v, spartan2_xc2s200()) {
+        interp("interp", core_clock, vga, store, v, spartan2_xc2s200(), path) {
     scan.socket.bind(interp.coords_in);
     interp.frame_read.bind(store.read_port);
-    interp.pixels_out.bind(dac.in);
+    if (path.lockstep()) {
+      interp.pixels_out.bind(dac.in);
+    } else {
+      fifo = std::make_unique<OutputFifo>("fifo", fifo_depth, 3, core_clock, display_raster(vga), vga.frame_period(),
+                                          spartan2_xc2s200());
+      interp.pixels_out.bind(fifo->in);
+      fifo->out.bind(dac.in);
+    }
     decoder.socket.bind(store.write_port);
     for (auto& ram : interp.cache_rams()) {
       tie(ram->port_a);
@@ -90,14 +110,17 @@ struct Bench {
   sc_time tclk() const { return core_clock.period(); }
 
   // Sends output row `row` of frame f (-1: the priming pass of row 0) at the start of its
-  // horizontal blanking (priming: two lines before row 0), as the pipeline does; returns the
-  // extension as the unit and the DAC left it.
+  // horizontal blanking (priming: two lines before row 0), as the pipeline does — through a
+  // FIFO, as soon as the unit said it is free; returns the extension as the unit and the DAC
+  // left it.
+  sc_time next_free;
   ScanlineExt line(Initiator& i, int f, int row, int bank = kBank) {
     ScanlineExt ext;
     ext.frame = f;
     ext.row = row;
     ext.bank = bank;
     ext.start = row < 0 ? vga.line_start(f, 0) - vga.line_period() * 2.0 : vga.line_start(f, row);
+    if (!path.lockstep() && row >= 0) ext.start = next_free;
     pipe.scanline(row < 0 ? 0 : row, coords.data());
     sc_core::wait(ext.start - sc_core::sc_time_stamp());
     tlm::tlm_generic_payload gp;
@@ -110,6 +133,7 @@ struct Bench {
     sc_time delay;
     i.socket->b_transport(gp, delay);
     gp.clear_extension(&ext);
+    next_free = sc_core::sc_time_stamp() + delay;
     EXPECT_TRUE(gp.is_response_ok()) << "row " << row;
     return ext;
   }
@@ -117,7 +141,8 @@ struct Bench {
   void frame(Initiator& i, int f) {
     line(i, f, -1);
     for (int y = 0; y < kH; ++y) line(i, f, y);
-    sc_core::wait(vga.pixel_time(f, kH - 1, kW - 1) + vga.pixel_clock.period() - sc_core::sc_time_stamp());
+    const sc_time end = vga.pixel_time(f, kH - 1, kW - 1) + vga.pixel_clock.period();
+    if (end > sc_core::sc_time_stamp()) sc_core::wait(end - sc_core::sc_time_stamp());
     dac.end_frame(f);
   }
   std::uint64_t expected(core::InterpVariant v) const {
@@ -147,8 +172,7 @@ TEST(InterpolationUnit, OneRowCacheMatchesTheCoreWithOneFrameStoreReadPerPixel) 
   EXPECT_EQ(tb.interp.busy_cycles(), reads);
   EXPECT_EQ(tb.store.bank_stats(1 - kBank).busy_cycles, 0u);
   EXPECT_EQ(tb.interp.wait_cycles(), 0u);
-  EXPECT_LE(tb.interp.required_clock_mhz(), 25.175);
-  EXPECT_GT(tb.interp.required_clock_mhz(), 0.0);
+  EXPECT_DOUBLE_EQ(tb.interp.required_clock_mhz(), 25.175) << "lock-step: the pixel clock";
   // The row cache's block RAM: reads on port A, write-backs on port B, as counted.
   ASSERT_EQ(tb.interp.cache_rams().size(), 1u);
   const BlockRam& ram = *tb.interp.cache_rams()[0];
@@ -181,15 +205,16 @@ TEST(InterpolationUnit, FourReadsPerPixelUnderrunAtThePixelClock) {
   };
   sc_core::sc_start();
   ASSERT_EQ(tb.dac.frames().size(), 2u);
-  for (const auto& f : tb.dac.frames()) EXPECT_GT(f.underruns, kPixels / 2) << "frame " << f.frame;
+  // Lock-step: pixel 0 of each line on time, every later one needs 4 clocks of its 1.
+  for (const auto& f : tb.dac.frames()) EXPECT_EQ(f.underruns, std::uint64_t(kW - 1) * kH) << "frame " << f.frame;
   const core::InterpCounters n = tb.interp.counters();
   EXPECT_EQ(n.framestore_reads, 4 * n.output_pixels);
   EXPECT_TRUE(tb.interp.cache_rams().empty());
-  EXPECT_NEAR(tb.interp.required_clock_mhz(), 80.9, 1.0);
+  EXPECT_DOUBLE_EQ(tb.interp.required_clock_mhz(), 4 * 25.175) << "four clocks a pixel at the pixel rate";
 }
 
-TEST(InterpolationUnit, FourReadsPerPixelKeepUpAt90MHz) {
-  Bench tb(core::InterpVariant::four, 90.0);
+TEST(InterpolationUnit, FourReadsPerPixelKeepUpAtFourClocksAPixel) {
+  Bench tb(core::InterpVariant::four, 4 * 25.175);
   tb.scan.body = [&](Initiator& i) {
     for (int f = 0; f < 2; ++f) tb.frame(i, f);
   };
@@ -200,7 +225,36 @@ TEST(InterpolationUnit, FourReadsPerPixelKeepUpAt90MHz) {
     EXPECT_EQ(f.underruns, 0u) << "frame " << f.frame;
     EXPECT_EQ(f.checksum, want);
   }
-  EXPECT_LE(tb.interp.required_clock_mhz(), 90.0);
+  EXPECT_DOUBLE_EQ(tb.interp.required_clock_mhz(), 4 * 25.175);
+}
+
+TEST(InterpolationUnit, FourReadsThroughAFifoKeepUpAboveTheirRequiredClock) {
+  // Decoupled by 256 pixels of FIFO, four reads a pixel need about their average rate,
+  // 4 x 640/800 x 25.175 = 80.6 MHz (the FIFO filled in vertical blanking gives a little back),
+  // far below the 100.7 MHz of lock-step.
+  Bench tb(core::InterpVariant::four, 90.0, 256);
+  tb.scan.body = [&](Initiator& i) {
+    for (int f = 0; f < 2; ++f) tb.frame(i, f);
+  };
+  sc_core::sc_start();
+  ASSERT_EQ(tb.dac.frames().size(), 2u);
+  const std::uint64_t want = tb.expected(core::InterpVariant::four);
+  for (const auto& f : tb.dac.frames()) {
+    EXPECT_EQ(f.underruns, 0u) << "frame " << f.frame;
+    EXPECT_EQ(f.checksum, want);
+  }
+  const double need = tb.interp.required_clock_mhz();
+  EXPECT_GT(need, 80.0);
+  EXPECT_LT(need, 90.0);
+  EXPECT_EQ(tb.fifo->max_fill(), 256) << "the unit runs ahead until the FIFO is full";
+}
+
+TEST(InterpolationUnit, FourReadsThroughAFifoUnderrunBelowTheirRequiredClock) {
+  Bench tb(core::InterpVariant::four, 80.0, 256);
+  tb.scan.body = [&](Initiator& i) { tb.frame(i, 0); };
+  sc_core::sc_start();
+  EXPECT_GT(tb.dac.underruns(), 0u);
+  EXPECT_GT(tb.interp.required_clock_mhz(), 80.0);
 }
 
 TEST(InterpolationUnit, LineScheduleInCoreClocks) {
@@ -218,16 +272,17 @@ TEST(InterpolationUnit, LineScheduleInCoreClocks) {
   const sc_time t = tb.tclk();
   EXPECT_EQ(after_prime.output_pixels, 0u) << "priming shows nothing";
   EXPECT_GT(after_prime.priming_reads, 0u);
-  // Row 0: starts 5 pipeline clocks into its h-blank, loads its 2x2 (4 clocks), then one
-  // read a pixel; pixel 0 after the loads, its read and the 4 interpolation stages.
+  // Row 0: loads its 2x2 (4 clocks), then one read a pixel; pixel 0 after the loads, its read
+  // and the 4 interpolation stages.  In lock-step the line starts so that pixel 0 comes out in
+  // its own display clock, one pixel a clock after it: exactly on time, nothing early.
   EXPECT_EQ(after_row0.blanking_reads - after_prime.blanking_reads, 4u);
   EXPECT_EQ(after_row0.framestore_reads - after_prime.framestore_reads, std::uint64_t(kW));
-  const sc_time start0 = tb.vga.line_start(0, 0) + t * double(kStages);
-  EXPECT_TRUE(near(row0.first_ready, start0 + t * (4 + 1 + InterpolationUnit::kLatencyClocks)));
-  EXPECT_TRUE(near(row0.pixel_interval, t, 1.0));
-  EXPECT_TRUE(near(row1.first_ready, tb.vga.line_start(0, 1) + t * double(kStages + 4 + 1 + 4)));
-  // Far ahead of the display (160 pixel clocks of blanking): nothing late.
-  EXPECT_LT(row0.first_ready, tb.vga.pixel_time(0, 0, 0));
+  EXPECT_TRUE(near(row0.first_ready, tb.vga.pixel_time(0, 0, 0)));
+  EXPECT_DOUBLE_EQ(row0.pixel_interval_ps, 1e6 / tb.core_clock.mhz);
+  EXPECT_EQ(row0.ready_ps, nullptr);
+  EXPECT_TRUE(near(row1.first_ready, tb.vga.pixel_time(0, 1, 0)));
+  // That start is in the horizontal blanking: 4 + 1 + 4 clocks, and the pipeline's 5, before it.
+  EXPECT_GT(row0.first_ready - t * double(kStages + 4 + 1 + 4), tb.vga.line_start(0, 0));
   EXPECT_EQ(tb.dac.underruns(), 0u);
   // What reached the DAC is the core's row 0 and row 1.
   const cv::Mat want = core::correct_image(tb.picture, correction(), core::InterpVariant::cache1, tb.lut).image;
@@ -255,12 +310,14 @@ TEST(InterpolationUnit, BusyBankPortStretchesTheLine) {
               tlm::TLM_OK_RESPONSE);
   };
   sc_core::sc_start();
-  // Row 5 wanted the port 5 clocks into its h-blank and got it 634 clocks later.
-  EXPECT_EQ(tb.interp.wait_cycles(), 634u);
+  // Row 5 wanted the port 9 clocks before its first active pixel (151 clocks into its
+  // h-blank) and got it when the burst ended, 639 clocks in: 488 clocks late, every pixel.
+  EXPECT_EQ(tb.interp.wait_cycles(), 488u);
   EXPECT_EQ(tb.store.bank_stats(kBank).conflicts, 1u);
-  EXPECT_EQ(tb.store.bank_stats(kBank).conflict_cycles, 634u);
-  EXPECT_TRUE(near(row4.pixel_interval, tb.tclk(), 1.0));
-  EXPECT_TRUE(near(row5.pixel_interval, tb.tclk() * ((634.0 + 640.0) / 640.0), 2.0));
+  EXPECT_EQ(tb.store.bank_stats(kBank).conflict_cycles, 488u);
+  EXPECT_TRUE(near(row4.first_ready, tb.vga.pixel_time(0, 4, 0)));
+  EXPECT_TRUE(near(row5.first_ready, tb.vga.pixel_time(0, 5, 0) + tb.core_clock.cycles(488)));
+  EXPECT_EQ(tb.dac.underruns(), std::uint64_t(kW)) << "row 5, all of it";
 }
 
 TEST(InterpolationUnit, DisabledLineIsBlackAndOnTime) {
@@ -268,8 +325,8 @@ TEST(InterpolationUnit, DisabledLineIsBlackAndOnTime) {
   ScanlineExt off;
   tb.scan.body = [&](Initiator& i) { off = tb.line(i, 0, 3, /*bank=*/-1); };
   sc_core::sc_start();
-  EXPECT_EQ(off.first_ready, tb.vga.line_start(0, 3) + tb.tclk() * double(kStages));
-  EXPECT_EQ(off.pixel_interval, sc_core::SC_ZERO_TIME);
+  EXPECT_EQ(off.first_ready, tb.vga.pixel_time(0, 3, 0));
+  EXPECT_DOUBLE_EQ(off.pixel_interval_ps, 1e6 / 25.175);
   EXPECT_EQ(off.source_frame, -1);
   EXPECT_EQ(cv::countNonZero(tb.dac.last_image().row(3).reshape(1)), 0);
   EXPECT_EQ(tb.dac.underruns(), 0u);

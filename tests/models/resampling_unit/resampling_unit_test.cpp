@@ -7,6 +7,7 @@
 
 #include "hd_source/hd_source.h"
 #include "resampler_core/fir_bank.h"
+#include "output_fifo/output_fifo.h"
 #include "resampling_unit/resampling_unit.h"
 
 namespace lensvp::models {
@@ -52,8 +53,9 @@ struct Tap : sc_core::sc_module {
   }
 };
 
+// unit -> tap -> output FIFO (fifo_depth > 0) -> sink; fifo_depth 0: lock-step, no FIFO.
 struct Board {
-  explicit Board(double mhz, int fps, int frames)
+  explicit Board(double mhz, int fps, int frames, int fifo_depth = 512)
       : clk{"unit", mhz},
         timing(hd720_timing(fps)),
         core(std::make_shared<const resampler::FineResampler>(resampler::mesh_from_barrel(resampler::default_lens()),
@@ -67,13 +69,20 @@ struct Board {
           UnitDatapath d;
           d.clock = clk;
           return d;
-        }(), core, store, buffer, sink, frames) {
+        }(), core, store, buffer, sink, frames, display_path(mhz, 74.25, fifo_depth, "resampling unit")) {
     source.out.bind(store.write_port);
     unit.frame_read.bind(store.read_port);
     unit.fill.bind(buffer.fill);
     unit.buffer_read.bind(buffer.read);
     unit.pixels_out.bind(tap.in);
-    tap.out.bind(sink.in);
+    if (fifo_depth > 0) {
+      fifo = std::make_unique<OutputFifo>("fifo", fifo_depth, 3, clk, display_raster(timing), timing.frame_period(),
+                                          virtex2_xc2v1000());
+      tap.out.bind(fifo->in);
+      fifo->out.bind(sink.in);
+    } else {
+      tap.out.bind(sink.in);
+    }
     tlm::tlm_global_quantum::instance().set(timing.line_period());
     sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
@@ -87,6 +96,7 @@ struct Board {
   HdSink sink;
   Tap tap;
   ResamplingUnit unit;
+  std::unique_ptr<OutputFifo> fifo;
 };
 
 // Output pixels a second the model delivered: rows back to back (the unit lags the 60 Hz
@@ -106,7 +116,7 @@ TEST(ResamplingUnit, DeliversHalfAPixelAClockAt105MHz) {
   ASSERT_LT(b.tap.lines.size(), 2u * 720);
   EXPECT_EQ(b.tap.lines.back().frame, 1);
   EXPECT_NEAR(delivered_rate(b) / 1e6, 52.5, 1e-3);
-  EXPECT_EQ(b.tap.lines[5].pixel_interval, b.clk.cycles(2));
+  EXPECT_DOUBLE_EQ(b.tap.lines[5].pixel_interval_ps, 2e6 / 105.0);
   EXPECT_GT(b.sink.underruns(), 0u);
   // The frame in the line buffer is the one the frame store held; frame 1 shows input 0.
   EXPECT_EQ(b.sink.frames().at(1).source_frame, 0);
@@ -118,18 +128,45 @@ TEST(ResamplingUnit, DeliveredRateScalesWithTheClock) {
   EXPECT_NEAR(delivered_rate(b) / 1e6, 50.0, 1e-3);
 }
 
-TEST(ResamplingUnit, EachRowStartsAtItsHorizontalBlankingWhenTheUnitKeepsUp) {
+TEST(ResamplingUnit, ThroughTheFifoRowsRunAheadOfTheDisplayAsFarAsItHolds) {
   Board b(105.0, 50, 2);
   sc_core::sc_start();
   EXPECT_EQ(b.sink.underruns(), 0u);
-  const Clock& c = b.clk;
+  EXPECT_EQ(b.fifo->max_fill(), 512);
+  EXPECT_GT(b.fifo->backpressure_cycles(), 0.0) << "the unit is faster than the display over a frame";
   for (int y : {0, 1, 359, 719}) {
     const auto& e = b.tap.lines[std::size_t(720 + y)];
-    EXPECT_NEAR(e.first_ready.to_seconds(), (b.timing.line_start(1, y) + c.cycles(14)).to_seconds(), 1e-11) << y;
+    const sc_time shown = b.timing.pixel_time(1, y, 0);
+    EXPECT_LT(e.first_ready, shown) << y;
   }
   // Port A: taps reads a column and channel; port B: one row per input row a frame.
   EXPECT_EQ(b.buffer.reads(), 2u * 720 * 1280 * 7 * 3);
   EXPECT_EQ(b.buffer.rows_filled(), 2u * 720);
+}
+
+TEST(ResamplingUnit, InLockStepEachRowComesOutInItsOwnSampleClocks) {
+  // 148.5 MHz = 2 x 74.25: two clocks a sample, the unit's II; no FIFO.
+  Board b(148.5, 50, 2, 0);
+  sc_core::sc_start();
+  EXPECT_EQ(b.sink.underruns(), 0u);
+  for (int y : {0, 1, 359, 719}) {
+    const auto& e = b.tap.lines[std::size_t(720 + y)];
+    EXPECT_NEAR(e.first_ready.to_seconds(), b.timing.pixel_time(1, y, 0).to_seconds(), 2e-12) << y;
+    EXPECT_DOUBLE_EQ(e.pixel_interval_ps, 2e6 / 148.5);
+  }
+  EXPECT_DOUBLE_EQ(b.unit.required_clock_mhz(), 148.5);
+}
+
+TEST(ResamplingUnit, InLockStepAtTheSampleClockEveryPixelButTheFirstIsLate) {
+  Board b(74.25, 50, 1, 0);
+  sc_core::sc_start();
+  EXPECT_EQ(b.sink.underruns(), 720u * 1279) << "2 clocks a pixel, 1 clock a sample";
+  EXPECT_DOUBLE_EQ(b.unit.required_clock_mhz(), 148.5);
+}
+
+TEST(ResamplingUnit, LockStepRefusesAClockThatIsNoMultipleOfTheSampleClock) {
+  EXPECT_THROW(display_path(105.0, 74.25, 0, "resampling unit"), std::invalid_argument);
+  EXPECT_EQ(display_path(148.5, 74.25, 0, "resampling unit").clocks_per_pixel, 2);
 }
 
 }  // namespace

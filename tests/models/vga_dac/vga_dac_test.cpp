@@ -75,6 +75,7 @@ TEST(VgaTiming, PixelTimeIsFrameThenBlankingLinesThenBlankingClocks) {
 
 const VgaTiming kVga;
 const sc_time kPix = kVga.pixel_clock.period();
+const double kPixPs = 1e6 / kVga.pixel_clock.mhz;  // exact: what a whole line adds up to
 constexpr int kW = 640, kH = 480;
 const cv::Vec3b kMagenta(255, 0, 255);  // B, G, R
 
@@ -107,7 +108,7 @@ ScanlineExt on_time(int f, int y, int source = 0) {
   e.row = y;
   e.start = kVga.line_start(f, y);
   e.first_ready = kVga.pixel_time(f, y, 0);
-  e.pixel_interval = kPix;
+  e.pixel_interval_ps = kPixPs;
   e.source_frame = source;
   return e;
 }
@@ -156,13 +157,13 @@ TEST(VgaDac, ScanlineWithEveryPixelOnTimeHasNoUnderrun) {
     // All ready long before pixel 0 and at once.
     ScanlineExt early = on_time(0, 11);
     early.first_ready = kVga.line_start(0, 11);
-    early.pixel_interval = sc_core::SC_ZERO_TIME;
+    early.pixel_interval_ps = 0;
     std::vector<std::uint8_t> px11 = row_pixels(11);
     EXPECT_EQ(send_line(i, early, px11, d_early), tlm::TLM_OK_RESPONSE);
     // Ready 100 clocks early and faster than the pixel clock (half a clock a pixel).
     ScanlineExt fast = on_time(0, 12);
     fast.first_ready = kVga.pixel_time(0, 12, 0) - kPix * 100.0;
-    fast.pixel_interval = kPix * 0.5;
+    fast.pixel_interval_ps = kPixPs * 0.5;
     std::vector<std::uint8_t> px12 = row_pixels(12);
     EXPECT_EQ(send_line(i, fast, px12, d_early), tlm::TLM_OK_RESPONSE);
   };
@@ -183,7 +184,7 @@ TEST(VgaDac, LineLateFromPixelKCountsTheRestAndPaintsThemMagenta) {
     // Pixels every two clocks: pixel x is ready (x - k + 1/2) clocks after its display time.
     ScanlineExt slow = on_time(0, 20);
     slow.first_ready = kVga.pixel_time(0, 20, 0) - kPix * double(k) + kPix * 0.5;
-    slow.pixel_interval = kPix * 2.0;
+    slow.pixel_interval_ps = kPixPs * 2.0;
     std::vector<std::uint8_t> px = row_pixels(20);
     sc_time d;
     EXPECT_EQ(send_line(i, slow, px, d), tlm::TLM_OK_RESPONSE);

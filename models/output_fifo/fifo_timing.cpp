@@ -1,0 +1,56 @@
+#include "output_fifo/fifo_timing.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace lensvp::models {
+
+FifoTiming::FifoTiming(int depth, double write_clock_ps, DisplayRaster raster)
+    : depth_(depth), write_sync_ps_(kSyncClocks * write_clock_ps), raster_(raster) {
+  if (depth < 1) throw std::invalid_argument("output FIFO depth must be >= 1, not " + std::to_string(depth));
+  std::size_t ring = 1;
+  while (ring < std::size_t(depth) + 1) ring <<= 1;  // a power of two: indices by mask
+  read_at_.assign(ring, 0.0);
+}
+
+void FifoTiming::begin_frame() {
+  written_ = 0;
+  read_ = 0;
+}
+
+double FifoTiming::push_line(int row, const double* exit_ps, int n, double* ready_ps) {
+  const std::int64_t mask = std::int64_t(read_at_.size()) - 1;
+  const double sync_read = empty_latency_ps();
+  const double row_shown = raster_.row0_ps + double(row) * raster_.line_ps;
+  // Rows arrive in order; a row the producer skipped (abandoned at vsync) ends the frame.
+  std::int64_t p = std::int64_t(row) * raster_.width;
+  double* read_at = read_at_.data();
+  double hold = 0;  // M: the producer's accumulated stall on this line
+  std::int64_t rd = std::max(read_, p - depth_);
+  int fill = max_fill_;
+  for (int x = 0; x < n; ++x, ++p) {
+    double write = exit_ps[x] + hold;
+    if (p >= depth_) {  // full until pixel p-depth has left
+      const double free = read_at[(p - depth_) & mask] + write_sync_ps_;
+      if (free > write) {
+        hold += free - write;
+        write = free;
+      }
+    }
+    const double ready = write + sync_read;
+    ready_ps[x] = ready;
+    const double shown = row_shown + double(x) * raster_.pixel_ps;
+    read_at[p & mask] = shown > ready ? shown : ready;
+    // Occupancy when p goes in: written and not yet read.
+    while (rd < p && read_at[rd & mask] <= write) ++rd;
+    fill = std::max(fill, int(p + 1 - rd));
+  }
+  read_ = rd;
+  written_ = p;
+  max_fill_ = fill;
+  backpressure_ps_ += hold;
+  return hold;
+}
+
+}  // namespace lensvp::models

@@ -1,0 +1,71 @@
+// Timing of the output FIFO: a dual-clock (asynchronous) FIFO of `depth` pixels between a
+// pixel producer (the interpolation or resampling unit, on the FPGA core clock) and a display
+// that reads one pixel per pixel clock in the active area.  Plain C++ (no SystemC): the
+// SystemC module (output_fifo.h) and the required-clock search (display_path.h) both run it.
+//
+// Per pixel p of a frame (p = y·width + x, in display order):
+//   exit_p    when the producer would hand pixel p over if the FIFO never held it up
+//   write_p   = exit_p + M, M = max over the line so far of (free_p - exit_p), 0 at the line's
+//             start: back-pressure stalls the producer's whole pipeline, so a hold-up moves
+//             every later pixel of the line (and the producer's next line, by M at its end)
+//   free_p    when a slot is free for pixel p: pixel p-depth read (or dropped), seen in the
+//             write domain through the full flag's synchroniser (kSyncClocks write clocks)
+//   ready_p   = write_p + kSyncClocks read clocks: the write pointer's synchroniser (Gray code,
+//             two flip-flops in the read domain) before the reader sees the pixel
+//   read_p    = the pixel's display time d_p; a pixel not ready by then is an underrun: the
+//             display shows magenta and the pixel is dropped when it arrives (the read pointer
+//             keeps the scan), so its slot frees at max(d_p, ready_p).
+// The FIFO is empty at every vsync (the frame's last pixel has been read or dropped).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace lensvp::models {
+
+// When the display reads active pixel (y, x) of a frame: row0 + y·line + x·pixel, ps from the
+// frame's vsync.
+struct DisplayRaster {
+  double row0_ps = 0, line_ps = 0, pixel_ps = 0;
+  int width = 0, height = 0;
+  double time_ps(std::int64_t p) const {
+    return row0_ps + double(p / width) * line_ps + double(p % width) * pixel_ps;
+  }
+};
+
+class FifoTiming {
+ public:
+  static constexpr int kSyncClocks = 2;  // two-flip-flop synchronisers, each way
+
+  // depth >= 1 pixels; write_clock_ps: the producer's clock period.
+  FifoTiming(int depth, double write_clock_ps, DisplayRaster raster);
+
+  int depth() const { return depth_; }
+  const DisplayRaster& raster() const { return raster_; }
+  // Latency through the FIFO when it is empty: kSyncClocks read clocks, ps.
+  double empty_latency_ps() const { return double(kSyncClocks) * raster_.pixel_ps; }
+
+  // A new frame: the FIFO is empty.
+  void begin_frame();
+  // Row `row` of n pixels leaving the producer at exit_ps[x] (ps from the frame's vsync, in
+  // order).  ready_ps[x] gets when each can be read.  Returns how long back-pressure held
+  // the producer up over the line (M at its end), ps.
+  double push_line(int row, const double* exit_ps, int n, double* ready_ps);
+
+  // Most pixels held at once, over all frames.
+  int max_fill() const { return max_fill_; }
+  // Producer time lost to a full FIFO, ps, over all frames.
+  double backpressure_ps() const { return backpressure_ps_; }
+
+ private:
+  int depth_;
+  double write_sync_ps_;
+  DisplayRaster raster_;
+  std::vector<double> read_at_;  // ring (a power of two > depth): when pixel q is read or dropped
+  std::int64_t written_ = 0;     // pixels of the frame written so far
+  std::int64_t read_ = 0;        // pixels read by the last write (occupancy tracking)
+  int max_fill_ = 0;
+  double backpressure_ps_ = 0;
+};
+
+}  // namespace lensvp::models

@@ -1,0 +1,49 @@
+#include "output_fifo/output_fifo.h"
+
+namespace lensvp::models {
+
+OutputFifo::OutputFifo(sc_core::sc_module_name name, int depth, int channels, Clock write_clock,
+                       DisplayRaster raster, sc_core::sc_time frame_period, const BramDevice& device)
+    : sc_module(name), in("in"), out("out"), channels_(channels), write_ps_(write_clock.period().to_seconds() * 1e12),
+      frame_period_(frame_period), timing_(depth, write_ps_, raster),
+      footprint_(blocks_for(device, depth, 8 * channels)) {
+  in.register_b_transport(this, &OutputFifo::b_transport);
+  exit_.resize(std::size_t(raster.width));
+  ready_.resize(std::size_t(raster.width));
+}
+
+void OutputFifo::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
+  ScanlineExt* ext = nullptr;
+  gp.get_extension(ext);
+  const int w = timing_.raster().width;
+  if (!ext || !gp.is_write() || gp.get_data_length() != std::size_t(w) * std::size_t(channels_) || ext->row < 0 ||
+      ext->row >= timing_.raster().height) {
+    gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+    return;
+  }
+  if (ext->frame != frame_) {  // vsync: the FIFO starts the frame empty
+    frame_ = ext->frame;
+    timing_.begin_frame();
+  }
+  // Times from the frame's vsync, ps (precise within a frame, whatever the run's length).
+  const sc_core::sc_time vsync = frame_period_ * double(ext->frame);
+  const double first = (ext->first_ready - vsync).to_seconds() * 1e12;
+  const double step = ext->pixel_interval_ps;
+  for (int x = 0; x < w; ++x) exit_[std::size_t(x)] = first + (ext->ready_ps ? ext->ready_ps[x] : step * x);
+  const double hold = timing_.push_line(ext->row, exit_.data(), w, ready_.data());
+
+  // Downstream: the same pixels, with when the display can have each.
+  const double ready0 = ready_[0];
+  for (int x = 0; x < w; ++x) ready_[std::size_t(x)] -= ready0;
+  ScanlineExt down = *ext;
+  down.first_ready = vsync + sc_core::sc_time(ready0, sc_core::SC_PS);
+  down.ready_ps = ready_.data();
+  gp.clear_extension(ext);
+  gp.set_extension(&down);
+  out->b_transport(gp, delay);
+  gp.clear_extension(&down);
+  gp.set_extension(ext);
+  ext->backpressure = sc_core::sc_time(hold, sc_core::SC_PS);
+}
+
+}  // namespace lensvp::models

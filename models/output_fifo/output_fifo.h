@@ -1,0 +1,65 @@
+// The output FIFO (--output-fifo N) as a SystemC module: between the correction unit and the
+// display, it decouples the FPGA core clock from the pixel clock.  Scanlines come in as TLM
+// writes from the unit (ScanlineExt: when each pixel leaves the unit), go out to the display
+// with when each can be read (FifoTiming: back-pressure, clock-domain crossing, underflow),
+// and the back-pressure it put on the line goes back to the unit in the extension
+// (ScanlineExt::backpressure), which starts its next line that much later.
+// Storage: depth × 8·C bits of dual-port block RAM on the board's device (write port in the
+// core-clock domain, read port in the pixel-clock domain).
+#pragma once
+
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
+#include <vector>
+
+#include "block_ram/bram_geometry.h"
+#include "common/clock.h"
+#include "common/scanline.h"
+#include "output_fifo/fifo_timing.h"
+
+namespace lensvp::models {
+
+// The raster a display timing (VgaTiming, Hd720Timing) reads, for the FIFO.
+template <class Timing>
+DisplayRaster display_raster(const Timing& t) {
+  DisplayRaster r;
+  r.row0_ps = (t.pixel_time(0, 0, 0) - t.frame_start(0)).to_seconds() * 1e12;
+  r.line_ps = t.line_period().to_seconds() * 1e12;
+  r.pixel_ps = t.pixel_clock.period().to_seconds() * 1e12;
+  r.width = t.h_active;
+  r.height = t.v_active;
+  return r;
+}
+
+class OutputFifo : public sc_core::sc_module {
+ public:
+  tlm_utils::simple_target_socket<OutputFifo> in;     // from the unit (core clock)
+  tlm_utils::simple_initiator_socket<OutputFifo> out;  // to the display (pixel clock)
+
+  // frame_period: of the display (the FIFO's times are kept from each frame's vsync).
+  OutputFifo(sc_core::sc_module_name name, int depth, int channels, Clock write_clock, DisplayRaster raster,
+             sc_core::sc_time frame_period, const BramDevice& device);
+
+  int depth() const { return timing_.depth(); }
+  int max_fill() const { return timing_.max_fill(); }
+  // Producer time lost to a full FIFO over the run, in write-clock cycles.
+  double backpressure_cycles() const { return timing_.backpressure_ps() / write_ps_; }
+  int bram_blocks() const { return footprint_.blocks; }
+  const BramFootprint& footprint() const { return footprint_; }
+  int width_bits() const { return 8 * channels_; }
+  const FifoTiming& timing() const { return timing_; }
+
+ private:
+  void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
+
+  int channels_;
+  double write_ps_;
+  sc_core::sc_time frame_period_;
+  FifoTiming timing_;
+  BramFootprint footprint_;
+  int frame_ = -1;
+  std::vector<double> exit_, ready_;
+};
+
+}  // namespace lensvp::models
