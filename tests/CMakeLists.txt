@@ -48,6 +48,7 @@ lensvp_add_sc_test(video_decoder_tests SOURCES models/video_decoder/video_decode
 lensvp_add_sc_test(vga_dac_tests SOURCES models/vga_dac/vga_dac_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(distortion_pipeline_tests SOURCES models/distortion_pipeline/distortion_pipeline_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(interp_cache_tests SOURCES models/interp_cache/interp_cache_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(output_fifo_tests SOURCES models/output_fifo/output_fifo_test.cpp LIBS lensvp_models)
 
 # Firmware (sw/): its integer arithmetic against the core, and whole simulations of the
 # firmware on the RC100 CPU model.  Suites are named Firmware*: ctest -R Firmware.
@@ -87,5 +88,7 @@ lensvp_add_sc_test(hd_sink_tests SOURCES models/hd_sink/hd_sink_test.cpp LIBS le
 lensvp_add_sc_test(line_buffer_tests SOURCES models/line_buffer/line_buffer_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(resampling_unit_tests SOURCES models/resampling_unit/resampling_unit_test.cpp LIBS lensvp_resampling_unit)
 lensvp_add_sc_test(hd720_tests SOURCES platform/hd720_test.cpp LIBS lensvp_hd720)
+add_test(NAME cli.display_path COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_display_path
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/display_path_cli_test.cmake)
 add_test(NAME cli.hd720 COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_hd720
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/hd720_cli_test.cmake)

@@ -26,6 +26,9 @@ struct ScanlineExt : tlm::tlm_extension<ScanlineExt> {
   // Set by an output FIFO on the way back: how long its back-pressure held the sender up over
   // this line (the sender's next line starts that much later).
   sc_core::sc_time backpressure;
+  // Decoupled from the display: a row past the next vsync, which the hardware never makes; sent
+  // only so that the unit knows the work the frame would have taken (its required clock).
+  bool dropped = false;
   int source_frame = -1;      // input frame the pixels came from (-1: nothing decoded yet)
   bool mixed_source = false;  // rows of more than one input frame were read (a tear)
 

@@ -169,6 +169,13 @@ class Interpolator {
     if (la_) la_->set_pacing(clocks_per_pixel);
   }
   int pacing() const { return int(pace_); }
+  // The timing a scanline would have (a line the hardware drops, for its demand): counters
+  // and the last line's output are not touched (cache2 runs its look-ahead on it).
+  template <class Reader>
+  LineTiming timing_of(const Coord* coords, int n, Reader& read) {
+    if (la_) return la_->timing_of(coords, n, read);
+    return affine_timing(pace_, std::uint64_t(std::max(n, 0)));
+  }
   // The last scanline's timing had it been paced at N clocks a pixel (nothing else changes).
   LineTiming timing_at(int clocks_per_pixel, int n) {
     if (la_) return la_->timing_at(clocks_per_pixel, n);

@@ -69,6 +69,20 @@ class LookaheadInterpolator {
   // Clocks per pixel slot: 1 runs as fast as the fetches allow; N > 1 paces the interpolator
   // to one pixel per N clocks (the fetch unit keeps one read a clock).
   void set_pacing(int clocks_per_pixel) { pace_ = std::uint64_t(std::max(clocks_per_pixel, 1)); }
+  // A line's timing only (a line the hardware will not make, for the demand it would have
+  // been): the line is run and scheduled, its counters are not kept.
+  template <class Reader>
+  LineTiming timing_of(const Coord* coords, int n, Reader& read) {
+    const Stats st = st_;
+    const std::uint64_t fetched = fetched_;
+    discard_.resize(std::size_t(std::max(n, 0)) * C);
+    run<false>(coords, n, discard_.data(), read);
+    schedule(n);
+    st_ = st;
+    fetched_ = fetched;
+    return line_;
+  }
+
   // The last line's timing at another pacing (its fetch list replayed; nothing else changes).
   LineTiming timing_at(int clocks_per_pixel, int n) {
     scratch_.resize(go_.size());
@@ -226,6 +240,7 @@ class LookaheadInterpolator {
   std::vector<Slot> slots_;
   std::vector<std::uint64_t> need_;  // fetches needed up to and including pixel i
   std::vector<std::uint32_t> go_, scratch_;  // clock each pixel entered the interpolator
+  std::vector<std::uint8_t> discard_;
   std::uint64_t pace_ = 1;
   std::uint64_t fetched_ = 0;
   Stats st_;

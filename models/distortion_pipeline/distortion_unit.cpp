@@ -60,7 +60,7 @@ std::optional<core::PipelineParams> DistortionUnit::latch_config() {
   return good_;
 }
 
-sc_time DistortionUnit::send(std::vector<core::Coord>& coords, ScanlineExt& ext) {
+sc_time DistortionUnit::send(std::vector<core::Coord>& coords, ScanlineExt& ext, const sc_time& limit) {
   tlm::tlm_generic_payload gp;
   gp.set_command(tlm::TLM_WRITE_COMMAND);
   gp.set_address(std::uint64_t(ext.row < 0 ? 0 : ext.row));
@@ -74,7 +74,7 @@ sc_time DistortionUnit::send(std::vector<core::Coord>& coords, ScanlineExt& ext)
   gp.clear_extension(&ext);
   if (!gp.is_response_ok()) SC_REPORT_ERROR("lensvp/distortion", "interpolator refused a scanline");
   const sc_time next = now + delay;
-  qk_.set(std::max(ext.start, next) - now);
+  qk_.set(std::min(std::max(ext.start, next), std::max(limit, now)) - now);
   if (qk_.need_sync()) qk_.sync();
   return next;
 }
@@ -97,16 +97,26 @@ void DistortionUnit::scan() {
     ext.frame = f;
     ext.bank = p ? bank : -1;  // -1: disabled, the interpolator sends black
     sc_time next = vga.line_start(f, 0) - vga.line_period() * 2.0;  // decoupled: when the unit is free
+    // Decoupled, this process never runs past the next vsync, whatever the unit's lag.
+    const sc_time next_vsync = vga.frame_start(f + 1);
     if (pipe) {  // priming: the first row once more, in the vertical blanking
       pipe->scanline(0, coords.data());
       ext.row = -1;
       ext.start = next;
-      next = send(coords, ext);
+      next = send(coords, ext, next_vsync);
     }
-    const sc_time next_vsync = vga.frame_start(f + 1);
     for (int y = 0; y < h; ++y) {
-      // Decoupled, the next vsync resets the path: rows not started by then are never made.
-      if (decoupled_ && next >= next_vsync) break;
+      // Decoupled, the next vsync resets the path: rows not started by then are never made
+      // (the interpolator is told their coordinates, for the work the frame needed).
+      if (decoupled_ && next >= next_vsync) {
+        if (!pipe) break;
+        pipe->scanline(y, coords.data());
+        ext.row = y;
+        ext.start = next;
+        ext.dropped = true;
+        send(coords, ext, next_vsync);
+        continue;
+      }
       if (pipe) {
         pipe->scanline(y, coords.data());
         lut_.account(0, std::uint64_t(w), 0);  // entry idx on port A
@@ -116,7 +126,7 @@ void DistortionUnit::scan() {
       ext.start = decoupled_ ? next : vga.line_start(f, y);  // lock-step: the line's horizontal blanking
       // With the immediate policy a swap takes effect from the next line (a tear).
       if (p) ext.bank = store_.bank_for_line(ext.start);
-      next = send(coords, ext);
+      next = send(coords, ext, next_vsync);
     }
     const sc_time frame_end = vga.pixel_time(f, h - 1, w - 1) + vga.pixel_clock.period();
     const sc_time now = sc_core::sc_time_stamp();

@@ -53,8 +53,9 @@ class DistortionUnit : public sc_core::sc_module {
   // Latches registers + LUT; returns the parameters to run with (the previous good ones if
   // the new configuration is refused), or nothing while disabled.
   std::optional<core::PipelineParams> latch_config();
-  // Sends a line at ext.start; returns when the interpolator can take the next one.
-  sc_core::sc_time send(std::vector<core::Coord>& coords, ScanlineExt& ext);
+  // Sends a line at ext.start; returns when the interpolator can take the next one.  This
+  // process's local time goes no further than `limit`.
+  sc_core::sc_time send(std::vector<core::Coord>& coords, ScanlineExt& ext, const sc_core::sc_time& limit);
 
   Clock clk_;
   ControlRegs& regs_;

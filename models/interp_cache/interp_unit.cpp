@@ -140,6 +140,14 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
     return;
   }
   const auto* coords = reinterpret_cast<const core::Coord*>(gp.get_data_ptr());
+  if (ext->dropped) {  // past the next vsync: never made, only its demand counted
+    if (ext->bank >= 0 && !path_.lockstep()) {
+      BankReader reader{bank_ptr(ext->bank), w * kChannels};
+      record_line(interp_->timing_of(coords, w, reader), w);
+    }
+    gp.set_response_status(tlm::TLM_OK_RESPONSE);
+    return;
+  }
   const sc_time tclk = clk_.period();
   const sc_time earliest = ext->start + tclk * double(DistortionUnit::kLatencyClocks);
   sc_time start = std::max(earliest, free_at_);  // the interpolator's first clock on the line

@@ -15,6 +15,7 @@ FifoTiming::FifoTiming(int depth, double write_clock_ps, DisplayRaster raster)
 }
 
 void FifoTiming::begin_frame() {
+  first_ = -1;
   written_ = 0;
   read_ = 0;
 }
@@ -25,13 +26,14 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
   const double row_shown = raster_.row0_ps + double(row) * raster_.line_ps;
   // Rows arrive in order; a row the producer skipped (abandoned at vsync) ends the frame.
   std::int64_t p = std::int64_t(row) * raster_.width;
+  if (first_ < 0) first_ = read_ = p;  // the frame's first pixel: the FIFO is empty before it
   double* read_at = read_at_.data();
   double hold = 0;  // M: the producer's accumulated stall on this line
   std::int64_t rd = std::max(read_, p - depth_);
   int fill = max_fill_;
   for (int x = 0; x < n; ++x, ++p) {
     double write = exit_ps[x] + hold;
-    if (p >= depth_) {  // full until pixel p-depth has left
+    if (p - depth_ >= first_) {  // full until pixel p-depth has left
       const double free = read_at[(p - depth_) & mask] + write_sync_ps_;
       if (free > write) {
         hold += free - write;

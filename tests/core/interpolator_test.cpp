@@ -271,3 +271,58 @@ TEST(Bilinear, WeightsSumToOne) {
   for (int xf = 0; xf < 256; ++xf)
     for (int yf = 0; yf < 256; yf += 5) ASSERT_EQ(bilinear(200, 200, 200, 200, xf, yf, 8), 200);
 }
+
+// Pacing (LineTiming): the clock each pixel enters the interpolator, at N clocks a pixel slot.
+namespace {
+struct FlatReader {
+  std::vector<std::uint8_t> img = std::vector<std::uint8_t>(64 * 64, 7);
+  const std::uint8_t* operator()(int x, int y) const { return img.data() + y * 64 + x; }
+};
+// A line whose neighbourhood jumps three rows every other pixel: four fetches a pixel there,
+// more than the fetch unit's one a clock.
+std::vector<Coord> jumpy_line(int n) {
+  std::vector<Coord> c(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) c[std::size_t(i)] = {i * 256 / 2, (i % 2 ? 40 : 4) * 256};
+  return c;
+}
+}  // namespace
+
+TEST(LineTiming, OneRowCacheAndFourReadsAreAffineInTheirSlots) {
+  FlatReader r;
+  std::vector<std::uint8_t> out(64);
+  const std::vector<Coord> line = jumpy_line(64);
+  Interpolator<1> one(InterpVariant::cache1, 64, 64, 8), four(InterpVariant::four, 64, 64, 8);
+  one.scanline(line.data(), 64, out.data(), r);
+  four.scanline(line.data(), 64, out.data(), r);
+  EXPECT_EQ(one.last_line().go(10), 4u + 10) << "4 line-start loads, then one pixel a clock";
+  EXPECT_EQ(one.timing_at(3, 64).go(10), 4u + 3 * 10) << "a pixel in each 3-clock slot";
+  EXPECT_EQ(four.last_line().go(10), 3u + 4 * 10) << "pixel 0's reads, then 4 clocks a pixel";
+  EXPECT_EQ(four.timing_at(2, 64).go(10), 3u + 4 * 10) << "4 reads do not fit 2 clocks";
+  EXPECT_EQ(four.timing_at(6, 64).go(10), 3u + 6 * 10);
+  EXPECT_EQ(four.last_line().cycles, 4u * 64);
+}
+
+TEST(LineTiming, TwoRowCacheStallsWhereFetchesOutrunAClockAPixelAndNotWithMoreClocks) {
+  FlatReader r;
+  std::vector<std::uint8_t> out(64);
+  const std::vector<Coord> line = jumpy_line(64);
+  Interpolator<1> two(InterpVariant::cache2, 64, 64, 8);
+  two.scanline(line.data(), 64, out.data(), r);
+  const LineTiming at1 = two.last_line();
+  ASSERT_NE(at1.go_clocks, nullptr);
+  EXPECT_GT(at1.stalls, 0u);
+  EXPECT_EQ(two.counters().lookahead_stalls, at1.stalls);
+  for (int p = 1; p < 64; ++p) EXPECT_GT(at1.go(p), at1.go(p - 1)) << p;
+  // Four clocks a pixel leave room for every fetch: each pixel in its own slot.
+  const LineTiming at4 = two.timing_at(4, 64);
+  EXPECT_EQ(at4.stalls, 0u);
+  for (int p = 0; p < 64; ++p) EXPECT_EQ(at4.go(p), at4.lead + 4u * std::uint64_t(p)) << p;
+  // Asking changes nothing of the line as run.
+  EXPECT_EQ(two.last_line().stalls, at1.stalls);
+  EXPECT_EQ(two.counters().lookahead_stalls, at1.stalls);
+  // Paced at 4 for real, the next line has no stall either.
+  two.set_pacing(4);
+  two.scanline(line.data(), 64, out.data(), r);
+  EXPECT_EQ(two.last_line().stalls, 0u);
+  EXPECT_EQ(two.pacing(), 4);
+}

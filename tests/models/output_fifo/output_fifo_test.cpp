@@ -1,0 +1,162 @@
+// The output FIFO: its timing (FifoTiming, plain C++: back-pressure, the synchronisers,
+// underflow, occupancy) and the SystemC module between a producer and the VGA DAC.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "output_fifo/display_path.h"
+#include "output_fifo/output_fifo.h"
+#include "support/test_initiator.h"
+#include "vga_dac/vga_dac.h"
+
+namespace lensvp::models {
+namespace {
+
+// 8 pixels a row, one every 100 ps from 1000 ps; rows 10000 ps apart.
+DisplayRaster small_raster() {
+  DisplayRaster r;
+  r.row0_ps = 1000;
+  r.line_ps = 10000;
+  r.pixel_ps = 100;
+  r.width = 8;
+  r.height = 4;
+  return r;
+}
+
+struct Line {
+  std::vector<double> exit, ready = std::vector<double>(8);
+  double hold = 0;
+};
+
+Line push(FifoTiming& f, int row, double first, double step) {
+  Line l;
+  for (int x = 0; x < 8; ++x) l.exit.push_back(first + step * x);
+  l.hold = f.push_line(row, l.exit.data(), 8, l.ready.data());
+  return l;
+}
+
+TEST(FifoTiming, AnEmptyFifoCostsTheWritePointersSynchroniser) {
+  FifoTiming f(16, 50, small_raster());
+  f.begin_frame();
+  const Line l = push(f, 0, 700, 100);  // 3 pixels ahead of the display
+  EXPECT_EQ(l.hold, 0.0);
+  for (int x = 0; x < 8; ++x) EXPECT_DOUBLE_EQ(l.ready[std::size_t(x)], l.exit[std::size_t(x)] + 2 * 100) << x;
+  EXPECT_EQ(f.max_fill(), 3) << "written 300 ps before it is read: three held at once";
+  EXPECT_DOUBLE_EQ(f.empty_latency_ps(), 200);
+}
+
+TEST(FifoTiming, AFullFifoHoldsTheProducerUntilASlotIsRead) {
+  // Producer infinitely fast; depth 4: pixel p waits for pixel p-4 to be read (at 1000 +
+  // 100(p-4)) and the full flag's synchroniser (2 write clocks, 100 ps).
+  FifoTiming f(4, 50, small_raster());
+  f.begin_frame();
+  const Line l = push(f, 0, 0, 0);
+  for (int x = 0; x < 4; ++x) EXPECT_DOUBLE_EQ(l.ready[std::size_t(x)], 200) << x;
+  for (int x = 4; x < 8; ++x) EXPECT_DOUBLE_EQ(l.ready[std::size_t(x)], 1000 + 100 * (x - 4) + 100 + 200) << x;
+  EXPECT_DOUBLE_EQ(l.hold, 1000 + 300 + 100) << "the producer's stall over the line";
+  EXPECT_EQ(f.max_fill(), 4);
+  EXPECT_DOUBLE_EQ(f.backpressure_ps(), l.hold);
+  for (int x = 0; x < 8; ++x) EXPECT_LE(l.ready[std::size_t(x)], 1000 + 100 * x) << "on time, " << x;
+}
+
+TEST(FifoTiming, TooShallowForTheSynchronisersRoundTripIsLate) {
+  // Depth 2 and a 300 ps round trip through both synchronisers at 100 ps a pixel: late.
+  FifoTiming f(2, 50, small_raster());
+  f.begin_frame();
+  const Line l = push(f, 0, 0, 0);
+  EXPECT_GT(l.ready[7], 1000 + 100 * 7);
+}
+
+TEST(FifoTiming, ALatePixelFreesItsSlotWhenItArrivesAndTheNextRowSeesThePreviousOne) {
+  FifoTiming f(4, 50, small_raster());
+  f.begin_frame();
+  const Line late = push(f, 0, 1500, 100);  // every pixel 700 ps after its display time
+  for (int x = 0; x < 8; ++x) EXPECT_GT(late.ready[std::size_t(x)], 1000 + 100 * x);
+  // Row 1 all at once: pixel 0 of row 1 (p = 8) waits for pixel 4 of row 0, read (dropped) at
+  // its late arrival 1500 + 400 + 200.
+  const Line next = push(f, 1, 0, 0);
+  EXPECT_DOUBLE_EQ(next.ready[0], 2100 + 100 + 200);
+  f.begin_frame();
+  const Line fresh = push(f, 1, 0, 0);
+  EXPECT_DOUBLE_EQ(fresh.ready[0], 200) << "a new frame starts empty";
+}
+
+TEST(DisplayPath, LockStepNeedsAWholeMultipleOfThePixelClock) {
+  EXPECT_EQ(clock_multiple(25.175, 25.175), 1);
+  EXPECT_EQ(clock_multiple(100.7, 25.175), 4);
+  EXPECT_EQ(clock_multiple(148.5, 74.25), 2);
+  EXPECT_EQ(clock_multiple(21.0, 25.175), 0);
+  EXPECT_EQ(clock_multiple(25.2, 25.175), 0);
+  EXPECT_EQ(display_path(100.7, 25.175, 0, "unit").clocks_per_pixel, 4);
+  EXPECT_FALSE(display_path(21.0, 25.175, 64, "unit").lockstep()) << "a FIFO takes any clock";
+  EXPECT_THROW(display_path(21.0, 25.175, 0, "unit"), std::invalid_argument);
+  EXPECT_THROW(display_path(25.175, 25.175, -1, "unit"), std::invalid_argument);
+  // Bisection to the tolerance: the edge of a step function.
+  const double edge = lowest_clock_mhz([](double f) { return f >= 37.25; }, 1.0, 100.0, 1e-4);
+  EXPECT_GE(edge, 37.25);
+  EXPECT_LT(edge, 37.25 * (1 + 1e-4));
+  EXPECT_EQ(lowest_clock_mhz([](double) { return false; }, 1.0, 100.0, 1e-4), 0.0);
+}
+
+// The module: a producer in the unit's place sends rows at a rate; the DAC judges them.
+struct Bench {
+  VgaTiming vga;
+  Clock core{"core", 50.0};
+  OutputFifo fifo;
+  VgaDac dac;
+  test::TestInitiator unit{"unit"};
+  explicit Bench(int depth)
+      : fifo("fifo", depth, 3, core, display_raster(vga), vga.frame_period(), spartan2_xc2s200()), dac("dac", vga, 3) {
+    unit.socket.bind(fifo.in);
+    fifo.out.bind(dac.in);
+    sc_core::sc_report_handler::set_actions("lensvp/vga_dac", sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+  }
+  // Row y leaves the unit from `first` on, a pixel every interval_ps; returns the extension.
+  ScanlineExt row(int y, sc_core::sc_time first, double interval_ps) {
+    std::vector<std::uint8_t> px(640 * 3, std::uint8_t(y));
+    ScanlineExt e;
+    e.frame = 0;
+    e.row = y;
+    e.first_ready = first;
+    e.pixel_interval_ps = interval_ps;
+    tlm::tlm_generic_payload gp;
+    gp.set_command(tlm::TLM_WRITE_COMMAND);
+    gp.set_data_ptr(px.data());
+    gp.set_data_length(unsigned(px.size()));
+    gp.set_streaming_width(unsigned(px.size()));
+    gp.set_extension(&e);
+    sc_core::sc_time d;
+    unit.socket->b_transport(gp, d);
+    gp.clear_extension(&e);
+    EXPECT_TRUE(gp.is_response_ok());
+    return e;
+  }
+};
+
+TEST(OutputFifo, AFastProducerIsHeldBackAndNothingUnderruns) {
+  Bench b(64);
+  ScanlineExt e;
+  b.unit.body = [&](test::TestInitiator&) {
+    // Two pixels a pixel clock, from the start of the row's blanking: 64 pixels ahead at most.
+    e = b.row(0, b.vga.line_start(0, 0), 1e6 / 25.175 / 2);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(b.dac.underruns(), 0u);
+  EXPECT_EQ(b.fifo.max_fill(), 64);
+  EXPECT_GT(e.backpressure, sc_core::SC_ZERO_TIME) << "the producer is told how long it was held";
+  EXPECT_EQ(b.fifo.bram_blocks(), 2) << "64 x 24 bits: two 256 x 16 Spartan-II blocks";
+}
+
+TEST(OutputFifo, ASlowProducerUnderflowsAndTheDacCountsIt) {
+  Bench b(64);
+  b.unit.body = [&](test::TestInitiator&) {
+    // Half a pixel a pixel clock, starting 64 pixels early: pixel x is readable at
+    // (-64 + 2x + 2 synchroniser clocks) pixel clocks from its display time, late once x > 62.
+    b.row(0, b.vga.pixel_time(0, 0, 0) - b.vga.pixel_clock.cycles(64), 2e6 / 25.175);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(b.dac.underruns(), 640u - 63);
+}
+
+}  // namespace
+}  // namespace lensvp::models
