@@ -1,8 +1,5 @@
 #include "interp_cache/unit_schedule.h"
 
-#include "common/on_time.h"
-#include "output_fifo/display_path.h"
-
 namespace lensvp::models {
 
 void FrameDemand::clear() {
@@ -32,26 +29,20 @@ std::uint64_t FrameDemand::fingerprint() const {
 std::uint64_t late_pixels_through_fifo(const FrameDemand& d, double clock_mhz, int depth, const DisplayRaster& raster,
                                        double frame_ps) {
   const double t = 1e6 / clock_mhz;
-  FifoTiming fifo(depth, t, raster);
-  fifo.begin_frame();
-  std::vector<double> exit(std::size_t(d.width)), ready(std::size_t(d.width));
+  FifoReplay replay(depth, t, raster);
   const int out = FrameDemand::kInterpStages + 1;
   double free = d.prime_start_ps + t * double(FrameDemand::kPipelineClocks + d.prime_cycles);
-  std::uint64_t late = 0;
   for (std::size_t y = 0; y < d.lines.size(); ++y) {
     if (free >= frame_ps) {  // reset by the next vsync: the rest of the frame is never made
-      late += std::uint64_t(d.lines.size() - y) * std::uint64_t(d.width);
+      replay.drop_rows(int(y));
       break;
     }
     const LineDemand& l = d.lines[y];
-    for (int p = 0; p < d.width; ++p) exit[std::size_t(p)] = free + t * double(d.go_clock(l, p) + out);
-    const double hold = fifo.push_line(int(y), exit.data(), d.width, ready.data());
-    const double row_ps = raster.row0_ps + double(y) * raster.line_ps;
-    for (int p = 0; p < d.width; ++p)
-      late += ready[std::size_t(p)] > row_ps + double(p) * raster.pixel_ps + kOnTimeTolerancePs;
-    free += t * double(l.cycles) + hold;
+    double* exit = replay.exits();
+    for (int p = 0; p < d.width; ++p) exit[p] = free + t * double(d.go_clock(l, p) + out);
+    free += t * double(l.cycles) + replay.push_row(int(y));
   }
-  return late;
+  return replay.late();
 }
 
 }  // namespace lensvp::models

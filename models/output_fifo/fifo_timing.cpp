@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/on_time.h"
+
 namespace lensvp::models {
 
 FifoTiming::FifoTiming(int depth, double write_clock_ps, DisplayRaster raster)
@@ -52,6 +54,19 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
   written_ = p;
   max_fill_ = fill;
   backpressure_ps_ += hold;
+  return hold;
+}
+
+FifoReplay::FifoReplay(int depth, double write_clock_ps, DisplayRaster raster)
+    : fifo_(depth, write_clock_ps, raster), exit_(std::size_t(raster.width)), ready_(std::size_t(raster.width)) {
+  fifo_.begin_frame();
+}
+
+double FifoReplay::push_row(int row) {
+  const DisplayRaster& r = fifo_.raster();
+  const double hold = fifo_.push_line(row, exit_.data(), r.width, ready_.data());
+  const double shown0 = r.row0_ps + double(row) * r.line_ps;
+  for (int x = 0; x < r.width; ++x) late_ += ready_[std::size_t(x)] > shown0 + double(x) * r.pixel_ps + kOnTimeTolerancePs;
   return hold;
 }
 

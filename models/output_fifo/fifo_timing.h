@@ -69,4 +69,23 @@ class FifoTiming {
   double backpressure_ps_ = 0;
 };
 
+// A frame replayed through a FIFO at one clock, counting the pixels not ready in time: what
+// the units' required-clock searches run (interp_cache/unit_schedule.h,
+// resampling_unit/row_schedule.h).  Per row: fill exits(), then push_row().
+class FifoReplay {
+ public:
+  FifoReplay(int depth, double write_clock_ps, DisplayRaster raster);
+  double* exits() { return exit_.data(); }
+  // Row `row` leaves the producer at exits(); returns the back-pressure hold, ps.
+  double push_row(int row);
+  // Rows from `row` on are never made (the next vsync came first).
+  void drop_rows(int row) { late_ += std::uint64_t(fifo_.raster().height - row) * std::uint64_t(fifo_.raster().width); }
+  std::uint64_t late() const { return late_; }
+
+ private:
+  FifoTiming fifo_;
+  std::vector<double> exit_, ready_;
+  std::uint64_t late_ = 0;
+};
+
 }  // namespace lensvp::models
