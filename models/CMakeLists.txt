@@ -1,4 +1,17 @@
 add_subdirectory(core)
+
+# Image and video files: liblensvp_media.so (OpenCV imgcodecs + videoio, ~220 shared libraries)
+# is dlopen()ed on first use, so a process that reads and writes no files never loads them.
+add_library(lensvp_media_plugin MODULE media/media_plugin.cpp)
+target_include_directories(lensvp_media_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lensvp_media_plugin PRIVATE opencv_core opencv_imgcodecs opencv_videoio)
+set_target_properties(lensvp_media_plugin PROPERTIES OUTPUT_NAME lensvp_media PREFIX lib
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_library(lensvp_media STATIC media/media.cpp)
+target_include_directories(lensvp_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lensvp_media PUBLIC opencv_core ${CMAKE_DL_LIBS})
+target_compile_definitions(lensvp_media PRIVATE LENSVP_MEDIA_PLUGIN_PATH="$<TARGET_FILE:lensvp_media_plugin>")
+add_dependencies(lensvp_media lensvp_media_plugin)
 add_subdirectory(calib)
 add_subdirectory(resampler_core)
 
@@ -19,7 +32,7 @@ add_library(lensvp_models STATIC
   hd_sink/hd_sink.cpp
   line_buffer/line_buffer.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
-target_link_libraries(lensvp_models PUBLIC lensvp_core PkgConfig::SYSTEMC)
+target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media PkgConfig::SYSTEMC)
 
 # The fine-resampling unit (wraps the resampler core; used by the hd720 board).
 add_library(lensvp_resampling_unit STATIC resampling_unit/resampling_unit.cpp resampling_unit/bram_budget.cpp)

@@ -1,3 +1,5 @@
+# Tests read and write image files with OpenCV directly (the lensvp binary loads imgcodecs/videoio lazily, models/media).
+link_libraries(opencv_imgcodecs opencv_videoio)
 # Unit tests of the algorithm core (no SystemC: gtest_main supplies main()).
 add_executable(core_tests
   core/magnification_test.cpp
@@ -52,6 +54,8 @@ add_executable(firmware_unit_tests firmware/firmware_unit_test.cpp)
 target_link_libraries(firmware_unit_tests PRIVATE lensvp_core lensvp_fw GTest::gtest GTest::gtest_main)
 gtest_discover_tests(firmware_unit_tests DISCOVERY_TIMEOUT 60)
 lensvp_add_sc_test(firmware_tests SOURCES firmware/firmware_platform_test.cpp LIBS lensvp_rc100)
+add_test(NAME cli.run_report COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run_report
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_report_test.cmake)
 add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
          COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_cli_test.cmake)
@@ -86,3 +90,4 @@ lensvp_add_sc_test(resampling_unit_tests SOURCES models/resampling_unit/resampli
 lensvp_add_sc_test(hd720_tests SOURCES platform/hd720_test.cpp LIBS lensvp_hd720)
 add_test(NAME cli.hd720 COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_hd720
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/hd720_cli_test.cmake)
+

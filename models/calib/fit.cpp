@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/LU>
+
 #include "calib/lm.h"
 
 namespace lensvp::calib {
@@ -78,6 +80,25 @@ FitResult fit_barrel(const std::vector<std::vector<cv::Point2d>>& views, BoardSi
   }
   core::make_pipeline_params(cfg);  // k*r_u^2 inside the LUT, centre inside the image
   r.cfg = cfg;
+  if (fit_centre) {
+    // The centre's standard errors at the solution (k, dx, dy), by the numerical Jacobian.
+    cost.n_params = 3;
+    const double rr = std::sqrt(cost.radius2());
+    Eigen::VectorXd x(3);
+    x << cfg.k, (cfg.cx() - cost.base.cx()) / rr, (cfg.cy() - cost.base.cy()) / rr;
+    Eigen::NumericalDiff<StraightnessCost> diff(cost);
+    Eigen::MatrixXd jac(cost.values(), 3);
+    Eigen::VectorXd f(cost.values());
+    diff.df(x, jac);
+    cost(x, f);
+    const double dof = std::max(1, cost.values() - 3);
+    const Eigen::Matrix3d jtj = jac.transpose() * jac;
+    Eigen::FullPivLU<Eigen::Matrix3d> lu(jtj);
+    if (lu.isInvertible() && lu.rcond() > 1e-14) {
+      const Eigen::Matrix3d cov = lu.inverse() * (f.squaredNorm() / dof);
+      if (cov(1, 1) >= 0 && cov(2, 2) >= 0) r.centre_sigma_px = {std::sqrt(cov(1, 1)) * rr, std::sqrt(cov(2, 2)) * rr};
+    }
+  }
   std::vector<std::vector<Eigen::Vector2d>> corrected;
   for (const auto& v : views) corrected.push_back(undistort_points(cfg, v));
   r.after = straightness(corrected, board);

@@ -10,6 +10,8 @@
 // core's output that shows the corner, so the fitted k is the k `lensvp correct --k` takes.
 #pragma once
 
+#include <limits>
+
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -31,7 +33,15 @@ struct FitResult {
   Straightness before;         // the views as found (k = 0)
   Straightness after;          // the views corrected with cfg
   int evaluations = 0;         // Levenberg-Marquardt cost evaluations
+  // With fit_centre: the standard errors of the fitted centre, px (x, y), from the fit's
+  // Jacobian at its solution: the residual variance times (J^T J)^-1.  Infinite when the
+  // views do not constrain the centre (no distortion to see, or too little spread).
+  cv::Point2d centre_sigma_px{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
 };
+
+// The views constrain the centre of distortion when both its standard errors are below this
+// (the CENTRE register holds half pixels).
+constexpr double kCentreConstrainedPx = 1.0;
 
 // One fit over all views (one camera, one k).  Cost: the sum over every view, board row and
 // board column of the squared distances of the corrected corners from their total-least-

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cstring>
 #include <iomanip>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <systemc>
 
 #include "common/checksum.h"
+#include "media/media.h"
 
 namespace lensvp::models {
 
@@ -63,7 +63,7 @@ const DisplayedFrame& DisplayFrames::end_frame(int f) {
   if (!out_dir_.empty()) {
     std::ostringstream name;
     name << out_dir_ << "/frame_" << std::setw(5) << std::setfill('0') << f << ".png";
-    if (!cv::imwrite(name.str(), image_)) SC_REPORT_ERROR(id_.c_str(), ("cannot write " + name.str()).c_str());
+    if (!media::imwrite(name.str(), image_)) SC_REPORT_ERROR(id_.c_str(), ("cannot write " + name.str()).c_str());
   }
   frames_.push_back(current_);
   current_ = DisplayedFrame{};

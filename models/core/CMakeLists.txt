@@ -1,6 +1,7 @@
 # The bit-accurate algorithm core: plain C++ (no SystemC).
 add_library(lensvp_core STATIC magnification.cpp mapping.cpp correction.cpp)
 target_include_directories(lensvp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(lensvp_core PUBLIC ${OpenCV_LIBS})
+# core and imgproc only: image/video files go through models/media (a plugin loaded on first use).
+target_link_libraries(lensvp_core PUBLIC opencv_core opencv_imgproc)
 target_include_directories(lensvp_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_features(lensvp_core PUBLIC cxx_std_17)

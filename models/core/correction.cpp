@@ -144,8 +144,13 @@ cv::Mat test_pattern(int width, int height, int channels, int frame_index) {
 }
 
 void draw_frame_marker(cv::Mat& img, int frame_index) {
-  const int mx = (frame_index * 7) % std::max(1, img.cols - 24);
-  cv::rectangle(img, {mx, 4}, {mx + 20, 14}, cv::Scalar(0, 0, 255), cv::FILLED);
+  // A red bar through the middle half of the rows, 7 px further right each frame across the
+  // middle three quarters of the width: inside any centred capture window (rc100 keeps the
+  // centre 640x480 of PAL's 720x576), so every input frame looks different and a torn frame
+  // shows the bar broken where the bank changed.
+  const int w = std::max(4, img.cols / 40), span = std::max(1, img.cols * 3 / 4 - w);
+  const int mx = img.cols / 8 + (frame_index * 7) % span;
+  cv::rectangle(img, {mx, img.rows / 4}, {mx + w - 1, img.rows * 3 / 4}, cv::Scalar(0, 0, 255), cv::FILLED);
 }
 
 }  // namespace lensvp::core

@@ -42,7 +42,8 @@ cv::Mat barrel_distort(const cv::Mat& undistorted, CorrectionConfig cfg);
 
 // Built-in input: a grid of lines over colour bars, with a ramp, W × H, 1 or 3 channels.
 cv::Mat test_pattern(int width, int height, int channels, int frame_index = 0);
-// Its parts: the still colour picture, and the moving marker of a frame (red box, top).
+// Its parts: the still colour picture, and the moving marker of a frame (a red bar through the
+// middle rows, moving right 7 px a frame, always inside a centred capture window).
 cv::Mat test_pattern_still(int width, int height);
 void draw_frame_marker(cv::Mat& img, int frame_index);
 

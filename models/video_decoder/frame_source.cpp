@@ -1,7 +1,7 @@
 #include "video_decoder/frame_source.h"
 
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // IMREAD_COLOR only: the calls go through the media plugin
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -22,17 +22,17 @@ FrameSource::FrameSource(const std::string& spec, cv::Size raster, double displa
     return;
   }
   if (!std::filesystem::exists(spec)) throw std::invalid_argument("input '" + spec + "': no such file");
-  cv::Mat img = cv::imread(spec, cv::IMREAD_COLOR);
+  cv::Mat img = media::imread(spec, cv::IMREAD_COLOR);
   if (!img.empty()) {
     still_ = fit_to_raster(img);
     description_ = "image " + spec + " (" + std::to_string(img.cols) + "x" + std::to_string(img.rows) + ")";
     return;
   }
-  video_ = std::make_unique<cv::VideoCapture>(spec);
+  video_ = media::open_video(spec);
   cv::Mat first;
-  if (!video_->isOpened() || !video_->read(first) || first.empty())
+  if (!video_->is_opened() || !video_->read(first) || first.empty())
     throw std::invalid_argument("input '" + spec + "': neither an image nor a video OpenCV can decode");
-  video_->set(cv::CAP_PROP_POS_FRAMES, 0);
+  video_->rewind();
   description_ = "video " + spec + " (" + std::to_string(first.cols) + "x" + std::to_string(first.rows) + ")";
 }
 
@@ -63,7 +63,7 @@ cv::Mat FrameSource::frame(int n) {
   }
   cv::Mat f;
   if (!video_->read(f) || f.empty()) {  // loop at the end
-    video_->set(cv::CAP_PROP_POS_FRAMES, 0);
+    video_->rewind();
     if (!video_->read(f) || f.empty()) throw std::runtime_error("input '" + spec_ + "': video stopped decoding");
   }
   ++video_frames_read_;

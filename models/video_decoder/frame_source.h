@@ -10,8 +10,9 @@
 
 #include <memory>
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 #include <string>
+
+#include "media/media.h"
 
 namespace lensvp::models {
 
@@ -39,7 +40,7 @@ class FrameSource {
   double display_aspect_;
   cv::Mat still_;    // image file, fitted once
   cv::Mat pattern_;  // the test pattern's still part
-  std::unique_ptr<cv::VideoCapture> video_;
+  std::unique_ptr<media::VideoReader> video_;  // loads the media plugin (videoio) only for a video
   int video_frames_read_ = 0;
 };
 

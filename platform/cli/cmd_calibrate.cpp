@@ -1,5 +1,6 @@
 // lensvp calibrate IMAGES... --board 9x6 | --opencv FILE.yaml [--compare [FRAMES...]]:
 // from a camera to a configuration file the platform and the firmware take.
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -23,7 +24,7 @@ namespace {
 struct CalibrateOptions {
   std::vector<std::string> images;
   std::string board = "9x6", norm = "corner", config, fw_header, opencv, mesh_out;
-  bool fit_centre = false, json = false, force = false, compare = false;
+  bool fit_centre = false, image_centre = false, json = false, force = false, compare = false;
 };
 
 std::string size_str(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
@@ -147,18 +148,62 @@ int calibrate_images(const CalibrateOptions& o) {
     for (const auto& s : skipped) why += (why.empty() ? "" : "; ") + s["image"].get<std::string>() + ": " + s["reason"].get<std::string>();
     throw UsageError("no " + board.str() + " chessboard in any of the " + std::to_string(o.images.size()) + " images (" + why + ")");
   }
+  // The centre of distortion: fitted by default when the photos constrain it (both standard
+  // errors under calib::kCentreConstrainedPx), else the image centre, saying so.
+  if (o.fit_centre && o.image_centre) throw UsageError("--fit-centre and --image-centre exclude each other");
+  const core::Normalisation norm = core::normalisation_from_string(o.norm);
   calib::FitResult fit;
+  std::string centre_how, centre_note;
+  bool centre_fitted = false;
   try {
-    fit = calib::fit_barrel(views, board, size, core::normalisation_from_string(o.norm), o.fit_centre);
+    if (!o.image_centre) {
+      try {
+        fit = calib::fit_barrel(views, board, size, norm, true);
+        centre_fitted = o.fit_centre || (fit.centre_sigma_px.x < calib::kCentreConstrainedPx &&
+                                         fit.centre_sigma_px.y < calib::kCentreConstrainedPx);
+      } catch (const std::invalid_argument& e) {
+        if (o.fit_centre) throw;
+        centre_note = e.what();
+      }
+    }
+    if (!centre_fitted) {
+      const calib::FitResult with_centre = fit;
+      const bool tried = !o.image_centre && centre_note.empty();
+      fit = calib::fit_barrel(views, board, size, norm, false);
+      fit.centre_sigma_px = with_centre.centre_sigma_px;
+      if (tried) {
+        std::ostringstream m;
+        m << std::setprecision(2) << std::fixed << "the photos do not constrain the centre of distortion (standard error "
+          << fit.centre_sigma_px.x << "," << fit.centre_sigma_px.y << " px; fitted when both are under "
+          << calib::kCentreConstrainedPx << "): the image centre is used; --fit-centre fits it anyway";
+        centre_note = m.str();
+      } else if (!centre_note.empty()) {
+        centre_note = "the centre could not be fitted (" + centre_note + "): the image centre is used";
+      }
+    }
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  if (centre_fitted) {
+    std::ostringstream m;
+    m << std::setprecision(2) << std::fixed << "fitted, to half pixels; standard error " << fit.centre_sigma_px.x << ","
+      << fit.centre_sigma_px.y << " px";
+    centre_how = m.str();
+  } else {
+    centre_how = o.image_centre ? "image centre, --image-centre" : "image centre";
+  }
+  if (!centre_note.empty()) std::cerr << "lensvp calibrate: note: " << centre_note << "\n";
   nlohmann::json j;
   j["source"] = "chessboard";
   j["k"] = fit.cfg.k;
   j["centre"] = {fit.cfg.centre_x < 0 ? (size.width - 1) / 2.0 : fit.cfg.centre_x,
                  fit.cfg.centre_y < 0 ? (size.height - 1) / 2.0 : fit.cfg.centre_y};
-  j["centre_fitted"] = o.fit_centre;
+  j["centre_fitted"] = centre_fitted;
+  j["centre_mode"] = o.fit_centre ? "fit" : o.image_centre ? "image" : "auto";
+  j["centre_sigma_px"] = std::isfinite(fit.centre_sigma_px.x) && std::isfinite(fit.centre_sigma_px.y)
+                             ? nlohmann::json::array({fit.centre_sigma_px.x, fit.centre_sigma_px.y})
+                             : nlohmann::json();
+  if (!centre_note.empty()) j["centre_note"] = centre_note;
   j["norm"] = o.norm;
   j["width"] = size.width;
   j["height"] = size.height;
@@ -179,7 +224,8 @@ int calibrate_images(const CalibrateOptions& o) {
   }
   std::cout << "calibrated from " << views.size() << " of " << o.images.size() << " images (" << size_str(size.width, size.height)
             << ", " << board.str() << " board, one k for all)\n";
-  print_result(j, o.fit_centre ? "fitted, to half pixels" : "image centre");
+  print_result(j, centre_how);
+  if (!centre_note.empty()) std::cout << "  note: " << centre_note << "\n";
   std::cout << "  straightness (corner distance from the rows' and columns' lines): before RMS " << px(fit.before.rms_px)
             << ", worst " << px(fit.before.worst_px) << "; after RMS " << px(fit.after.rms_px) << ", worst "
             << px(fit.after.worst_px) << "\n";
@@ -292,7 +338,10 @@ Runner add_calibrate_command(CLI::App& app) {
   auto o = std::make_shared<CalibrateOptions>();
   cmd->add_option("IMAGES", o->images, "chessboard photos from one camera (with --opencv --compare: frames to compare)");
   cmd->add_option("--board", o->board, "inner corners per row x per column, as OpenCV counts them")->capture_default_str();
-  cmd->add_flag("--fit-centre", o->fit_centre, "fit the centre of distortion too (default: image centre / principal point)");
+  cmd->add_flag("--fit-centre", o->fit_centre,
+                "fit the centre of distortion even when the photos hardly constrain it (default with photos: fitted "
+                "when they constrain it, else the image centre; with --opencv: the principal point)");
+  cmd->add_flag("--image-centre", o->image_centre, "photos: keep the centre of distortion at the image centre");
   cmd->add_option("--norm", o->norm, "normalisation of k, as for correct: corner | edge")
       ->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
   cmd->add_option("--config", o->config, "write the configuration file (read by correct/run --config)");

@@ -90,7 +90,8 @@ int run_rc100(const RunOptions& o) {
   j["required_clock_mhz"] = b.interp.required_clock_mhz();
   j["interp"] = o.interp;
   j["swap"] = o.swap;
-  j["k"] = o.k;
+  j["k"] = o.k;  // at boot
+  j["k_end"] = b.regs.peek(LENSVP_REG_K) / 65536.0;  // in the K register at the end (keys step it)
   j["straightness"] = frame_straightness_json(b.dac.last_image(), o.board);
   if (b.cpu) {
     j["firmware"] = {{"boot_us", b.cpu->boot_done_time().to_seconds() * 1e6},
@@ -169,11 +170,14 @@ Runner add_run_command(CLI::App& app) {
   auto* window = cmd->add_option("--window", o->window, "hd720: FIR window: lanczos | hann | blackman")
                      ->check(CLI::IsMember({"lanczos", "hann", "blackman"}))->capture_default_str();
   cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
-  cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar");
+  cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar (and no model warnings unless --max-warnings)");
+  cmd->add_option("--max-warnings", o->max_warnings, "print at most N model warnings such as underruns (default 10; 0 with --quiet)")
+      ->check(CLI::Range(0, 1000000));
   auto* k = cmd->get_option("--k");
   auto* clock = cmd->get_option("--clock-mhz");
   return [o, cmd, k, clock, fps, mesh, lines, taps, phases, window] {
     board_option(o->board);
+    limit_warnings(*o);
     // Both boards stop themselves after --frames; the kernel's "stopped by user" says nothing.
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     const bool hd720 = o->platform == "hd720";

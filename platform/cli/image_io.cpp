@@ -1,18 +1,19 @@
 #include "cli/image_io.h"
 
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // the IMREAD_* flags (header only: the calls go through the media plugin)
 #include <opencv2/imgproc.hpp>
 
 #include "cli/commands.h"
 #include "core/correction.h"
+#include "media/media.h"
 
 namespace lensvp::cli {
 
 cv::Mat read_image(const std::string& path) {
   if (path == "@pattern") return core::test_pattern(640, 480, 3);
   if (!std::filesystem::exists(path)) throw UsageError("cannot read '" + path + "': no such file");
-  cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+  cv::Mat img = media::imread(path, cv::IMREAD_UNCHANGED);
   if (img.empty()) throw UsageError("cannot read '" + path + "': not an image format OpenCV can decode");
   if (img.depth() != CV_8U) {
     double lo, hi;
@@ -30,7 +31,7 @@ void write_image(const std::string& path, const cv::Mat& img, bool overwrite) {
     throw UsageError("'" + path + "' exists; pass --force to overwrite it");
   bool ok = false;
   try {
-    ok = cv::imwrite(path, img);
+    ok = media::imwrite(path, img);
   } catch (const cv::Exception& e) {
     throw UsageError("cannot write '" + path + "': " + e.err);
   }

@@ -1,6 +1,7 @@
 #include "cli/run_common.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,29 @@
 #include "cli/commands.h"
 
 namespace lensvp::cli {
+
+namespace {
+int g_max_warnings = 10, g_shown = 0, g_held = 0;
+sc_core::sc_report_handler_proc g_next_handler = nullptr;
+
+void limited_handler(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) {
+  sc_core::sc_actions a = actions;
+  if (rep.get_severity() == sc_core::SC_WARNING && (a & sc_core::SC_DISPLAY)) {
+    if (g_shown < g_max_warnings) ++g_shown;
+    else a &= ~sc_core::sc_actions(sc_core::SC_DISPLAY), ++g_held;
+  }
+  g_next_handler(rep, a);
+}
+}  // namespace
+
+void limit_warnings(const RunOptions& o) {
+  g_max_warnings = o.max_warnings >= 0 ? o.max_warnings : (o.quiet ? 0 : 10);
+  g_next_handler = sc_core::sc_report_handler::set_handler(limited_handler);
+  if (!g_next_handler) g_next_handler = sc_core::sc_report_handler::default_handler;
+  std::atexit([] {
+    if (g_held && g_max_warnings > 0) std::cerr << "lensvp run: " << g_held << " more warning(s) not shown (--max-warnings)\n";
+  });
+}
 
 std::string prepare_run_outputs(const RunOptions& o) {
   if (!o.out.empty()) {

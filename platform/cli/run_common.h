@@ -28,6 +28,10 @@ double simulate(const RunOptions& o, std::function<void(int)>& on_frame_done);
 int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>& frames,
                     const models::FrameStore& store, std::uint64_t elapsed_cycles, int width, int height, double wall_s);
 
+// --max-warnings: prints at most that many of the models' warnings (SC_REPORT_WARNING; default
+// 10, none with --quiet), and says how many it held back.
+void limit_warnings(const RunOptions& o);
+
 // --stats FILE, when asked for.
 void write_stats(const RunOptions& o, const nlohmann::json& j);
 

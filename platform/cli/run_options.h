@@ -14,6 +14,7 @@ struct RunOptions {
   int frames = 60;
   double k = 0.3, clock_mhz = 25.175;
   bool force = false, quiet = false;
+  int max_warnings = -1;  // model warnings printed at most (-1: 10, 0 with --quiet)
   bool firmware = false;  // boot with the firmware on the CPU model
   std::string keys, trace_bus;
   double k_step = 0.05;

@@ -64,3 +64,12 @@ TEST(Correction, RejectsUnsupportedImages) {
   EXPECT_THROW(correct_image(cv::Mat(10, 10, CV_16UC1), cfg, InterpVariant::cache1, lut()), std::invalid_argument);
   EXPECT_THROW(interp_variant_from_string("bicubic"), std::invalid_argument);
 }
+
+TEST(Correction, TestPatternMarkerMovesInsideTheCaptureWindow) {
+  // rc100 captures the centre 640x480 of the PAL 720x576 frame: consecutive frames must differ there.
+  const cv::Rect window((720 - 640) / 2, (576 - 480) / 2, 640, 480);
+  for (int n = 0; n < 120; ++n) {
+    const cv::Mat a = test_pattern(720, 576, 3, n)(window), b = test_pattern(720, 576, 3, n + 1)(window);
+    EXPECT_GT(cv::norm(a, b, cv::NORM_L1), 0.0) << "frames " << n << " and " << n + 1 << " look the same";
+  }
+}

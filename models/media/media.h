@@ -1,0 +1,34 @@
+// Image and video files (OpenCV's imgcodecs and videoio), loaded on first use.
+//
+// Those two OpenCV modules pull in about 220 shared libraries (codecs, FFmpeg, GStreamer, GDAL)
+// whose loading and relocation cost ~0.2 s at every start of the process; a run on the built-in
+// test pattern never reads or writes a file.  So the calls live in a small plugin of our own,
+// liblensvp_media.so, that links them and is dlopen()ed the first time a file is read or written.
+// Where the plugin is looked for: $LENSVP_MEDIA_PLUGIN, then beside the running executable, then
+// where the build put it.
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace lensvp::media {
+
+// cv::imread / cv::imwrite (cv::IMREAD_* flags); throw std::runtime_error when the plugin cannot be loaded.
+cv::Mat imread(const std::string& path, int flags);
+bool imwrite(const std::string& path, const cv::Mat& image);
+
+// A video file (cv::VideoCapture).
+class VideoReader {
+ public:
+  virtual ~VideoReader() = default;
+  virtual bool is_opened() const = 0;
+  virtual bool read(cv::Mat& frame) = 0;  // the next frame; false at the end
+  virtual void rewind() = 0;              // back to frame 0
+};
+std::unique_ptr<VideoReader> open_video(const std::string& path);
+
+// True once the plugin has been loaded in this process (tests: a pattern run must not load it).
+bool plugin_loaded();
+
+}  // namespace lensvp::media
