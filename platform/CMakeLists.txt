@@ -9,8 +9,9 @@ target_link_libraries(lensvp_hd720 PUBLIC lensvp_resampling_unit)
 
 # The simulator's entry point: the `lensvp` command.
 add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/cmd_run_hd720.cpp cli/run_common.cpp
-               cli/image_io.cpp cli/cmd_calibrate.cpp cli/calib_options.cpp cli/cmd_mesh.cpp cli/cmd_energy.cpp)
+               cli/image_io.cpp cli/cmd_calibrate.cpp cli/calib_options.cpp cli/cmd_mesh.cpp cli/cmd_energy.cpp cli/cmd_study.cpp)
 target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp PRIVATE lensvp_rc100 lensvp_hd720 lensvp_calib lensvp_resampler_core CLI11::CLI11
                       nlohmann_json::nlohmann_json)
+target_compile_definitions(lensvp PRIVATE LENSVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lensvp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

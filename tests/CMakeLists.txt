@@ -91,3 +91,11 @@ lensvp_add_sc_test(hd720_tests SOURCES platform/hd720_test.cpp LIBS lensvp_hd720
 add_test(NAME cli.hd720 COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_hd720
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/hd720_cli_test.cmake)
 
+# Studies (scripts/study/: lensvp sweep on Snakemake, lensvp report): study files refused with
+# one line, a small sweep (CSV, per-point JSON, skipped re-runs, failed points, --force), the
+# minimum-clock search against required_clock_mhz, the Slurm profile as far as a dry run, the
+# shipped papers.yaml against the papers' claims, and the report's plots.
+foreach(t errors sweep search cluster papers report)
+  add_test(NAME study.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study/study_test.py
+           $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/study_${t} ${t})
+endforeach()

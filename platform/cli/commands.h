@@ -15,6 +15,11 @@ Runner add_calibrate_command(CLI::App& app);
 Runner add_mesh_command(CLI::App& app);
 Runner add_energy_command(CLI::App& app);
 
+// sweep and report (cmd_study.cpp) run the Python tools of scripts/study/ with the whole command line.
+bool is_study_command(const char* name);
+int exec_study_command(int argc, char** argv);
+void add_study_commands(CLI::App& app);
+
 // A user-facing error: printed as one line "lensvp: <what>", exit status 2.
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -23,6 +23,7 @@ void report_to_stderr(const sc_core::sc_report& rep, const sc_core::sc_actions& 
 
 int sc_main(int argc, char** argv) {
   (void)kQuietBanner;
+  if (argc > 1 && lensvp::cli::is_study_command(argv[1])) return lensvp::cli::exec_study_command(argc, argv);
   sc_core::sc_report_handler::set_handler(report_to_stderr);
   CLI::App app{"lensvp - virtual platform of FPGA lens-distortion correction hardware"};
   app.require_subcommand(1);
@@ -33,6 +34,7 @@ int sc_main(int argc, char** argv) {
   runners["calibrate"] = lensvp::cli::add_calibrate_command(app);
   runners["mesh"] = lensvp::cli::add_mesh_command(app);
   runners["energy"] = lensvp::cli::add_energy_command(app);
+  lensvp::cli::add_study_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,98 @@
+"""The sweep's CSV: one row a point — the part, the axes, the status and error, the search's
+result, then every scalar stat of `lensvp run --stats` with nested keys flattened
+(`bank_utilisation.0`, `bram_blocks.total`, `interpolator.scenario_histogram.3`)."""
+
+import csv
+import json
+import os
+
+# Per-frame series (one value an output frame) are not scalars of the run: they stay in the
+# point's stats.json.
+SERIES = {"output_checksums", "output_sources"}
+SEARCH_COLUMNS = ["min_clock_mhz", "search_tolerance_mhz", "clock_above_mhz", "underruns_above",
+                  "clock_below_mhz", "underruns_below", "search_confirmed", "search_runs"]
+
+
+def flatten(value, prefix, out):
+    if isinstance(value, dict):
+        for k, v in value.items():
+            flatten(v, f"{prefix}.{k}" if prefix else str(k), out)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            flatten(v, f"{prefix}.{i}", out)
+    else:
+        out[prefix] = value
+
+
+def flat_stats(stats):
+    out = {}
+    for k, v in stats.items():
+        if k not in SERIES:
+            flatten(v, k, out)
+    return out
+
+
+def cell(v):
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def load_rows(out_dir):
+    """Every planned point: {'point': id, 'part', axes..., 'status', 'error', search..., stats...}."""
+    with open(os.path.join(out_dir, "plan.json")) as f:
+        plan = json.load(f)
+    rows = []
+    for pid in plan["points"]:
+        d = os.path.join(out_dir, "points", pid)
+        with open(os.path.join(d, "params.json")) as f:
+            params = json.load(f)
+        row = {"point": pid, "part": params["part"], "platform": params["platform"]}
+        row.update(params["axes"])
+        result_path, err_path = os.path.join(d, "point.json"), os.path.join(d, "error.txt")
+        if os.path.exists(result_path):
+            with open(result_path) as f:
+                result = json.load(f)
+            with open(os.path.join(d, result["stats"])) as f:
+                stats = json.load(f)
+            row["status"], row["error"] = "ok", ""
+            s = result.get("search")
+            if s:
+                row.update({"min_clock_mhz": s["min_clock_mhz"], "search_tolerance_mhz": s["tolerance"],
+                            "clock_above_mhz": s["clock_above_mhz"], "underruns_above": s["underruns_above"],
+                            "clock_below_mhz": s["clock_below_mhz"], "underruns_below": s["underruns_below"],
+                            "search_confirmed": s["confirmed"], "search_runs": s["runs"]})
+            row["_stats"] = flat_stats(stats)
+        else:
+            row["status"] = "failed" if os.path.exists(err_path) else "not run"
+            row["error"] = open(err_path).read().strip() if os.path.exists(err_path) else ""
+            row["_stats"] = {}
+        rows.append(row)
+    return plan, rows
+
+
+def write_csv(out_dir, path):
+    plan, rows = load_rows(out_dir)
+    columns = ["point", "part", "platform"] + plan["axes"] + ["status", "error"]
+    if any("min_clock_mhz" in r for r in rows):
+        columns += SEARCH_COLUMNS
+    stat_cols = []
+    seen = set(columns)
+    for r in rows:
+        for k in r["_stats"]:
+            if k not in seen:
+                seen.add(k)
+                stat_cols.append(k)
+    columns += stat_cols
+    tmp = path + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow([cell(r["_stats"].get(c) if c in stat_cols else r.get(c)) for c in columns])
+    os.replace(tmp, path)
+    return rows

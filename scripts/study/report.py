@@ -1,0 +1,360 @@
+"""lensvp report DIR [--out FILE] [--force] [--lensvp BINARY]
+
+One self-contained HTML page (plots embedded as PNG, data: URIs; no scripts, no links out) of a
+sweep's results in DIR (results.csv, the points' JSON): for whatever axes the study has, the
+clock needed against k per interpolator, output fps against the clock, frame-store reads a
+pixel, the three-point fraction, bank utilisation, block RAMs per design against the device,
+the tables beside them, and one frame before and after correction.  Default FILE: DIR/report.html.
+"""
+
+import argparse
+import base64
+import csv
+import html
+import io
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+KEY_COLUMNS = ["output_fps", "dac_fps", "underruns", "framestore_reads_per_pixel", "three_point_pixels",
+               "bank_utilisation.0", "bank_utilisation.1", "clock_mhz", "required_clock_mhz",
+               "min_clock_mhz", "clock_above_mhz", "underruns_above", "clock_below_mhz", "underruns_below",
+               "bram_blocks.total", "bram_blocks.device", "bram_blocks.fits_device"]
+
+
+def fail(msg):
+    print(f"lensvp report: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def num(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return None
+
+
+def png(fig):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
+    plt.close(fig)
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode()
+
+
+class Report:
+    def __init__(self, out_dir):
+        self.dir = out_dir
+        with open(os.path.join(out_dir, "results.csv"), newline="") as f:
+            self.rows = list(csv.DictReader(f))
+        with open(os.path.join(out_dir, "plan.json")) as f:
+            self.axes = json.load(f)["axes"]
+        with open(os.path.join(out_dir, "study.json")) as f:
+            self.study = json.load(f)
+        self.ok = [r for r in self.rows if r["status"] == "ok"]
+        self.sections = []
+
+    def label(self, r, skip=()):
+        vals = [f"{a}={r[a]}" for a in self.axes if r.get(a) not in (None, "") and a not in skip]
+        return r["part"] + (" " + " ".join(vals) if vals else "")
+
+    def parts(self):
+        seen = []
+        for r in self.ok:
+            if r["part"] not in seen:
+                seen.append(r["part"])
+        return seen
+
+    def varying(self, rows, axis):
+        return len({r.get(axis) for r in rows if r.get(axis) not in (None, "")}) > 1
+
+    def groups(self, rows, by_axes):
+        """Rows grouped by every axis not in by_axes (one line in a plot each)."""
+        out = {}
+        for r in rows:
+            key = self.label(r, skip=by_axes)
+            out.setdefault(key, []).append(r)
+        return out
+
+    def table(self, rows, columns):
+        cols = [c for c in columns if any(r.get(c) not in (None, "") for r in rows)]
+        head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+        body = []
+        for r in rows:
+            cells = []
+            for c in cols:
+                v = r.get(c, "")
+                n = num(v)
+                text = (f"{n:.4g}" if n is not None and not v.isdigit() else v) if v else ""
+                cells.append(f"<td>{html.escape(text)}</td>")
+            body.append("<tr>" + "".join(cells) + "</tr>")
+        return f"<table><tr>{head}</tr>{''.join(body)}</table>"
+
+    def add(self, title, img, table_html, note=""):
+        self.sections.append((title, img, table_html, note))
+
+    # --- the plots -------------------------------------------------------------------
+    def clock_vs_k(self):
+        rows = [r for r in self.ok if num(r.get("k")) is not None and (num(r.get("min_clock_mhz")) or num(r.get("required_clock_mhz")))]
+        if not rows or "k" not in self.axes or not self.varying(rows, "k"):
+            return
+        rows = [r for r in rows if r.get("k") not in (None, "")]
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for name, g in self.groups(rows, ["k"]).items():
+            g = sorted(g, key=lambda r: num(r["k"]))
+            ks = [num(r["k"]) for r in g]
+            line = ax.plot(ks, [num(r.get("required_clock_mhz")) for r in g], label=f"{name}: required_clock_mhz")[0]
+            mins = [num(r.get("min_clock_mhz")) for r in g]
+            if any(m is not None for m in mins):
+                ax.plot(ks, mins, "o", color=line.get_color(), label=f"{name}: searched min clock")
+        ax.axhline(25.175, color="grey", ls=":", lw=1)
+        ax.set_xlabel("k")
+        ax.set_ylabel("core clock, MHz")
+        ax.set_title("Clock needed against k")
+        ax.legend(fontsize=7)
+        self.add("Clock needed against k, per interpolator", png(fig),
+                 self.table(rows, ["part"] + self.axes + ["required_clock_mhz", "min_clock_mhz", "underruns_above", "underruns_below"]),
+                 "Line: the model's required_clock_mhz; dots: the searched lowest clock without underruns "
+                 "(bisection; confirmed above and below). Dotted: the 25.175 MHz VGA pixel clock.")
+
+    def min_clock(self):
+        rows = [r for r in self.ok if num(r.get("min_clock_mhz")) is not None]
+        if not rows or ("k" in self.axes and self.varying(rows, "k")):
+            return
+        fig, ax = plt.subplots(figsize=(7, 0.5 + 0.45 * len(rows)))
+        names = [self.label(r) for r in rows]
+        ax.barh(names, [num(r["min_clock_mhz"]) for r in rows], color="#4c72b0", label="searched min clock")
+        ax.plot([num(r.get("required_clock_mhz")) for r in rows], names, "k|", ms=18, mew=2, label="required_clock_mhz")
+        ax.invert_yaxis()
+        ax.set_xlabel("MHz")
+        ax.legend(fontsize=7, loc="lower right")
+        ax.set_title("Lowest core clock without underruns")
+        self.add("Minimum clock per design", png(fig),
+                 self.table(rows, ["part"] + self.axes + ["min_clock_mhz", "search_tolerance_mhz", "clock_above_mhz", "underruns_above",
+                                                           "clock_below_mhz", "underruns_below", "required_clock_mhz"]))
+
+    def fps_vs_clock(self):
+        rows = [r for r in self.ok if num(r.get("output_fps")) is not None]
+        if not rows or "clock_mhz" not in self.axes or not self.varying(rows, "clock_mhz"):
+            return
+        rows = [r for r in rows if r.get("clock_mhz") not in (None, "")]
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for name, g in self.groups(rows, ["clock_mhz"]).items():
+            g = sorted(g, key=lambda r: num(r["clock_mhz"]))
+            ax.plot([num(r["clock_mhz"]) for r in g], [num(r["output_fps"]) for r in g], "o-", label=name)
+        ax.set_xlabel("core clock, MHz")
+        ax.set_ylabel("output fps (frames without underrun)")
+        ax.set_title("Output frame rate against the clock")
+        ax.legend(fontsize=7)
+        self.add("Output fps against the clock", png(fig),
+                 self.table(rows, ["part"] + self.axes + ["output_fps", "dac_fps", "underruns", "required_clock_mhz"]))
+
+    def bars(self, title, column, ylabel, rows=None, transform=None, note="", extra_cols=()):
+        rows = [r for r in (rows if rows is not None else self.ok) if num(r.get(column)) is not None]
+        if not rows:
+            return
+        vals = [transform(r) if transform else num(r[column]) for r in rows]
+        fig, ax = plt.subplots(figsize=(7, 0.5 + 0.4 * len(rows)))
+        names = [self.label(r) for r in rows]
+        ax.barh(names, vals, color="#55a868")
+        ax.invert_yaxis()
+        ax.set_xlabel(ylabel)
+        ax.set_title(title)
+        self.add(title, png(fig), self.table(rows, ["part"] + self.axes + [column] + list(extra_cols)), note)
+
+    def fps(self):
+        rows = [r for r in self.ok if num(r.get("output_fps")) is not None]
+        if not rows or ("clock_mhz" in self.axes and self.varying(rows, "clock_mhz")):
+            return
+        fig, ax = plt.subplots(figsize=(7, 0.5 + 0.4 * len(rows)))
+        names = [self.label(r) for r in rows]
+        ax.barh(names, [num(r["output_fps"]) for r in rows], color="#4c72b0", label="output fps (no underrun)")
+        ax.plot([num(r.get("dac_fps")) for r in rows], names, "r|", ms=16, mew=2, label="display rate")
+        ax.invert_yaxis()
+        ax.set_xlabel("frames per second")
+        ax.legend(fontsize=7, loc="lower right")
+        ax.set_title("Frames displayed without underrun")
+        self.add("Output frame rate per design", png(fig),
+                 self.table(rows, ["part"] + self.axes + ["clock_mhz", "output_fps", "dac_fps", "underruns", "required_clock_mhz"]),
+                 "Red: the display's frame rate; a design holds it when its bar reaches the mark.")
+
+    def reads_and_three_point(self):
+        rows = [r for r in self.ok if num(r.get("framestore_reads_per_pixel")) is not None]
+        if not rows:
+            return
+        if "k" in self.axes and self.varying(rows, "k"):
+            rows = [r for r in rows if r.get("k") not in (None, "")]
+            for col, title, yl in (("framestore_reads_per_pixel", "Frame-store reads per pixel", "reads / output pixel"),
+                                   ("three_point", "Three-point fraction", "three-point pixels / output pixels")):
+                fig, ax = plt.subplots(figsize=(7, 4))
+                for name, g in self.groups(rows, ["k"]).items():
+                    g = sorted(g, key=lambda r: num(r["k"]))
+                    ys = [num(r["framestore_reads_per_pixel"]) if col != "three_point" else three_point(r) for r in g]
+                    ax.plot([num(r["k"]) for r in g], ys, "o-", label=name)
+                ax.set_xlabel("k")
+                ax.set_ylabel(yl)
+                ax.set_title(title)
+                ax.legend(fontsize=7)
+                self.add(title + " against k", png(fig),
+                         self.table(rows, ["part"] + self.axes + ["framestore_reads_per_pixel", "three_point_pixels", "interpolator.output_pixels"]))
+        else:
+            self.bars("Frame-store reads per pixel", "framestore_reads_per_pixel", "reads / output pixel", rows,
+                      note="four reads all four neighbours; the caches read about one a pixel.")
+            self.bars("Three-point fraction", "three_point_pixels", "three-point pixels / output pixels", rows,
+                      transform=three_point, extra_cols=["interpolator.output_pixels"],
+                      note="Pixels the one-row cache estimates from three neighbours (planar).")
+
+    def banks(self):
+        rows = [r for r in self.ok if num(r.get("bank_utilisation.0")) is not None]
+        if not rows:
+            return
+        fig, ax = plt.subplots(figsize=(7, 0.5 + 0.45 * len(rows)))
+        names = [self.label(r) for r in rows]
+        y = range(len(rows))
+        ax.barh([i - 0.2 for i in y], [num(r["bank_utilisation.0"]) for r in rows], height=0.4, label="bank 0")
+        ax.barh([i + 0.2 for i in y], [num(r.get("bank_utilisation.1")) or 0 for r in rows], height=0.4, label="bank 1")
+        ax.set_yticks(list(y))
+        ax.set_yticklabels(names)
+        ax.axvline(1.0, color="red", lw=1)
+        ax.invert_yaxis()
+        ax.set_xlabel("booked SRAM cycles / elapsed core cycles")
+        ax.legend(fontsize=7)
+        ax.set_title("Frame-store bank utilisation")
+        self.add("Bank utilisation", png(fig),
+                 self.table(rows, ["part"] + self.axes + ["bank_utilisation.0", "bank_utilisation.1", "bank_conflicts"]),
+                 "Above 1 (red) a bank's single port is oversubscribed.")
+
+    def bram(self):
+        rows = [r for r in self.ok if num(r.get("bram_blocks.total")) is not None]
+        if not rows:
+            return
+        # One bar a distinct design (block RAMs do not depend on clock or frame rate).
+        seen, uniq = set(), []
+        for r in rows:
+            key = (r["platform"], r.get("interp"), r.get("bram_blocks.total"), r.get("bram_blocks.device"))
+            if key not in seen:
+                seen.add(key)
+                uniq.append(r)
+        fig, ax = plt.subplots(figsize=(7, 0.6 + 0.45 * len(uniq)))
+        names = [f"{r['platform']}" + (f" {r['interp']}" if r.get("interp") else "") for r in uniq]
+        ax.barh(names, [num(r["bram_blocks.total"]) for r in uniq], color="#8172b2", label="the design's block RAMs")
+        ax.plot([num(r["bram_blocks.device"]) for r in uniq], names, "r|", ms=18, mew=2, label="the device's")
+        ax.invert_yaxis()
+        ax.set_xscale("log")
+        ax.set_xlabel("18-Kbit / 4-Kbit block RAMs (log)")
+        ax.legend(fontsize=7, loc="lower right")
+        ax.set_title("Block RAMs per design against the device")
+        cols = ["platform", "interp", "bram_blocks.correction", "bram_blocks.interpolation", "bram_blocks.line_buffer",
+                "bram_blocks.mesh", "bram_blocks.fir_bank", "bram_blocks.total", "bram_blocks.device", "bram_blocks.fits_device",
+                "bram_blocks.paper_table1.total", "bram_blocks.paper_configuration.total"]
+        self.add("Block RAMs", png(fig), self.table(uniq, cols),
+                 "rc100: Spartan-II 4-Kbit blocks (the paper's decoder/VGA and keyboard blocks counted in fits_device); "
+                 "hd720: Virtex-II 18-Kbit blocks. paper_*: the papers' own tables, costed the same way.")
+
+    def images(self, lensvp):
+        rc = [r for r in self.ok if r["platform"] == "rc100"]
+        if not rc or not lensvp or not os.access(lensvp, os.X_OK):
+            return
+        r = rc[0]
+        k = num(r.get("k")) or 0.3
+        interp = r.get("interp") or "cache1"
+        with tempfile.TemporaryDirectory() as tmp:
+            before, after = os.path.join(tmp, "before.png"), os.path.join(tmp, "after.png")
+            for out, kk in ((before, 0.0), (after, k)):
+                proc = subprocess.run([lensvp, "correct", "@pattern", out, "--k", repr(kk), "--interp", interp, "--json"],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                if proc.returncode != 0:
+                    return
+            imgs = []
+            for p in (before, after):
+                with open(p, "rb") as f:
+                    imgs.append("data:image/png;base64," + base64.b64encode(f.read()).decode())
+        self.sections.append(("One frame before and after correction",
+                              None, f"<div class='pair'><figure><img src='{imgs[0]}'><figcaption>before: the built-in test pattern"
+                              f"</figcaption></figure><figure><img src='{imgs[1]}'><figcaption>after: corrected with k = {k:g}, "
+                              f"{html.escape(interp)} (bit-accurate core, <code>lensvp correct</code>)</figcaption></figure></div>", ""))
+
+    def write(self, path, lensvp):
+        self.min_clock()
+        self.clock_vs_k()
+        self.fps_vs_clock()
+        self.fps()
+        self.reads_and_three_point()
+        self.banks()
+        self.bram()
+        self.images(lensvp)
+        failed = [r for r in self.rows if r["status"] != "ok"]
+        title = f"lensvp study: {self.study['name']}"
+        parts = []
+        parts.append(f"<h1>{html.escape(title)}</h1>")
+        if self.study.get("description"):
+            parts.append(f"<p>{html.escape(self.study['description'])}</p>")
+        parts.append(f"<p>{len(self.rows)} points, {len(self.ok)} done, {len(failed)} failed. "
+                     f"Study file: <code>{html.escape(self.study.get('study_file', ''))}</code>; "
+                     f"results: <code>{html.escape(os.path.join(self.dir, 'results.csv'))}</code>.</p>")
+        if failed:
+            parts.append("<h2>Failed points</h2>" + self.table(failed, ["point", "part"] + self.axes + ["status", "error"]))
+        for title, img, tab, note in self.sections:
+            parts.append(f"<section><h2>{html.escape(title)}</h2><div class='row'>")
+            if img:
+                parts.append(f"<img class='plot' src='{img}' alt='{html.escape(title)}'>")
+            parts.append(f"<div class='tab'>{tab}")
+            if note:
+                parts.append(f"<p class='note'>{html.escape(note)}</p>")
+            parts.append("</div></div></section>")
+        for part in self.parts():
+            rows = [r for r in self.ok if r["part"] == part]
+            parts.append(f"<section><h2>All points: {html.escape(part)}</h2>"
+                         + self.table(rows, ["point"] + self.axes + KEY_COLUMNS) + "</section>")
+        page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>" + html.escape(title) + "</title><style>"
+                "body{font-family:sans-serif;margin:1.5em;color:#222}"
+                "table{border-collapse:collapse;font-size:12px;margin:.3em 0}"
+                "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}th{background:#eee}"
+                ".row{display:flex;flex-wrap:wrap;gap:1.5em;align-items:flex-start}.plot{max-width:640px}"
+                ".note{font-size:12px;color:#555;max-width:40em}.pair{display:flex;gap:1em}"
+                ".pair img{width:400px}figure{margin:0}figcaption{font-size:12px}"
+                "section{border-top:1px solid #ddd;margin-top:1em}</style></head><body>"
+                + "\n".join(parts) + "</body></html>\n")
+        tmp = path + ".tmp"
+        with open(tmp, "w") as f:
+            f.write(page)
+        os.replace(tmp, path)
+
+
+def three_point(r):
+    n, px = num(r.get("three_point_pixels")), num(r.get("interpolator.output_pixels"))
+    return n / px if n is not None and px else None
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(prog="lensvp report", description="HTML report of a sweep's results")
+    ap.add_argument("dir", help="a sweep's output directory (holds results.csv)")
+    ap.add_argument("--out", help="HTML file to write (default: DIR/report.html)")
+    ap.add_argument("--force", action="store_true", help="overwrite --out when it is not the sweep's own report")
+    ap.add_argument("--lensvp", default=os.environ.get("LENSVP", ""), help="lensvp binary for the before/after images")
+    try:
+        a = ap.parse_args(argv)
+    except SystemExit as e:
+        sys.exit(0 if e.code == 0 else 2)
+    for need in ("results.csv", "plan.json", "study.json"):
+        if not os.path.exists(os.path.join(a.dir, need)):
+            fail(f"'{a.dir}' is not a sweep's output directory (no {need}; run lensvp sweep first)")
+    out = a.out or os.path.join(a.dir, "report.html")
+    if a.out and os.path.exists(out) and not a.force:
+        fail(f"'{out}' exists; pass --force to overwrite it")
+    r = Report(os.path.abspath(a.dir))
+    lensvp = a.lensvp or r.study.get("lensvp", "")
+    r.write(out, lensvp)
+    print(out)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,247 @@
+"""A study file: read (PyYAML), checked, and expanded into design points.
+
+A study names a platform, fixed run options, axes (lists or ranges over run options) and
+optionally a search; or a list of `parts`, each such a study of its own.  Every point is the
+fixed options plus one value of every axis.  Errors are `StudyError`s: one line saying what is
+wrong, where, and what is allowed (the driver prints it and exits 2).
+"""
+
+import hashlib
+import itertools
+import json
+import math
+import os
+
+import yaml
+
+
+class StudyError(Exception):
+    pass
+
+
+# The run options a study may set (as `lensvp run --NAME`, underscores for dashes), per board.
+# --out/--stats/--force/--quiet belong to the sweep; --trace-bus writes a file of its own.
+COMMON = ["input", "frames", "k", "centre", "norm", "clock_mhz", "swap", "config", "board",
+          "output_fifo", "max_warnings"]
+OPTIONS = {
+    "rc100": COMMON + ["interp", "firmware", "keys", "k_step"],
+    "hd720": COMMON + ["fps", "mesh", "line_buffer", "taps", "phases", "window"],
+}
+FLAGS = {"firmware"}  # options without a value: true gives the flag, false leaves it out
+PART_KEYS = {"name", "platform", "options", "axes", "search", "description"}
+SEARCHABLE = {"clock_mhz"}
+
+
+def option_flag(name):
+    return "--" + name.replace("_", "-")
+
+
+def run_args(platform, options):
+    """The `lensvp run` arguments of one point's options."""
+    args = ["run", "--platform", platform]
+    for name in sorted(options):
+        value = options[name]
+        if name in FLAGS:
+            if value:
+                args.append(option_flag(name))
+        else:
+            args += [option_flag(name), format_value(value)]
+    return args
+
+
+def format_value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, (list, tuple)):
+        return ",".join(format_value(v) for v in value)
+    return str(value)
+
+
+def expand_range(spec, where):
+    """{from, to, step} (both ends included) or {from, to, count}."""
+    allowed = {"from", "to", "step", "count"}
+    unknown = set(spec) - allowed
+    if unknown:
+        raise StudyError(f"{where}: unknown range key '{sorted(unknown)[0]}' (a range has from, to and step or count)")
+    for key in ("from", "to"):
+        if key not in spec or not isinstance(spec[key], (int, float)) or isinstance(spec[key], bool):
+            raise StudyError(f"{where}: a range needs a number '{key}' (from, to and step or count)")
+    lo, hi = spec["from"], spec["to"]
+    if hi < lo:
+        raise StudyError(f"{where}: range 'to' ({hi}) is below 'from' ({lo})")
+    if ("step" in spec) == ("count" in spec):
+        raise StudyError(f"{where}: a range needs exactly one of 'step' or 'count'")
+    if "count" in spec:
+        n = spec["count"]
+        if not isinstance(n, int) or isinstance(n, bool) or n < 1 or (n == 1 and hi != lo):
+            raise StudyError(f"{where}: range 'count' must be an integer >= 2 (1 when from == to), not {n!r}")
+        values = [lo + (hi - lo) * i / (n - 1) for i in range(n)] if n > 1 else [lo]
+    else:
+        step = spec["step"]
+        if not isinstance(step, (int, float)) or isinstance(step, bool) or step <= 0:
+            raise StudyError(f"{where}: range 'step' must be a number > 0, not {step!r}")
+        n = int(math.floor((hi - lo) / step + 1e-9)) + 1
+        if n > 100000:
+            raise StudyError(f"{where}: range gives {n} values (at most 100000)")
+        values = [lo + i * step for i in range(n)]
+    integral = all(isinstance(spec[k], int) for k in spec if k != "count")
+    # Decimal steps (0.05) should give 0.15, not 0.15000000000000002.
+    return [int(round(v)) if integral else round(v, 12) for v in values]
+
+
+def check_option(platform, name, where):
+    if name not in OPTIONS[platform]:
+        raise StudyError(f"{where}: unknown run option '{name}' for platform {platform} "
+                         f"(allowed: {', '.join(OPTIONS[platform])})")
+
+
+def check_scalar(value, where):
+    if isinstance(value, (dict, list)) or value is None:
+        raise StudyError(f"{where}: a value must be a number, a string or true/false, not {value!r}")
+
+
+def parse_search(spec, platform, axes, options, where):
+    if not isinstance(spec, dict) or len(spec) != 1:
+        raise StudyError(f"{where}: search names one option to search (allowed: {', '.join(sorted(SEARCHABLE))})")
+    (name, body), = spec.items()
+    if name not in SEARCHABLE:
+        raise StudyError(f"{where}: cannot search '{name}' (allowed: {', '.join(sorted(SEARCHABLE))})")
+    if name in axes or name in options:
+        raise StudyError(f"{where}: '{name}' is searched, so it cannot also be an axis or a fixed option")
+    body = dict(body or {})
+    allowed = {"low", "high", "tolerance", "grid"}
+    unknown = set(body) - allowed
+    if unknown:
+        raise StudyError(f"{where}.{name}: unknown key '{sorted(unknown)[0]}' (allowed: low, high, tolerance, grid)")
+    s = {"option": name, "low": body.get("low", 1.0), "high": body.get("high", 400.0)}
+    for key in ("low", "high"):
+        if not isinstance(s[key], (int, float)) or s[key] <= 0:
+            raise StudyError(f"{where}.{name}: '{key}' must be a number > 0")
+    if s["high"] <= s["low"]:
+        raise StudyError(f"{where}.{name}: 'high' ({s['high']}) must be above 'low' ({s['low']})")
+    if "grid" in body:
+        # Candidates are the integer multiples of the grid (e.g. the pixel clock: N core clocks a pixel).
+        g = body["grid"]
+        if not isinstance(g, (int, float)) or g <= 0:
+            raise StudyError(f"{where}.{name}: 'grid' must be a number > 0")
+        if "tolerance" in body:
+            raise StudyError(f"{where}.{name}: give 'grid' or 'tolerance', not both (a grid search is exact to one step)")
+        s["grid"] = float(g)
+        s["tolerance"] = float(g)
+    else:
+        t = body.get("tolerance", 0.1)
+        if not isinstance(t, (int, float)) or t <= 0:
+            raise StudyError(f"{where}.{name}: 'tolerance' must be a number > 0")
+        s["tolerance"] = float(t)
+    return s
+
+
+def parse_part(raw, where, default_name):
+    if not isinstance(raw, dict):
+        raise StudyError(f"{where}: expected a mapping with platform, options, axes, search")
+    unknown = set(raw) - PART_KEYS
+    if unknown:
+        raise StudyError(f"{where}: unknown key '{sorted(unknown)[0]}' (allowed: {', '.join(sorted(PART_KEYS))})")
+    platform = raw.get("platform")
+    if platform not in OPTIONS:
+        raise StudyError(f"{where}: platform must be one of {', '.join(OPTIONS)}, not {platform!r}")
+    name = str(raw.get("name", default_name))
+    options = raw.get("options") or {}
+    if not isinstance(options, dict):
+        raise StudyError(f"{where}.options: expected a mapping of run options")
+    for key, value in options.items():
+        check_option(platform, key, f"{where}.options")
+        check_scalar(value, f"{where}.options.{key}")
+    axes_raw = raw.get("axes") or {}
+    if not isinstance(axes_raw, dict):
+        raise StudyError(f"{where}.axes: expected a mapping of run option to a list or a range")
+    axes = {}
+    for key, spec in axes_raw.items():
+        check_option(platform, key, f"{where}.axes")
+        if key in options:
+            raise StudyError(f"{where}.axes.{key}: also a fixed option; give it in one place")
+        if isinstance(spec, dict):
+            values = expand_range(spec, f"{where}.axes.{key}")
+        elif isinstance(spec, list):
+            values = spec
+        else:
+            values = [spec]
+        if not values:
+            raise StudyError(f"{where}.axes.{key}: no values")
+        for v in values:
+            check_scalar(v, f"{where}.axes.{key}")
+        axes[key] = values
+    search = None
+    if raw.get("search") is not None:
+        search = parse_search(raw["search"], platform, axes, options, f"{where}.search")
+    return {"name": name, "platform": platform, "options": options, "axes": axes, "search": search,
+            "description": str(raw.get("description", ""))}
+
+
+def load(path):
+    """The study in PATH: {'name', 'path', 'parts': [...]}."""
+    try:
+        with open(path) as f:
+            raw = yaml.safe_load(f)
+    except FileNotFoundError:
+        raise StudyError(f"{path}: no such study file")
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        at = f" line {mark.line + 1}" if mark else ""
+        raise StudyError(f"{path}{at}: not valid YAML ({getattr(e, 'problem', None) or e})")
+    if not isinstance(raw, dict):
+        raise StudyError(f"{path}: expected a mapping (platform, options, axes, search, or parts)")
+    stem = os.path.splitext(os.path.basename(path))[0]
+    name = str(raw.get("name", stem))
+    if "parts" in raw:
+        extra = set(raw) - {"name", "description", "parts"}
+        if extra:
+            raise StudyError(f"{path}: '{sorted(extra)[0]}' belongs inside a part when the study has parts")
+        if not isinstance(raw["parts"], list) or not raw["parts"]:
+            raise StudyError(f"{path}: parts must be a non-empty list")
+        parts = [parse_part(p, f"{path}: parts[{i}]", f"part{i}") for i, p in enumerate(raw["parts"])]
+        names = [p["name"] for p in parts]
+        if len(set(names)) != len(names):
+            raise StudyError(f"{path}: part names must differ ({names})")
+    else:
+        body = {k: v for k, v in raw.items() if k != "name"}
+        parts = [parse_part(body, path, name)]
+    return {"name": name, "path": os.path.abspath(path), "description": str(raw.get("description", "")),
+            "parts": parts}
+
+
+def point_id(platform, options, search):
+    key = json.dumps({"platform": platform, "options": options, "search": search}, sort_keys=True)
+    return hashlib.sha1(key.encode()).hexdigest()[:12]
+
+
+def points(study):
+    """Every design point: {'id', 'part', 'platform', 'axes' (this point's axis values), 'options'
+    (fixed + axes), 'search'}."""
+    out = []
+    for part in study["parts"]:
+        names = list(part["axes"])
+        for combo in itertools.product(*(part["axes"][n] for n in names)):
+            axes = dict(zip(names, combo))
+            options = dict(part["options"], **axes)
+            out.append({"id": point_id(part["platform"], options, part["search"]), "part": part["name"],
+                        "platform": part["platform"], "axes": axes, "options": options,
+                        "search": part["search"]})
+    seen = {}
+    for p in out:
+        if p["id"] in seen:
+            raise StudyError(f"{study['path']}: parts '{seen[p['id']]}' and '{p['part']}' give the same point "
+                             f"({p['platform']} {p['options']})")
+        seen[p["id"]] = p["part"]
+    return out
+
+
+def axis_names(study):
+    names = []
+    for part in study["parts"]:
+        for n in part["axes"]:
+            if n not in names:
+                names.append(n)
+    return names

@@ -1,0 +1,269 @@
+#!/usr/bin/python3
+"""Tests of `lensvp sweep` / `lensvp report` (scripts/study/), as a user drives them.
+
+    study_test.py LENSVP WORKDIR TEST     TEST: errors | sweep | search | cluster | papers | report
+
+Each TEST is its own ctest entry (tests/CMakeLists.txt).  Small sweeps: a few rc100 frames a point.
+"""
+
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(SRC, "scripts", "study"))
+import study as study_mod  # noqa: E402
+
+LENSVP, WORK = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+
+
+def fail(msg):
+    print(f"FAIL: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+
+
+def lensvp(*args, expect=0):
+    p = subprocess.run([LENSVP, *args], cwd=WORK, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if expect is not None and p.returncode != expect:
+        fail(f"lensvp {' '.join(args)}: exit {p.returncode}, expected {expect}\n{p.stdout}\n{p.stderr}")
+    return p
+
+
+def write(name, text):
+    path = os.path.join(WORK, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_errors():
+    cases = [
+        ("platform: rc100\naxes:\n  intrep: [four]\n", "unknown run option 'intrep' for platform rc100 (allowed: input,"),
+        ("platform: rc100\naxes:\n  k: {from: 0.3, to: 0.1, step: 0.1}\n", "axes.k: range 'to' (0.1) is below 'from' (0.3)"),
+        ("platform: rc100\naxes:\n  k: {from: 0, to: 0.5, step: 0}\n", "axes.k: range 'step' must be a number > 0"),
+        ("platform: rc100\naxes:\n  k: {from: 0, to: 0.5}\n", "a range needs exactly one of 'step' or 'count'"),
+        ("platform: rc200\n", "platform must be one of rc100, hd720, not 'rc200'"),
+        ("platform: rc100\naxes:\n  fps: [50, 60]\n", "unknown run option 'fps' for platform rc100"),
+        ("platform: rc100\noptions: {stats: x.json}\n", "unknown run option 'stats'"),
+        ("platform: rc100\nsearch:\n  k: {}\n", "cannot search 'k' (allowed: clock_mhz)"),
+        ("platform: rc100\naxes: {clock_mhz: [25]}\nsearch:\n  clock_mhz: {}\n", "cannot also be an axis"),
+        ("platform: rc100\nsearch:\n  clock_mhz: {low: 50, high: 20}\n", "'high' (20) must be above 'low' (50)"),
+        ("platform: rc100\nwat: 1\n", "unknown key 'wat'"),
+        ("platform: rc100\naxes:\n  interp: [four\n", "not valid YAML"),
+    ]
+    for i, (text, needle) in enumerate(cases):
+        path = write(f"bad{i}.yaml", text)
+        p = lensvp("sweep", path, "--out", os.path.join(WORK, f"o{i}"), expect=2)
+        lines = p.stderr.strip().splitlines()
+        check(len(lines) == 1, f"one line for {text!r}: {p.stderr}")
+        check(needle in lines[0] and path in lines[0], f"error for {text!r} should say {needle!r} and the file: {lines[0]}")
+    p = lensvp("sweep", os.path.join(WORK, "missing.yaml"), expect=2)
+    check("no such study file" in p.stderr, p.stderr)
+    p = lensvp("report", os.path.join(WORK, "nowhere"), expect=2)
+    check("not a sweep's output directory" in p.stderr, p.stderr)
+    # The options a point runs with, as `lensvp run` takes them; output_fifo passes through.
+    args = study_mod.run_args("rc100", {"output_fifo": 640, "clock_mhz": 30.0, "interp": "cache2", "firmware": True})
+    check(args == ["run", "--platform", "rc100", "--clock-mhz", "30.0", "--firmware", "--interp", "cache2",
+                   "--output-fifo", "640"], f"run_args: {args}")
+    check(study_mod.expand_range({"from": 0, "to": 0.5, "step": 0.1}, "x") == [0.0, 0.1, 0.2, 0.3, 0.4, 0.5], "range")
+    check(study_mod.expand_range({"from": 2, "to": 16, "count": 3}, "x") == [2.0, 9.0, 16.0], "count range")
+    print("errors: ok")
+
+
+SMALL = """name: small
+platform: rc100
+options: {frames: 3}
+axes:
+  interp: [four, cache1, cache2]
+  k: [0.1, 0.3]
+"""
+
+
+def test_sweep():
+    study = write("small.yaml", SMALL)
+    out = os.path.join(WORK, "out")
+    p = lensvp("sweep", study, "-j", "2", "--out", out, "--quiet")
+    check("6 of 6 points done (6 run now, 0 skipped" in p.stdout, p.stdout)
+    rows = read_csv(os.path.join(out, "results.csv"))
+    check(len(rows) == 6, f"{len(rows)} rows")
+    cols = list(rows[0])
+    check(cols[:7] == ["point", "part", "platform", "interp", "k", "status", "error"], f"columns {cols[:7]}")
+    for key in ("output_fps", "underruns", "bank_utilisation.0", "bank_utilisation.1", "bram_blocks.total",
+                "interpolator.scenario_histogram.3", "required_clock_mhz", "straightness.found"):
+        check(key in cols, f"CSV has {key}: {cols}")
+    check(not any(c.startswith("output_checksums") for c in cols), "per-frame series stay in the JSON")
+    by = {(r["interp"], r["k"]): r for r in rows}
+    check(set(by) == {(i, k) for i in ("four", "cache1", "cache2") for k in ("0.1", "0.3")}, f"points {set(by)}")
+    check(all(r["status"] == "ok" for r in rows), "all ok")
+    check(int(by[("four", "0.3")]["underruns"]) > 0 and int(by[("cache1", "0.3")]["underruns"]) == 0,
+          "four underruns at 25.175 MHz, cache1 does not")
+    # The CSV is what the per-point JSON says.
+    r = by[("cache2", "0.1")]
+    with open(os.path.join(out, "points", r["point"], "stats.json")) as f:
+        stats = json.load(f)
+    check(stats["interp"] == "cache2" and abs(stats["k"] - 0.1) < 1e-12, "point's stats are its own")
+    check(float(r["framestore_reads_per_pixel"]) == stats["framestore_reads_per_pixel"], "CSV = JSON")
+    check(float(r["bank_utilisation.1"]) == stats["bank_utilisation"][1], "flattened list")
+    check(len(stats["output_checksums"]) == 3, "per-point JSON has the series")
+
+    # A re-run skips every point; a changed binary runs them all again.
+    mtimes = {r["point"]: os.path.getmtime(os.path.join(out, "points", r["point"], "stats.json")) for r in rows}
+    p = lensvp("sweep", study, "-j", "2", "--out", out, "--quiet")
+    check("(0 run now, 6 skipped" in p.stdout, p.stdout)
+    check(all(os.path.getmtime(os.path.join(out, "points", k, "stats.json")) == v for k, v in mtimes.items()),
+          "skipped points are not rewritten")
+    other = os.path.join(WORK, "bin")
+    os.makedirs(other, exist_ok=True)
+    shutil.copy(LENSVP, os.path.join(other, "lensvp"))
+    plugin = os.path.join(os.path.dirname(LENSVP), "liblensvp_media.so")
+    if os.path.exists(plugin):
+        shutil.copy(plugin, other)
+    with open(os.path.join(other, "lensvp"), "ab") as f:
+        f.write(b"\0rebuilt")  # another binary (an ELF file runs with bytes appended)
+    p = lensvp("sweep", study, "-j", "2", "--out", out, "--quiet", "--lensvp", os.path.join(other, "lensvp"))
+    check("(6 run now, 0 skipped" in p.stdout, p.stdout)
+    # One more axis value: only the new points run.
+    write("small.yaml", SMALL.replace("k: [0.1, 0.3]", "k: [0.1, 0.3, 0.2]"))
+    p = lensvp("sweep", study, "-j", "2", "--out", out, "--quiet", "--lensvp", os.path.join(other, "lensvp"))
+    check("9 of 9 points done (3 run now, 6 skipped" in p.stdout, p.stdout)
+
+    # Failing points: reported with their error; the others finish; exit 1.
+    bad = write("bad.yaml", "name: bad\nplatform: rc100\noptions: {frames: 2}\naxes:\n  k: [0.2, 1.5]\n  swap: [immediate, sideways]\n")
+    badout = os.path.join(WORK, "badout")
+    p = lensvp("sweep", bad, "-j", "2", "--out", badout, "--quiet", expect=1)
+    check("1 of 4 points done" in p.stdout and "3 failed" in p.stdout, p.stdout)
+    check("FAILED" in p.stdout and "k=1.5" in p.stdout and "exit 2: lensvp run:" in p.stdout, p.stdout)
+    rows = read_csv(os.path.join(badout, "results.csv"))
+    ok = [r for r in rows if r["status"] == "ok"]
+    check(len(ok) == 1 and ok[0]["k"] == "0.2" and ok[0]["swap"] == "immediate" and ok[0]["output_fps"], "the good point finished")
+    k15 = [r for r in rows if r["k"] == "1.5" and r["swap"] == "immediate"][0]
+    check(k15["status"] == "failed" and "exit 2" in k15["error"] and "k" in k15["error"], f"error recorded: {k15}")
+    sw = [r for r in rows if r["swap"] == "sideways" and r["k"] == "0.2"][0]
+    check("sideways" in sw["error"], f"the refusal says why: {sw['error']}")
+
+    # Another study's directory is not overwritten without --force.
+    p = lensvp("sweep", study, "--out", badout, expect=2)
+    check("holds the results of study 'bad', not 'small'" in p.stderr and "--force" in p.stderr, p.stderr)
+    os.makedirs(os.path.join(WORK, "mine"), exist_ok=True)
+    write("mine/notes.txt", "mine")
+    p = lensvp("sweep", study, "--out", os.path.join(WORK, "mine"), expect=2)
+    check("is not a sweep's output" in p.stderr, p.stderr)
+    p = lensvp("sweep", study, "--out", badout, "--force", "--quiet", "-j", "2")
+    check("9 of 9 points done" in p.stdout, p.stdout)
+    print("sweep: ok")
+
+
+def test_search():
+    # hd720 accepts any clock: a bisection to 0.25 MHz, confirmed just above and below, and the
+    # model's required_clock_mhz within that tolerance.  rc100 on the grid of whole pixel clocks.
+    study = write("search.yaml", """name: search
+parts:
+  - name: hd
+    platform: hd720
+    options: {frames: 3}
+    axes: {fps: [60]}
+    search: {clock_mhz: {low: 60, high: 160, tolerance: 0.25}}
+  - name: rc
+    platform: rc100
+    options: {frames: 4}
+    axes: {interp: [four, cache1]}
+    search: {clock_mhz: {grid: 25.175, low: 25.175, high: 201.4}}
+""")
+    out = os.path.join(WORK, "out")
+    lensvp("sweep", study, "-j", "2", "--out", out, "--quiet")
+    rows = {r["part"] + r.get("interp", ""): r for r in read_csv(os.path.join(out, "results.csv"))}
+    hd = rows["hd"]
+    m, req, tol = float(hd["min_clock_mhz"]), float(hd["required_clock_mhz"]), float(hd["search_tolerance_mhz"])
+    check(tol == 0.25 and abs(m - req) <= tol, f"hd720 720p60: searched {m} vs required_clock_mhz {req} (tolerance {tol})")
+    check(int(hd["underruns_above"]) == 0 and int(hd["underruns_below"]) > 0, f"confirming runs: {hd}")
+    check(float(hd["clock_above_mhz"]) > m > float(hd["clock_below_mhz"]) >= m - tol, "confirming clocks just above and below")
+    check(hd["search_confirmed"] == "true" and float(hd["clock_mhz"]) == m, "the row's stats are the run at the minimum")
+    with open(os.path.join(out, "points", hd["point"], "point.json")) as f:
+        probes = json.load(f)["search"]["probes"]
+    check(len(probes) == int(hd["search_runs"]) and len(probes) >= 9, f"{len(probes)} runs of the bisection")
+    four, c1 = rows["rcfour"], rows["rccache1"]
+    n = float(four["min_clock_mhz"]) / 25.175
+    check(abs(n - round(n)) < 1e-6 and round(n) >= 2, f"four: a whole number of pixel clocks above 1: {n}")
+    check(float(four["required_clock_mhz"]) <= float(four["min_clock_mhz"]) and
+          float(four["required_clock_mhz"]) > float(four["min_clock_mhz"]) - 25.175, "four: required within one step")
+    check(int(four["underruns_below"]) > 0 and int(four["underruns_above"]) == 0, "four: confirmed")
+    check(float(c1["min_clock_mhz"]) == 25.175, f"cache1 keeps up at the pixel clock: {c1['min_clock_mhz']}")
+    print("search: ok")
+
+
+def test_cluster():
+    # The cluster path: the same workflow with the Slurm profile, as far as a dry run.
+    study = write("small.yaml", SMALL)
+    out = os.path.join(WORK, "out")
+    p = lensvp("sweep", study, "--out", out, "--dry-run", "--profile", os.path.join(SRC, "scripts/study/profiles/slurm"))
+    text = p.stdout + p.stderr
+    check(text.count("rule point:") == 6, f"6 point jobs listed: {text}")
+    check("rule csv:" in text and "localrule csv:" in text or "rule csv:" in text, "the CSV job")
+    check(not os.path.exists(os.path.join(out, "results.csv")), "a dry run runs nothing")
+    with open(os.path.join(SRC, "scripts/study/profiles/slurm/config.yaml")) as f:
+        check("slurm: true" in f.read(), "the profile uses the Slurm executor")
+    print("cluster: ok")
+
+
+def test_papers():
+    out = os.path.join(WORK, "papers")
+    p = lensvp("sweep", os.path.join(SRC, "scripts/studies/papers.yaml"), "-j", "2", "--out", out, "--quiet")
+    check("10 of 10 points done" in p.stdout, p.stdout)
+    c = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts/studies/check_papers.py"), out],
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    print(c.stdout)
+    check(c.returncode == 0, "the results say what the papers say")
+    check("FAIL" not in c.stdout and c.stdout.count("PASS") >= 12, "every claim checked")
+    p = lensvp("report", out)
+    html = open(os.path.join(out, "report.html")).read()
+    check(html.count("<img class='plot' src='data:image/png;base64,") >= 5, "plots embedded")
+    for title in ("Minimum clock per design", "Output frame rate per design", "Frame-store reads per pixel",
+                  "Three-point fraction", "Bank utilisation", "Block RAMs", "One frame before and after correction"):
+        check(title in html, f"report has '{title}'")
+    check("http://" not in html and "https://" not in html and "<script" not in html, "self-contained")
+    print("papers: ok")
+
+
+def test_report():
+    # clock against k and fps against clock, from a small sweep with those axes.
+    study = write("rep.yaml", """name: rep
+parts:
+  - name: byk
+    platform: rc100
+    options: {frames: 2}
+    axes: {interp: [cache1, cache2], k: [0.1, 0.4]}
+  - name: byclock
+    platform: rc100
+    options: {frames: 3, interp: four}
+    axes: {clock_mhz: [25.175, 50.35, 100.7]}
+""")
+    out = os.path.join(WORK, "out")
+    lensvp("sweep", study, "-j", "2", "--out", out, "--quiet")
+    lensvp("report", out, "--out", os.path.join(WORK, "r.html"))
+    p = lensvp("report", out, "--out", os.path.join(WORK, "r.html"), expect=2)
+    check("exists; pass --force" in p.stderr, p.stderr)
+    html = open(os.path.join(WORK, "r.html")).read()
+    for title in ("Clock needed against k", "Output fps against the clock", "Frame-store reads per pixel against k",
+                  "Three-point fraction against k"):
+        check(title in html, f"report has '{title}'")
+    print("report: ok")
+
+
+if __name__ == "__main__":
+    shutil.rmtree(WORK, ignore_errors=True)
+    os.makedirs(WORK)
+    {"errors": test_errors, "sweep": test_sweep, "search": test_search, "cluster": test_cluster,
+     "papers": test_papers, "report": test_report}[sys.argv[3]]()
