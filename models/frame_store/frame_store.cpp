@@ -55,6 +55,7 @@ FrameStore::FrameStore(sc_core::sc_module_name name, int width, int height, int 
     throw std::invalid_argument("frame store: a " + std::to_string(width) + "x" + std::to_string(height) + "x" +
                                 std::to_string(channels) + " frame does not fit a bank of " +
                                 std::to_string(bank_stride) + " bytes");
+  banks_.reserve(2);  // (a reallocation would copy the first bank's data)
   for (int b = 0; b < 2; ++b) {
     banks_.emplace_back(clk_);
     banks_.back().data.assign(std::size_t(width) * height * channels, 0);

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <sstream>
 
 #include "cli/calib_options.h"
@@ -178,6 +179,9 @@ Runner add_run_command(CLI::App& app) {
   return [o, cmd, k, clock, fps, mesh, lines, taps, phases, window] {
     board_option(o->board);
     limit_warnings(*o);
+    // One simulation a process: OpenCV's worker threads (the last frame's chessboard search)
+    // cost more CPU spinning than they save (measured: 190 -> 120 ms CPU for 10 rc100 frames).
+    cv::setNumThreads(1);
     // Both boards stop themselves after --frames; the kernel's "stopped by user" says nothing.
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     const bool hd720 = o->platform == "hd720";

@@ -28,12 +28,17 @@ def _error_line(proc):
     return f"{status}: {what}" if what else status
 
 
+# A point's process: glibc's malloc asks for transparent huge pages for its large blocks
+# (SystemC's 3 MB scratch heap, the frame buffers), ~1,000 fewer page faults a run.
+POINT_ENV = dict(os.environ, GLIBC_TUNABLES=":".join(t for t in (os.environ.get("GLIBC_TUNABLES"), "glibc.malloc.hugetlb=1") if t))
+
+
 def run_lensvp(lensvp, platform, options, stats_path):
     """Runs one simulation; returns (exit status, stats or None, error line or None, argv)."""
     args = [lensvp] + study_mod.run_args(platform, options) + ["--quiet", "--force", "--stats", stats_path]
     if os.path.exists(stats_path):
         os.remove(stats_path)
-    proc = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=POINT_ENV)
     if proc.returncode != 0:
         return proc.returncode, None, _error_line(proc), args
     with open(stats_path) as f:

@@ -64,6 +64,8 @@ class Report:
 
     def label(self, r, skip=()):
         vals = [f"{a}={r[a]}" for a in self.axes if r.get(a) not in (None, "") and a not in skip]
+        if len(self.study.get("parts", [])) <= 1:  # one part: its name says nothing
+            return " ".join(vals) or r["part"]
         return r["part"] + (" " + " ".join(vals) if vals else "")
 
     def parts(self):
