@@ -137,7 +137,7 @@ class Report:
         ax.plot([num(r.get("required_clock_mhz")) for r in rows], names, "k|", ms=18, mew=2, label="required_clock_mhz")
         ax.invert_yaxis()
         ax.set_xlabel("MHz")
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=2, frameon=False)
         ax.set_title("Lowest core clock without underruns")
         self.add("Minimum clock per design", png(fig),
                  self.table(rows, ["part"] + self.axes + ["min_clock_mhz", "search_tolerance_mhz", "clock_above_mhz", "underruns_above",
@@ -182,7 +182,7 @@ class Report:
         ax.plot([num(r.get("dac_fps")) for r in rows], names, "r|", ms=16, mew=2, label="display rate")
         ax.invert_yaxis()
         ax.set_xlabel("frames per second")
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=2, frameon=False)
         ax.set_title("Frames displayed without underrun")
         self.add("Output frame rate per design", png(fig),
                  self.table(rows, ["part"] + self.axes + ["clock_mhz", "output_fps", "dac_fps", "underruns", "required_clock_mhz"]),
@@ -252,7 +252,7 @@ class Report:
         ax.invert_yaxis()
         ax.set_xscale("log")
         ax.set_xlabel("18-Kbit / 4-Kbit block RAMs (log)")
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=2, frameon=False)
         ax.set_title("Block RAMs per design against the device")
         cols = ["platform", "interp", "bram_blocks.correction", "bram_blocks.interpolation", "bram_blocks.line_buffer",
                 "bram_blocks.mesh", "bram_blocks.fir_bank", "bram_blocks.total", "bram_blocks.device", "bram_blocks.fits_device",

@@ -181,6 +181,11 @@ parts:
     options: {frames: 4}
     axes: {interp: [four, cache1]}
     search: {clock_mhz: {grid: 25.175, low: 25.175, high: 201.4}}
+  - name: refused
+    platform: rc100
+    options: {frames: 3, interp: cache1}
+    axes: {k: [0.3]}
+    search: {clock_mhz: {low: 0.5, high: 30, tolerance: 1.0}}
 """)
     out = os.path.join(WORK, "out")
     lensvp("sweep", study, "-j", "2", "--out", out, "--quiet")
@@ -201,6 +206,13 @@ parts:
           float(four["required_clock_mhz"]) > float(four["min_clock_mhz"]) - 25.175, "four: required within one step")
     check(int(four["underruns_below"]) > 0 and int(four["underruns_above"]) == 0, "four: confirmed")
     check(float(c1["min_clock_mhz"]) == 25.175, f"cache1 keeps up at the pixel clock: {c1['min_clock_mhz']}")
+    # A clock the board refuses (exit 2: here below --clock-mhz's range) is "not valid", not a failure.
+    ref = rows["refused"]
+    with open(os.path.join(out, "points", ref["point"], "point.json")) as f:
+        probes = json.load(f)["search"]["probes"]
+    check(any(p["exit"] == 2 and p["clock_mhz"] == 0.5 and "clock-mhz" in p["error"] for p in probes), f"refused probe: {probes}")
+    check(ref["status"] == "ok" and abs(float(ref["min_clock_mhz"]) - float(ref["required_clock_mhz"])) <= 1.0,
+          f"search through a refusal: {ref['min_clock_mhz']} vs {ref['required_clock_mhz']}")
     print("search: ok")
 
 
