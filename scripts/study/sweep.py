@@ -117,7 +117,10 @@ def main(argv):
     write_if_changed(os.path.join(out, "plan.json"), json.dumps(plan, indent=2) + "\n")
 
     done_before = {p["id"] for p in points if up_to_date(out, p["id"])}
-    cmd = ["snakemake", "--snakefile", os.path.join(HERE, "Snakefile"), "--directory", out,
+    snakemake = shutil.which("snakemake")
+    if not snakemake:
+        fail("snakemake not found on PATH: install Debian's snakemake (scripts/deps does)")
+    cmd = [snakemake, "--snakefile", os.path.join(HERE, "Snakefile"), "--directory", out,
            "--config", f"out={out}", f"lensvp={lensvp}", "--keep-going", "--rerun-incomplete",
            "--scheduler", "greedy", "--rerun-triggers", "mtime"]
     if not a.profile:
