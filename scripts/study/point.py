@@ -112,9 +112,11 @@ def search_clock(lensvp, point, workdir):
                 hi = mid
             else:
                 lo = mid
+        # Confirm one tolerance either side: the bisection's bracket (lo, hi] is at most tol
+        # wide, so hi - tol is at or below lo (must have underruns) and hi + tol above it.
         best = p.run(hi)
-        above = p.run(hi + tol / 2)
-        below = p.run(hi - tol / 2) if hi - tol / 2 > 0 else None
+        above = p.run(hi + tol)
+        below = p.run(hi - tol) if hi - tol > 0 else None
     result = {
         "option": s["option"], "tolerance": tol, "grid": s.get("grid"),
         "min_clock_mhz": best["clock"],
