@@ -45,6 +45,10 @@ std::string display_path_line(const models::DisplayPath& path, const models::Out
 double sustainable_fps(double frame_rate, double clock_mhz, double required_mhz, std::uint64_t underruns,
                        double output_fps);
 
+// --max-warnings: prints at most that many of the models' warnings (SC_REPORT_WARNING; default
+// 10, none with --quiet), and says how many it held back.
+void limit_warnings(const RunOptions& o);
+
 // --stats FILE, when asked for.
 void write_stats(const RunOptions& o, const nlohmann::json& j);
 
