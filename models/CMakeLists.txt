@@ -2,6 +2,10 @@ add_subdirectory(core)
 add_subdirectory(calib)
 add_subdirectory(resampler_core)
 
+# The RV32IMC hart, its ELF reader and GDB stub (plain C++, no SystemC).
+add_library(lensvp_rv32 STATIC rv32_cpu/rv32_core.cpp rv32_cpu/elf_image.cpp rv32_cpu/gdb_stub.cpp)
+target_include_directories(lensvp_rv32 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # SystemC models: one folder each, one library for the lot (they are small).
 add_library(lensvp_models STATIC
   common/display_frames.cpp
@@ -17,9 +21,12 @@ add_library(lensvp_models STATIC
   interp_cache/interp_unit.cpp
   hd_source/hd_source.cpp
   hd_sink/hd_sink.cpp
-  line_buffer/line_buffer.cpp)
+  line_buffer/line_buffer.cpp
+  rv32_cpu/rv32_cpu.cpp
+  rv32_cpu/code_ram.cpp
+  rv32_cpu/clint.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
-target_link_libraries(lensvp_models PUBLIC lensvp_core PkgConfig::SYSTEMC)
+target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_rv32 PkgConfig::SYSTEMC)
 
 # The fine-resampling unit (wraps the resampler core; used by the hd720 board).
 add_library(lensvp_resampling_unit STATIC resampling_unit/resampling_unit.cpp resampling_unit/bram_budget.cpp)

@@ -14,3 +14,9 @@ target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp PRIVATE lensvp_rc100 lensvp_hd720 lensvp_calib lensvp_resampler_core CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 set_target_properties(lensvp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# `--firmware` without a file boots the rv32 image this build makes.
+target_compile_definitions(lensvp PRIVATE LENSVP_DEFAULT_FW_ELF="${LENSVP_FW_ELF}")
+if(TARGET firmware_rv32)
+  add_dependencies(lensvp firmware_rv32)
+endif()

@@ -4,6 +4,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <sys/stat.h>
 
 #include "cli/calib_options.h"
 #include "cli/commands.h"
@@ -17,6 +18,21 @@
 namespace lensvp::cli {
 
 namespace {
+
+#ifndef LENSVP_DEFAULT_FW_ELF
+#define LENSVP_DEFAULT_FW_ELF ""
+#endif
+
+// --firmware without a file: the rv32 image this build made.
+std::string default_firmware_image() {
+  const std::string path = LENSVP_DEFAULT_FW_ELF;
+  struct stat st {};
+  if (path.empty() || ::stat(path.c_str(), &st) != 0)
+    throw UsageError("--firmware: no firmware image at '" + path +
+                     "' (the build makes build/sw/lensvp_fw_rv32.elf when riscv64-unknown-elf-gcc is installed); "
+                     "give --firmware FILE.elf or --firmware host");
+  return path;
+}
 
 int run_rc100(const RunOptions& o) {
   platform::Rc100Config cfg;
@@ -34,6 +50,13 @@ int run_rc100(const RunOptions& o) {
   if ((!o.keys.empty() || !o.trace_bus.empty()) && !o.firmware)
     throw UsageError("--keys and --trace-bus need --firmware (the CPU model runs the firmware)");
   cfg.firmware = o.firmware;
+  if (o.firmware && o.firmware_image != "host")
+    cfg.firmware_image = o.firmware_image.empty() ? default_firmware_image() : o.firmware_image;
+  if (o.gdb >= 0 && cfg.firmware_image.empty())
+    throw UsageError("--gdb debugs the rv32 image: give it with --firmware [FILE.elf] (not --firmware host)");
+  cfg.fw_boot_block = o.fw_config_given;
+  cfg.gdb_port = o.gdb;
+  cfg.cpu_mhz = o.cpu_mhz;
   cfg.k_step = o.k_step;
   cfg.trace_bus = o.trace_bus;
   if (!o.keys.empty()) {
@@ -92,17 +115,32 @@ int run_rc100(const RunOptions& o) {
   j["swap"] = o.swap;
   j["k"] = o.k;
   j["straightness"] = frame_straightness_json(b.dac.last_image(), o.board);
-  if (b.cpu) {
-    j["firmware"] = {{"boot_us", b.cpu->boot_done_time().to_seconds() * 1e6},
-                     {"bus_accesses", b.cpu->accesses()},
-                     {"interrupts", b.cpu->interrupts()},
-                     {"vsyncs", lensvp_fw.vsyncs},
-                     {"input_frames", lensvp_fw.in_frames},
-                     {"keys", lensvp_fw.keys},
-                     {"k_refused", lensvp_fw.k_refused},
-                     {"k_final", lensvp_fw.k_q16 / 65536.0},
+  const platform::FirmwareReport fw = b.firmware_report();
+  if (b.has_firmware()) {
+    j["firmware"] = {{"boot_us", fw.boot_done.to_seconds() * 1e6},
+                     {"bus_accesses", fw.bus_accesses},
+                     {"interrupts", fw.interrupts},
+                     {"vsyncs", fw.state.vsyncs},
+                     {"input_frames", fw.state.in_frames},
+                     {"keys", fw.state.keys},
+                     {"k_refused", fw.state.k_refused},
+                     {"k_final", fw.state.k_q16 / 65536.0},
                      {"fw_status", b.regs.peek(LENSVP_REG_FW_STATUS)},
-                     {"status", b.regs.peek(LENSVP_REG_STATUS)}};
+                     {"status", b.regs.peek(LENSVP_REG_STATUS)},
+                     {"mode", b.rv32 ? "image" : "host"}};
+  }
+  if (b.rv32) {
+    const models::Rv32Cpu& cpu = *b.rv32;
+    const std::uint64_t total = cpu.clock().cycles_in(sc_core::sc_time_stamp());
+    auto& f = j["firmware"];
+    f["image"] = b.image->path;
+    f["cpu_mhz"] = o.cpu_mhz;
+    f["instructions"] = cpu.instructions();
+    f["cycles"] = cpu.busy_cycles();
+    f["cpu_load"] = total ? double(cpu.busy_cycles()) / double(total) : 0.0;
+    f["irq_latency_ns"] = {{"worst", cpu.worst_latency().to_seconds() * 1e9},
+                           {"mean", cpu.mean_latency().to_seconds() * 1e9},
+                           {"samples", cpu.latency_samples()}};
   }
 
   write_stats(o, j);
@@ -121,11 +159,21 @@ int run_rc100(const RunOptions& o) {
               << "  block RAMs: correction " << b.lut_ram.blocks() << ", interpolation " << b.interp.bram_blocks()
               << " of " << b.fpga.blocks << " (paper: 1 and 3)\n"
               << straightness_line(j["straightness"], "the last frame");
-    if (b.cpu)
-      std::cout << "  firmware: booted in " << std::setprecision(1) << b.cpu->boot_done_time().to_seconds() * 1e6
-                << " us (" << b.cpu->accesses() << " bus accesses in all), " << b.cpu->interrupts()
-                << " interrupts, " << lensvp_fw.keys << " keys, " << lensvp_fw.k_refused << " k refused, k now "
-                << std::setprecision(4) << lensvp_fw.k_q16 / 65536.0 << "\n";
+    if (b.has_firmware())
+      std::cout << "  firmware: booted in "
+                << std::setprecision(1) << fw.boot_done.to_seconds() * 1e6 << " us (" << fw.bus_accesses
+                << " bus accesses in all), " << fw.interrupts << " interrupts, " << fw.state.keys << " keys, "
+                << fw.state.k_refused << " k refused, k now " << std::setprecision(4) << fw.state.k_q16 / 65536.0
+                << "\n";
+    if (b.rv32) {
+      const auto& f = j["firmware"];
+      std::cout << "  rv32 core (" << b.image->path << "): " << f["instructions"].get<std::uint64_t>() << " instructions, "
+                << f["cycles"].get<std::uint64_t>() << " cycles at " << std::setprecision(2) << o.cpu_mhz
+                << " MHz, load " << std::setprecision(3) << 100.0 * f["cpu_load"].get<double>()
+                << " %, interrupt latency worst " << std::setprecision(0)
+                << f["irq_latency_ns"]["worst"].get<double>() << " ns, mean "
+                << f["irq_latency_ns"]["mean"].get<double>() << " ns\n";
+    }
   }
   return 0;
 }
@@ -150,7 +198,14 @@ Runner add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"immediate", "vsync"}))->capture_default_str();
   cmd->add_option("--out", o->out, "directory for the displayed frames (PNG)");
   cmd->add_option("--stats", o->stats, "write the figures as one JSON object to this file");
-  cmd->add_flag("--firmware", o->firmware, "boot with the firmware (sw/) on the CPU model instead of the boot master");
+  auto* firmware = cmd->add_option("--firmware", o->firmware_image,
+                                   "boot with the firmware (sw/) instead of the boot master: the rv32 image on the RV32 "
+                                   "core (default: the one the build made, or FILE.elf), or 'host' (host-compiled)")
+                       ->expected(0, 1);
+  cmd->add_option("--gdb", o->gdb, "rv32 image: GDB stub on 127.0.0.1:PORT (0: any free port); waits for gdb-multiarch")
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--cpu-mhz", o->cpu_mhz, "rv32 image: the RV32 core's clock in MHz")->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
   cmd->add_option("--keys", o->keys, "keyboard script: 'time_ms key' lines, keys + and - step k (with --firmware)");
   cmd->add_option("--k-step", o->k_step, "k change per key press (with --firmware)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--trace-bus", o->trace_bus, "log the firmware's bus accesses with simulated times to FILE ('-': stderr)");
@@ -172,7 +227,10 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar");
   auto* k = cmd->get_option("--k");
   auto* clock = cmd->get_option("--clock-mhz");
-  return [o, cmd, k, clock, fps, mesh, lines, taps, phases, window] {
+  return [o, cmd, k, clock, fps, mesh, lines, taps, phases, window, firmware] {
+    o->firmware = firmware->count() > 0;
+    for (const char* lens : {"--k", "--centre", "--norm", "--config", "--interp", "--swap", "--k-step"})
+      if (cmd->get_option(lens)->count()) o->fw_config_given = true;
     board_option(o->board);
     // Both boards stop themselves after --frames; the kernel's "stopped by user" says nothing.
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
@@ -187,7 +245,7 @@ Runner add_run_command(CLI::App& app) {
       o->k_given = true;
     }
     if (hd720) {
-      for (const char* rc100_only : {"--interp", "--k-step"})
+      for (const char* rc100_only : {"--interp", "--k-step", "--gdb", "--cpu-mhz"})
         if (cmd->get_option(rc100_only)->count())
           throw UsageError(std::string(rc100_only) + " is an option of --platform rc100");
       if (mesh->count() && cmd->get_option("--norm")->count())

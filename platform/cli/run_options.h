@@ -14,7 +14,11 @@ struct RunOptions {
   int frames = 60;
   double k = 0.3, clock_mhz = 25.175;
   bool force = false, quiet = false;
-  bool firmware = false;  // boot with the firmware on the CPU model
+  bool firmware = false;  // boot with the firmware on a CPU model
+  std::string firmware_image;  // "": the image the build made; "host": the host-compiled firmware; else an ELF
+  bool fw_config_given = false;  // a lens/board option was given: the image boots with the run's configuration
+  int gdb = -1;                  // GDB stub port (-1: none)
+  double cpu_mhz = 50.0;         // the RV32 core's clock
   std::string keys, trace_bus;
   double k_step = 0.05;
   std::string config, board = "9x6";  // calibration file; chessboard whose straightness is measured

@@ -1,9 +1,9 @@
 #include "rc100/fw_cpu.h"
 
-#include <iomanip>
 #include <sstream>
 
 #include "lensvp_hal.h"
+#include "rc100/bus_trace.h"
 
 namespace lensvp::platform {
 
@@ -55,12 +55,7 @@ void FirmwareCpu::access(tlm::tlm_command cmd, std::uint32_t addr, std::uint32_t
   if (cmd == tlm::TLM_READ_COMMAND)
     value = std::uint32_t(data[0]) | std::uint32_t(data[1]) << 8 | std::uint32_t(data[2]) << 16 |
             std::uint32_t(data[3]) << 24;
-  if (trace_) {
-    *trace_ << std::fixed << std::setprecision(3) << at.to_seconds() * 1e6 << " us "
-            << (cmd == tlm::TLM_READ_COMMAND ? "R " : "W ") << "0x" << std::hex << std::setw(8) << std::setfill('0')
-            << addr << " 0x" << std::setw(8) << value << std::dec << std::setfill(' ')
-            << (gp.is_response_ok() ? "" : " ERROR") << "\n";
-  }
+  if (trace_) write_bus_trace(*trace_, at, cmd == tlm::TLM_WRITE_COMMAND, addr, value, gp.is_response_ok());
   if (!gp.is_response_ok()) {
     std::ostringstream m;
     m << "firmware " << (cmd == tlm::TLM_READ_COMMAND ? "read" : "write") << " at 0x" << std::hex << addr

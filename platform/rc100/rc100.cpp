@@ -1,8 +1,11 @@
 #include "rc100/rc100.h"
 
+#include "lensvp_boot.h"
 #include "lensvp_regs.h"
+#include "rc100/bus_trace.h"
 
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
 
@@ -48,7 +51,9 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
       interp("interp", core_clock, vga, frame_store, c.interp, fpga),
       pipeline("pipeline", core_clock, regs, lut_ram, frame_store, dac, c.frames),
       bus("bus"),
-      irq("irq") {
+      irq("irq"),
+      mtip("mtip"),
+      msip("msip") {
   // Video path.
   if (!c.out_dir.empty()) dac.set_output_dir(c.out_dir);
   decoder.out.bind(frame_store.write_port);
@@ -67,9 +72,13 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
       if (!*trace_file) throw std::invalid_argument("cannot write the bus trace '" + c.trace_bus + "'");
       trace = trace_file.get();
     }
-    cpu = std::make_unique<FirmwareCpu>("cpu", core_clock, firmware_config(c), trace);
-    cpu->bus.bind(bus.target);
-    cpu->irq.bind(irq);
+    if (c.firmware_image.empty()) {
+      cpu = std::make_unique<FirmwareCpu>("cpu", core_clock, firmware_config(c), trace);
+      cpu->bus.bind(bus.target);
+      cpu->irq.bind(irq);
+    } else {
+      load_image(c, trace);
+    }
     keyboard = std::make_unique<Keyboard>("keyboard", regs, c.keys);
   } else {
     boot = std::make_unique<BootMaster>(
@@ -96,6 +105,12 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
     }
     tie(ram.port_b);
   }
+  if (rv32) {  // the core's own memory and timer (targets 3 and 4)
+    bus.initiator.bind(code_ram->port);
+    bus.initiator.bind(clint->bus);
+    bus.map(3, kCodeRamBase, kCodeRamSize, "code_ram");
+    bus.map(4, kClintBase, models::Clint::kSize, "clint");
+  }
 
   // Interrupt sources and counters.
   decoder.on_frame_end = [this](int, sc_core::sc_time) {
@@ -114,6 +129,80 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
                                                           : core::InterpVariant::cache1);
     frame_store.set_policy(r.swap ? models::SwapPolicy::vsync : models::SwapPolicy::immediate);
   };
+}
+
+// The rv32 image in the code RAM (program headers), the run's configuration in its boot block,
+// the core wired to the bus and the interrupt lines.
+void Rc100::load_image(const Rc100Config& c, std::ostream* trace) {
+  static_assert(sizeof(lensvp_boot_block) == 44 && sizeof(lensvp_fw_state) == 28,
+                "the image's structs (ilp32) have the host's layout: 32-bit fields only");
+  image = std::make_unique<rv32::ElfImage>(rv32::ElfImage::read(c.firmware_image));
+  image->check_fits(kCodeRamBase, kCodeRamSize);
+  code_ram = std::make_unique<models::CodeRam>("code_ram", kCodeRamSize, models::Clock{"cpu", c.cpu_mhz});
+  for (const auto& seg : image->segments) {
+    std::uint8_t* at = code_ram->data() + (seg.addr - kCodeRamBase);
+    std::memcpy(at, seg.bytes.data(), seg.bytes.size());
+    std::memset(at + seg.bytes.size(), 0, seg.mem_size - seg.bytes.size());
+  }
+  if (c.fw_boot_block) {
+    const rv32::ElfImage::Symbol* s = image->find("lensvp_boot_block");
+    if (!s || s->size < sizeof(lensvp_boot_block) || !image->symbols.count("lensvp_fw"))
+      throw std::invalid_argument(c.firmware_image +
+                                  ": no lensvp_boot_block/lensvp_fw symbols (a stripped image, or not built from sw/ "
+                                  "with sw/hal/lensvp_rv32.ld): it cannot take the run's configuration");
+    lensvp_boot_block b{LENSVP_BOOT_MAGIC, firmware_config(c)};
+    std::memcpy(code_ram->data() + (s->addr - kCodeRamBase), &b, sizeof b);
+  }
+  clint = std::make_unique<models::Clint>("clint", models::Clock{"mtime", 1.0}, models::Clock{"cpu", c.cpu_mhz});
+  clint->mtip.bind(mtip);
+  clint->msip.bind(msip);
+  models::Rv32Cpu::Params p;
+  p.clock = models::Clock{"cpu", c.cpu_mhz};
+  p.ram_base = kCodeRamBase;
+  p.ram_size = kCodeRamSize;
+  p.reset_pc = image->entry;
+  rv32 = std::make_unique<models::Rv32Cpu>("rv32", p);
+  rv32->bus.bind(bus.target);
+  rv32->meip.bind(irq);
+  rv32->mtip.bind(mtip);
+  rv32->msip.bind(msip);
+  if (trace)
+    rv32->on_device_access = [trace](const models::Rv32Cpu::Access& a) {
+      write_bus_trace(*trace, a.at, a.write, a.addr, a.value, a.ok);
+    };
+  rv32->on_first_wfi = [this] {
+    image_booted_ = true;
+    image_boot_done_ = sc_core::sc_time_stamp();
+    image_boot_accesses_ = rv32->device_accesses();
+  };
+  if (c.gdb_port >= 0) rv32->attach_debugger(std::make_unique<rv32::GdbStub>(c.gdb_port));
+}
+
+FirmwareReport Rc100::firmware_report() const {
+  FirmwareReport r;
+  if (cpu) {
+    r.booted = cpu->booted();
+    r.boot_result = cpu->boot_result();
+    r.boot_done = cpu->boot_done_time();
+    r.bus_accesses = cpu->accesses();
+    r.boot_accesses = cpu->boot_accesses();
+    r.interrupts = cpu->interrupts();
+    r.state = lensvp_fw;
+  } else if (rv32) {
+    auto read = [this](const char* name, void* out, std::size_t n) {
+      const rv32::ElfImage::Symbol* s = image->find(name);
+      if (s && s->addr >= kCodeRamBase && s->addr - kCodeRamBase + n <= kCodeRamSize)
+        std::memcpy(out, code_ram->data() + (s->addr - kCodeRamBase), n);
+    };
+    r.booted = image_booted_;
+    read("lensvp_boot_result", &r.boot_result, sizeof r.boot_result);
+    r.boot_done = image_boot_done_;
+    r.bus_accesses = rv32->device_accesses();
+    r.boot_accesses = image_boot_accesses_;
+    r.interrupts = rv32->external_interrupts();
+    read("lensvp_fw", &r.state, sizeof r.state);
+  }
+  return r;
 }
 
 }  // namespace lensvp::platform

@@ -5,10 +5,13 @@
 //   interpolation unit <--(scanlines of coordinates)-- distortion pipeline (scan master)
 //   interpolation unit --(scanlines of pixels)--> VGA DAC
 //   boot master or firmware CPU --> router --> control registers | LUT block RAM | row-cache block RAM
+//   (rv32 image: the RV32 core --> router --> also its code RAM and the CLINT timer;
+//    control registers' irq --> MEIP, CLINT --> MTIP/MSIP)
 //
 // Clocks: the FPGA core clock (default 25.175 MHz, the VGA pixel clock, as on the board)
 // drives the SRAM banks, the pipeline and the interpolator; the DAC runs at 25.175 MHz;
-// the decoder delivers samples at 13.5 MHz.
+// the decoder delivers samples at 13.5 MHz; the RV32 core runs at its own clock (default
+// 50 MHz), the CLINT's mtime counts at 1 MHz.
 #pragma once
 
 #include <fstream>
@@ -22,6 +25,10 @@
 #include "frame_store/frame_store.h"
 #include "interp_cache/interp_unit.h"
 #include "rc100/boot_master.h"
+#include "rv32_cpu/clint.h"
+#include "rv32_cpu/code_ram.h"
+#include "rv32_cpu/elf_image.h"
+#include "rv32_cpu/rv32_cpu.h"
 #include "rc100/fw_cpu.h"
 #include "rc100/keyboard.h"
 #include "router/router.h"
@@ -46,6 +53,23 @@ struct Rc100Config {
   std::vector<KeyEvent> keys;         // keyboard input (firmware mode)
   std::string trace_bus;              // firmware: log every bus access here ("-": stderr)
   bool fw_fault_enable_before_lut = false;  // test: firmware enables before loading the LUT
+  // Which firmware: "" - the C firmware compiled for the host, on the host CPU model
+  // (FirmwareCpu); else an rv32 ELF image the RV32 core boots from its code RAM.
+  std::string firmware_image;
+  bool fw_boot_block = true;  // image: boot with this configuration (false: the image's own)
+  double cpu_mhz = 50.0;      // image: the RV32 core's clock
+  int gdb_port = -1;          // image: GDB stub on 127.0.0.1:port (0: any free port); -1 none
+};
+
+// What the firmware did, whichever CPU ran it.
+struct FirmwareReport {
+  bool booted = false;
+  int boot_result = 0;
+  sc_core::sc_time boot_done;          // the boot returned (image: the core's first wfi)
+  std::uint64_t bus_accesses = 0;      // device accesses (the image's RAM accesses are not bus accesses)
+  std::uint64_t boot_accesses = 0;     // of them, during the boot
+  std::uint64_t interrupts = 0;        // interrupt handler entries
+  lensvp_fw_state state{};             // the firmware's own counters (image: read from its RAM)
 };
 
 // The firmware's boot configuration for a board configuration (k, centre, interpolator...).
@@ -54,6 +78,8 @@ lensvp_fw_config firmware_config(const Rc100Config& c);
 class Rc100 : public sc_core::sc_module {
  public:
   static constexpr int kWidth = 640, kHeight = 480;
+  // The RV32 core's memory map (sw/hal/lensvp_rv32.ld; the devices: lensvp_regs.h).
+  static constexpr std::uint32_t kCodeRamBase = 0x00000000, kCodeRamSize = 8 * 1024, kClintBase = 0x02000000;
 
   explicit Rc100(sc_core::sc_module_name name, const Rc100Config& cfg);
 
@@ -72,10 +98,25 @@ class Rc100 : public sc_core::sc_module {
   models::Router bus;
   std::unique_ptr<BootMaster> boot;  // without firmware
   std::unique_ptr<std::ofstream> trace_file;
-  std::unique_ptr<FirmwareCpu> cpu;  // with firmware
+  std::unique_ptr<FirmwareCpu> cpu;  // with the host-compiled firmware
+  // With an rv32 image: the image, the core, its code RAM and timer.
+  std::unique_ptr<rv32::ElfImage> image;
+  std::unique_ptr<models::CodeRam> code_ram;
+  std::unique_ptr<models::Clint> clint;
+  std::unique_ptr<models::Rv32Cpu> rv32;
   std::unique_ptr<Keyboard> keyboard;
   sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> irq;  // written from whichever process raises it
+  sc_core::sc_signal<bool> mtip, msip;                      // CLINT -> RV32 core
   std::vector<std::unique_ptr<models::TieOff>> tie_offs;  // unused block-RAM ports
+
+  bool has_firmware() const { return cpu || rv32; }
+  FirmwareReport firmware_report() const;
+
+ private:
+  void load_image(const Rc100Config& c, std::ostream* trace);
+  bool image_booted_ = false;
+  sc_core::sc_time image_boot_done_;
+  std::uint64_t image_boot_accesses_ = 0;
 };
 
 }  // namespace lensvp::platform

@@ -199,15 +199,26 @@ if(EXISTS ${WORK}/big.mesh)
   message(FATAL_ERROR "a refused mesh was written")
 endif()
 
-# A bare-metal firmware image built with the header (when the rv32 compiler is there).
+# A bare-metal firmware image built with the header (when the rv32 compiler is there) boots on
+# the RV32 core with the calibrated configuration compiled in: the frames of --config cal.json
+# (the image given the file's values, and the host-compiled firmware).
 if(RV32_CC)
   file(GLOB fw_srcs ${SW_DIR}/fw/*.c)
-  list(APPEND fw_srcs ${SW_DIR}/hal/hal_mmio.c ${SW_DIR}/hal/start_rv32.c)
-  execute_process(COMMAND ${RV32_CC} -std=c11 -Wall -Wextra -Werror -O2 -march=rv32imc -mabi=ilp32 -ffreestanding -nostdlib
-                          -I${SW_INCLUDE} -I${WORK} "-DLENSVP_FW_CALIBRATED=\"fw.h\"" -Wl,-e,lensvp_start -Wl,-Ttext=0x0
-                          ${fw_srcs} -o ${WORK}/fw_calibrated.elf
+  list(APPEND fw_srcs ${SW_DIR}/hal/crt0_rv32.S ${SW_DIR}/hal/hal_mmio.c ${SW_DIR}/hal/start_rv32.c)
+  execute_process(COMMAND ${RV32_CC} -std=c11 -Wall -Wextra -Werror -O2 -march=rv32imc_zicsr -mabi=ilp32 -ffreestanding
+                          -nostdlib -Wl,--no-warn-rwx-segments -I${SW_INCLUDE} -I${WORK} "-DLENSVP_FW_CALIBRATED=\"fw.h\""
+                          -T ${SW_DIR}/hal/lensvp_rv32.ld ${fw_srcs} -o ${WORK}/fw_calibrated.elf
                   RESULT_VARIABLE rc ERROR_VARIABLE cerr)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "rv32 firmware with fw.h does not build: ${cerr}")
+  endif()
+  run(TRUE run --input run_view.png --frames 8 --quiet --firmware fw_calibrated.elf --stats run_img.json)
+  run(TRUE run --input run_view.png --frames 8 --quiet --firmware host --config cal.json --stats run_host.json)
+  file(READ ${WORK}/run_img.json ri)
+  file(READ ${WORK}/run_host.json rhost)
+  string(JSON si GET "${ri}" output_checksums)
+  string(JSON shost GET "${rhost}" output_checksums)
+  if(NOT si STREQUAL sc OR NOT shost STREQUAL sc)
+    message(FATAL_ERROR "the calibrated image / the host firmware with --config show other frames: ${si} ${shost} vs ${sc}")
   endif()
 endif()

@@ -1,0 +1,116 @@
+#include "rv32_cpu/elf_image.h"
+
+#include <elf.h>
+
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+namespace lensvp::rv32 {
+
+namespace {
+
+std::string hex(std::uint64_t v) {
+  std::ostringstream s;
+  s << "0x" << std::hex << std::setw(8) << std::setfill('0') << v;
+  return s.str();
+}
+
+template <typename T>
+T at(const std::vector<std::uint8_t>& file, std::uint64_t off, const std::string& path, const char* what) {
+  if (off > file.size() || sizeof(T) > file.size() - off)
+    throw std::invalid_argument(path + ": truncated ELF (" + what + " at offset " + std::to_string(off) +
+                                " is past the end of the file)");
+  T v;
+  std::memcpy(&v, file.data() + off, sizeof(T));
+  return v;
+}
+
+}  // namespace
+
+ElfImage ElfImage::read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("--firmware: cannot read '" + path + "' (give an rv32 ELF file or 'host')");
+  const std::vector<std::uint8_t> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (file.size() < EI_NIDENT || std::memcmp(file.data(), ELFMAG, SELFMAG) != 0)
+    throw std::invalid_argument(path + ": not an ELF file (expected an rv32imc executable built from sw/)");
+  if (file[EI_CLASS] != ELFCLASS32 || file[EI_DATA] != ELFDATA2LSB)
+    throw std::invalid_argument(path + ": not a 32-bit little-endian ELF (the core is rv32imc)");
+  const auto eh = at<Elf32_Ehdr>(file, 0, path, "the ELF header");
+  if (eh.e_machine != EM_RISCV)
+    throw std::invalid_argument(path + ": ELF for machine " + std::to_string(eh.e_machine) +
+                                ", not RISC-V (243): the core runs rv32imc");
+  if (eh.e_type != ET_EXEC) throw std::invalid_argument(path + ": not an executable ELF (link it with sw/hal/lensvp_rv32.ld)");
+  if ((eh.e_flags & EF_RISCV_FLOAT_ABI) != EF_RISCV_FLOAT_ABI_SOFT || (eh.e_flags & EF_RISCV_RVE))
+    throw std::invalid_argument(path + ": built for another ABI (flags " + hex(eh.e_flags) +
+                                "); the core runs -march=rv32imc -mabi=ilp32");
+  if (eh.e_phnum == 0 || eh.e_phentsize != sizeof(Elf32_Phdr))
+    throw std::invalid_argument(path + ": no program headers to load");
+
+  ElfImage img;
+  img.path = path;
+  img.entry = eh.e_entry;
+  for (unsigned i = 0; i < eh.e_phnum; ++i) {
+    const auto ph = at<Elf32_Phdr>(file, std::uint64_t(eh.e_phoff) + i * sizeof(Elf32_Phdr), path, "a program header");
+    if (ph.p_type != PT_LOAD || ph.p_memsz == 0) continue;
+    if (ph.p_filesz > ph.p_memsz) throw std::invalid_argument(path + ": a segment's file size exceeds its memory size");
+    if (ph.p_offset > file.size() || ph.p_filesz > file.size() - ph.p_offset)
+      throw std::invalid_argument(path + ": truncated ELF (a segment's bytes are past the end of the file)");
+    Segment s;
+    s.addr = ph.p_paddr;
+    s.mem_size = ph.p_memsz;
+    s.bytes.assign(file.begin() + ph.p_offset, file.begin() + ph.p_offset + ph.p_filesz);
+    img.segments.push_back(std::move(s));
+  }
+  if (img.segments.empty()) throw std::invalid_argument(path + ": no loadable segment");
+
+  // Symbols (optional: a stripped image boots, but the platform cannot find its state).
+  if (eh.e_shoff != 0 && eh.e_shentsize == sizeof(Elf32_Shdr)) {
+    for (unsigned i = 0; i < eh.e_shnum; ++i) {
+      const auto sh = at<Elf32_Shdr>(file, std::uint64_t(eh.e_shoff) + i * sizeof(Elf32_Shdr), path, "a section header");
+      if (sh.sh_type != SHT_SYMTAB || sh.sh_entsize != sizeof(Elf32_Sym) || sh.sh_link >= eh.e_shnum) continue;
+      const auto strtab =
+          at<Elf32_Shdr>(file, std::uint64_t(eh.e_shoff) + sh.sh_link * sizeof(Elf32_Shdr), path, "a section header");
+      for (std::uint32_t n = 0; n < sh.sh_size / sizeof(Elf32_Sym); ++n) {
+        const auto sym = at<Elf32_Sym>(file, std::uint64_t(sh.sh_offset) + n * sizeof(Elf32_Sym), path, "a symbol");
+        const unsigned type = ELF32_ST_TYPE(sym.st_info);
+        if ((type != STT_OBJECT && type != STT_FUNC && type != STT_NOTYPE) || sym.st_name == 0) continue;
+        const std::uint64_t name_off = std::uint64_t(strtab.sh_offset) + sym.st_name;
+        if (name_off >= file.size()) continue;
+        const char* name = reinterpret_cast<const char*>(file.data() + name_off);
+        const std::size_t len = strnlen(name, file.size() - name_off);
+        if (len == 0 || len == file.size() - name_off) continue;
+        img.symbols.emplace(std::string(name, len), Symbol{sym.st_value, sym.st_size});
+      }
+    }
+  }
+  return img;
+}
+
+void ElfImage::check_fits(std::uint32_t base, std::uint32_t size) const {
+  const std::string ram = "the RAM [" + hex(base) + ", " + hex(std::uint64_t(base) + size - 1) + "] (" +
+                          std::to_string(size / 1024) + " KiB)";
+  for (const Segment& s : segments) {
+    if (s.addr < base || s.mem_size > size || s.addr - base > size - s.mem_size)
+      throw std::invalid_argument(path + ": segment at " + hex(s.addr) + " (" + std::to_string(s.mem_size) +
+                                  " bytes) does not fit " + ram);
+  }
+  if (entry < base || entry - base >= size)
+    throw std::invalid_argument(path + ": entry point " + hex(entry) + " is outside " + ram);
+}
+
+const ElfImage::Symbol* ElfImage::find(const std::string& name) const {
+  auto it = symbols.find(name);
+  return it == symbols.end() ? nullptr : &it->second;
+}
+
+std::string ElfImage::function_at(std::uint32_t addr) const {
+  for (const auto& [name, s] : symbols)
+    if (s.size && addr >= s.addr && addr - s.addr < s.size) return name;
+  return "";
+}
+
+}  // namespace lensvp::rv32

@@ -1,0 +1,289 @@
+#include "rv32_cpu/rv32_cpu.h"
+
+#include <algorithm>
+#include <cstring>
+#include <iomanip>
+#include <sstream>
+
+namespace lensvp::models {
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the core reads the RAM's bytes as little-endian words");
+
+namespace {
+const char* const kMsgId = "lensvp/rv32_cpu";
+
+const char* exception_name(std::uint32_t cause) {
+  switch (cause) {
+    case rv32::kFetchMisaligned: return "instruction address misaligned";
+    case rv32::kFetchAccessFault: return "instruction access fault";
+    case rv32::kIllegalInstruction: return "illegal instruction";
+    case rv32::kBreakpoint: return "breakpoint (ebreak)";
+    case rv32::kLoadMisaligned: return "load address misaligned";
+    case rv32::kLoadAccessFault: return "load access fault";
+    case rv32::kStoreMisaligned: return "store address misaligned";
+    case rv32::kStoreAccessFault: return "store access fault";
+    case rv32::kEcallFromM: return "environment call (ecall)";
+    default: return "exception";
+  }
+}
+}  // namespace
+
+Rv32Cpu::Rv32Cpu(sc_core::sc_module_name name, const Params& p)
+    : sc_module(name), bus("bus"), meip("meip"), mtip("mtip"), msip("msip"), p_(p), core_(*this, p.timing) {
+  bus.register_invalidate_direct_mem_ptr(this, &Rv32Cpu::invalidate_direct_mem_ptr);
+  core_.on_trap = [this](std::uint32_t cause, std::uint64_t cycle) { on_trap(cause, cycle); };
+  SC_THREAD(run);
+  SC_METHOD(meip_rose);
+  sensitive << meip.pos();
+  dont_initialize();
+}
+
+void Rv32Cpu::start_of_simulation() { qk_.reset(); }
+
+void Rv32Cpu::end_of_simulation() {
+  if (gdb_) gdb_->exited(0);
+}
+
+void Rv32Cpu::acquire_dmi() {
+  tlm::tlm_generic_payload gp;
+  gp.set_command(tlm::TLM_READ_COMMAND);
+  gp.set_address(p_.ram_base);
+  tlm::tlm_dmi dmi;
+  const std::uint64_t last = std::uint64_t(p_.ram_base) + p_.ram_size - 1;
+  if (p_.ram_size == 0 || !bus->get_direct_mem_ptr(gp, dmi) || !dmi.is_read_write_allowed() ||
+      dmi.get_start_address() > p_.ram_base || dmi.get_end_address() < last) {
+    std::ostringstream m;
+    m << name() << ": no read/write DMI for the RAM at 0x" << std::hex << p_.ram_base << " (" << std::dec
+      << p_.ram_size << " bytes): the core fetches from DMI only";
+    SC_REPORT_ERROR(kMsgId, m.str().c_str());
+    return;
+  }
+  core_.set_ram(dmi.get_dmi_ptr() + (p_.ram_base - dmi.get_start_address()), p_.ram_base, p_.ram_size);
+  dmi_ok_ = true;
+}
+
+void Rv32Cpu::invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end) {
+  if (end < p_.ram_base || start > std::uint64_t(p_.ram_base) + p_.ram_size - 1) return;
+  dmi_ok_ = false;
+  core_.halt();  // the run loop asks again before the next instruction
+}
+
+std::uint64_t Rv32Cpu::cycle_at(const sc_core::sc_time& t) const {
+  std::uint64_t c = p_.clock.cycles_in(t);
+  const sc_core::sc_time tolerance = 2 * sc_core::sc_get_time_resolution();
+  while (p_.clock.cycles(c) + tolerance < t) ++c;
+  return c;
+}
+
+void Rv32Cpu::sync() {
+  const sc_core::sc_time t = p_.clock.cycles(core_.cycles()), now = sc_core::sc_time_stamp();
+  qk_.set(t > now ? t - now : sc_core::SC_ZERO_TIME);
+  qk_.sync();
+}
+
+void Rv32Cpu::sample_lines() {
+  core_.set_pending(rv32::kMeip, meip.read());
+  core_.set_pending(rv32::kMtip, mtip.read());
+  core_.set_pending(rv32::kMsip, msip.read());
+}
+
+void Rv32Cpu::sleep() {
+  if (!slept_) {
+    slept_ = true;
+    if (on_first_wfi) on_first_wfi();
+  }
+  sample_lines();
+  while (!core_.interrupt_pending()) {
+    sc_core::wait(meip.value_changed_event() | mtip.value_changed_event() | msip.value_changed_event());
+    sample_lines();
+  }
+  const std::uint64_t wake = std::max(core_.cycles(), cycle_at(sc_core::sc_time_stamp()));
+  sleep_cycles_ += wake - core_.cycles();
+  core_.set_cycles(wake);
+}
+
+void Rv32Cpu::meip_rose() {
+  if (latency_open_) return;
+  latency_open_ = true;
+  raised_at_ = sc_core::sc_time_stamp();
+}
+
+void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
+  if (cause == (rv32::kInterruptBit | rv32::kMachineExternal)) {
+    if (!latency_open_) return;
+    latency_open_ = false;
+    const sc_core::sc_time at = p_.clock.cycles(cycle);
+    const sc_core::sc_time lat = at > raised_at_ ? at - raised_at_ : sc_core::SC_ZERO_TIME;
+    latency_worst_ = std::max(latency_worst_, lat);
+    latency_sum_ += lat;
+    ++latency_n_;
+    return;
+  }
+  if (cause & rv32::kInterruptBit) return;
+  std::uint32_t mepc = 0, mtval = 0;
+  core_.read_csr(rv32::kCsrMepc, mepc);
+  core_.read_csr(rv32::kCsrMtval, mtval);
+  std::ostringstream m;
+  m << name() << ": " << exception_name(cause) << " at pc 0x" << std::hex << std::setw(8) << std::setfill('0') << mepc
+    << ", mtval 0x" << std::setw(8) << mtval;
+  SC_REPORT_WARNING(kMsgId, m.str().c_str());
+}
+
+bool Rv32Cpu::access(tlm::tlm_command cmd, std::uint32_t addr, unsigned size, std::uint32_t& value,
+                     std::uint64_t& cycles) {
+  unsigned char data[4];
+  for (int i = 0; i < 4; ++i) data[i] = static_cast<unsigned char>(value >> (8 * i));
+  tlm::tlm_generic_payload gp;
+  gp.set_command(cmd);
+  gp.set_address(addr);
+  gp.set_data_ptr(data);
+  gp.set_data_length(size);
+  gp.set_streaming_width(size);
+  gp.set_byte_enable_ptr(nullptr);
+  gp.set_dmi_allowed(false);
+  gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  const sc_core::sc_time now = sc_core::sc_time_stamp(), issue = p_.clock.cycles(cycles);
+  sc_core::sc_time delay = issue > now ? issue - now : sc_core::SC_ZERO_TIME;
+  const sc_core::sc_time at = now + delay;
+  bus->b_transport(gp, delay);
+  ++device_accesses_;
+  if (cmd == tlm::TLM_READ_COMMAND) {
+    value = 0;
+    for (unsigned i = 0; i < size; ++i) value |= std::uint32_t(data[i]) << (8 * i);
+  }
+  const bool ok = gp.is_response_ok();
+  if (on_device_access) on_device_access(Access{at, cmd == tlm::TLM_WRITE_COMMAND, addr, value, size, ok});
+  // The access is over at now + delay: synchronise there, so that the interrupt lines the
+  // access changed (an acknowledge, a new event) are seen before the next instruction.
+  const sc_core::sc_time done = sc_core::sc_time_stamp() + delay;
+  cycles = std::max(cycles, cycle_at(done));
+  qk_.set(delay);
+  qk_.sync();
+  sample_lines();
+  return ok;
+}
+
+bool Rv32Cpu::load(std::uint32_t addr, unsigned size, std::uint32_t& value, std::uint64_t& cycles) {
+  value = 0;
+  return access(tlm::TLM_READ_COMMAND, addr, size, value, cycles);
+}
+
+bool Rv32Cpu::store(std::uint32_t addr, unsigned size, std::uint32_t value, std::uint64_t& cycles) {
+  return access(tlm::TLM_WRITE_COMMAND, addr, size, value, cycles);
+}
+
+std::size_t Rv32Cpu::debug_read(std::uint32_t addr, std::uint8_t* out, std::size_t len) {
+  if (core_.ram() && core_.ram_contains(addr, static_cast<std::uint32_t>(len))) {
+    std::memcpy(out, core_.ram() + (addr - core_.ram_base()), len);
+    return len;
+  }
+  tlm::tlm_generic_payload gp;
+  gp.set_command(tlm::TLM_READ_COMMAND);
+  gp.set_address(addr);
+  gp.set_data_ptr(out);
+  gp.set_data_length(static_cast<unsigned int>(len));
+  gp.set_streaming_width(static_cast<unsigned int>(len));
+  return bus->transport_dbg(gp);
+}
+
+std::size_t Rv32Cpu::debug_write(std::uint32_t addr, const std::uint8_t* in, std::size_t len) {
+  if (core_.ram() && core_.ram_contains(addr, static_cast<std::uint32_t>(len))) {
+    std::memcpy(core_.ram() + (addr - core_.ram_base()), in, len);
+    core_.invalidate_decoded();
+    return len;
+  }
+  std::vector<std::uint8_t> buf(in, in + len);
+  tlm::tlm_generic_payload gp;
+  gp.set_command(tlm::TLM_WRITE_COMMAND);
+  gp.set_address(addr);
+  gp.set_data_ptr(buf.data());
+  gp.set_data_length(static_cast<unsigned int>(len));
+  gp.set_streaming_width(static_cast<unsigned int>(len));
+  return bus->transport_dbg(gp);
+}
+
+bool Rv32Cpu::read_register(unsigned n, std::uint32_t& v) {
+  if (n < 32) {
+    v = core_.reg(n);
+    return true;
+  }
+  if (n == 32) {
+    v = core_.pc();
+    return true;
+  }
+  return n >= 65 && n < 65 + 4096 && core_.read_csr(n - 65, v);
+}
+
+bool Rv32Cpu::write_register(unsigned n, std::uint32_t v) {
+  if (n < 32) {
+    core_.set_reg(n, v);
+    return true;
+  }
+  if (n == 32) {
+    core_.set_pc(v & ~1u);
+    return true;
+  }
+  return n >= 65 && n < 65 + 4096 && core_.write_csr(n - 65, v);
+}
+
+void Rv32Cpu::set_breakpoint(std::uint32_t addr, bool on) {
+  if (on)
+    core_.add_breakpoint(addr);
+  else
+    core_.remove_breakpoint(addr);
+}
+
+void Rv32Cpu::debug_stop(int signal, bool breakpoint) {
+  if (!gdb_ || mode_ == Mode::free) return;
+  switch (gdb_->stopped(*this, signal, breakpoint)) {
+    case rv32::GdbStub::Resume::run: mode_ = Mode::run; break;
+    case rv32::GdbStub::Resume::step: mode_ = Mode::step; break;
+    case rv32::GdbStub::Resume::detach:
+      mode_ = Mode::free;
+      core_.clear_breakpoints();
+      break;
+    case rv32::GdbStub::Resume::kill:
+      mode_ = Mode::free;
+      core_.clear_breakpoints();
+      SC_REPORT_INFO(kMsgId, "gdb killed the run");
+      sc_core::sc_stop();
+      sc_core::wait();  // never resumed
+      break;
+  }
+  if (breakpoint && mode_ == Mode::run) core_.resume_over_breakpoint();
+}
+
+void Rv32Cpu::run() {
+  acquire_dmi();
+  core_.reset(p_.reset_pc);
+  if (gdb_) {
+    gdb_->wait_for_client();
+    debug_stop(rv32::GdbStub::kSigtrap, false);
+  } else {
+    mode_ = Mode::free;
+  }
+  for (;;) {
+    if (!dmi_ok_) acquire_dmi();
+    sample_lines();
+    rv32::Core::Stop s;
+    if (mode_ == Mode::step) {
+      s = core_.step();
+    } else {
+      const sc_core::sc_time now = sc_core::sc_time_stamp();
+      std::uint64_t limit = cycle_at(now + tlm::tlm_global_quantum::instance().compute_local_quantum());
+      if (limit <= core_.cycles()) limit = core_.cycles() + 1;
+      s = core_.run(limit);
+    }
+    sync();
+    if (s == rv32::Core::Stop::wfi) sleep();
+    if (s == rv32::Core::Stop::breakpoint) {
+      debug_stop(rv32::GdbStub::kSigtrap, true);
+    } else if (mode_ == Mode::step) {
+      debug_stop(rv32::GdbStub::kSigtrap, false);
+    } else if (mode_ == Mode::run && gdb_->interrupt_requested()) {
+      debug_stop(rv32::GdbStub::kSigint, false);
+    }
+  }
+}
+
+}  // namespace lensvp::models

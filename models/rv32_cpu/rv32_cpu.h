@@ -1,0 +1,113 @@
+// The RV32IMC CPU as a TLM-2.0 initiator: the hart (rv32_core.h) run in an SC_THREAD with a
+// tlm_quantumkeeper.  Fetch and RAM data go through DMI into the code RAM; every other load
+// or store is a b_transport on `bus` (an error response is an access fault).  The core counts
+// CPU-clock cycles from reset; simulated time is cycles x the clock period, so the core runs
+// ahead of SystemC time by at most a quantum and synchronises at the quantum, after each
+// device access (the interrupt lines are sampled then) and in wfi, where it sleeps until an
+// interrupt is pending.  Optional GDB stub (gdb_stub.h) controls it.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/tlm_quantumkeeper.h>
+
+#include "common/clock.h"
+#include "rv32_cpu/gdb_stub.h"
+#include "rv32_cpu/rv32_core.h"
+
+namespace lensvp::models {
+
+class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbTarget {
+ public:
+  struct Params {
+    Clock clock{"cpu", 25.175};
+    rv32::CycleTable timing;
+    std::uint32_t ram_base = 0, ram_size = 0;  // reached through DMI (must be granted)
+    std::uint32_t reset_pc = 0;
+  };
+  // One device access as the bus saw it (for traces): issue time, direction, address, value.
+  struct Access {
+    sc_core::sc_time at;
+    bool write;
+    std::uint32_t addr, value;
+    unsigned size;
+    bool ok;
+  };
+
+  tlm_utils::simple_initiator_socket<Rv32Cpu> bus;
+  sc_core::sc_in<bool> meip;  // machine external interrupt (level)
+  sc_core::sc_in<bool> mtip;  // machine timer interrupt (CLINT)
+  sc_core::sc_in<bool> msip;  // machine software interrupt (CLINT)
+
+  std::function<void(const Access&)> on_device_access;
+  std::function<void()> on_first_wfi;  // the core went to sleep for the first time
+
+  SC_HAS_PROCESS(Rv32Cpu);
+  Rv32Cpu(sc_core::sc_module_name name, const Params& p);
+
+  // Before the simulation starts: the debugger that controls the core (waits for it at t = 0).
+  void attach_debugger(std::unique_ptr<rv32::GdbStub> stub) { gdb_ = std::move(stub); }
+  rv32::GdbStub* debugger() { return gdb_.get(); }
+
+  rv32::Core& core() { return core_; }
+  const rv32::Core& core() const { return core_; }
+  const Clock& clock() const { return p_.clock; }
+
+  std::uint64_t instructions() const { return core_.instructions(); }
+  std::uint64_t cycles() const { return core_.cycles(); }            // since reset, sleep included
+  std::uint64_t busy_cycles() const { return core_.cycles() - sleep_cycles_; }
+  std::uint64_t device_accesses() const { return device_accesses_; }
+  std::uint64_t external_interrupts() const { return core_.interrupts_taken(rv32::kMachineExternal); }
+  // Interrupt latency: MEIP rising -> the handler's first instruction issuing (simulated time).
+  std::uint64_t latency_samples() const { return latency_n_; }
+  sc_core::sc_time worst_latency() const { return latency_worst_; }
+  sc_core::sc_time mean_latency() const { return latency_n_ ? latency_sum_ / double(latency_n_) : sc_core::SC_ZERO_TIME; }
+  // Debug access to the whole address map (RAM directly, devices through transport_dbg).
+  std::size_t debug_read(std::uint32_t addr, std::uint8_t* out, std::size_t len);
+  std::size_t debug_write(std::uint32_t addr, const std::uint8_t* in, std::size_t len);
+
+ private:
+  void run();
+  void start_of_simulation() override;
+  void end_of_simulation() override;
+  void acquire_dmi();
+  void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
+  void sync();           // SystemC time catches up with the core's cycles
+  void sample_lines();   // the interrupt pins into mip
+  void sleep();          // wfi
+  void meip_rose();      // SC_METHOD: starts a latency measurement
+  void on_trap(std::uint32_t cause, std::uint64_t cycle);
+  std::uint64_t cycle_at(const sc_core::sc_time& t) const;  // first cycle at or after t
+  bool access(tlm::tlm_command cmd, std::uint32_t addr, unsigned size, std::uint32_t& value, std::uint64_t& cycles);
+  void debug_stop(int signal, bool breakpoint);
+
+  // rv32::Bus
+  bool load(std::uint32_t addr, unsigned size, std::uint32_t& value, std::uint64_t& cycles) override;
+  bool store(std::uint32_t addr, unsigned size, std::uint32_t value, std::uint64_t& cycles) override;
+  // rv32::GdbTarget
+  bool read_register(unsigned n, std::uint32_t& v) override;
+  bool write_register(unsigned n, std::uint32_t v) override;
+  std::size_t read_memory(std::uint32_t addr, std::uint8_t* out, std::size_t len) override { return debug_read(addr, out, len); }
+  std::size_t write_memory(std::uint32_t addr, const std::uint8_t* in, std::size_t len) override {
+    return debug_write(addr, in, len);
+  }
+  void set_breakpoint(std::uint32_t addr, bool on) override;
+
+  Params p_;
+  rv32::Core core_;
+  tlm_utils::tlm_quantumkeeper qk_;
+  std::unique_ptr<rv32::GdbStub> gdb_;
+  enum class Mode { run, step, free } mode_ = Mode::run;  // free: no debugger (any more)
+  bool dmi_ok_ = false, slept_ = false;
+  std::uint64_t sleep_cycles_ = 0, device_accesses_ = 0, traps_seen_ = 0;
+  bool latency_open_ = false;
+  sc_core::sc_time raised_at_, latency_worst_, latency_sum_;
+  std::uint64_t latency_n_ = 0;
+};
+
+}  // namespace lensvp::models

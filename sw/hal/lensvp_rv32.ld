@@ -1,0 +1,51 @@
+/* The RC100 firmware's memory map (models/rv32_cpu/README.md):
+ *   0x00000000  code/data RAM, 8 KiB (reset at 0x0: _start)
+ *   0x02000000  CLINT (machine timer, software interrupt)
+ *   0x40000000  correction hardware (sw/include/lensvp_regs.h)
+ * One RAM holds code and data: the loader puts every segment in place, so .data needs no
+ * copy (its load address is its run address); the stack is the top 2 KiB. */
+OUTPUT_ARCH(riscv)
+ENTRY(_start)
+
+MEMORY {
+  RAM (rwx) : ORIGIN = 0x00000000, LENGTH = 8K
+}
+
+__stack_size = 2K;
+
+SECTIONS {
+  .text : {
+    KEEP(*(.text.start))
+    *(.text .text.*)
+  } > RAM
+  .rodata : ALIGN(4) {
+    *(.rodata .rodata.*)
+  } > RAM
+  .data : ALIGN(4) {
+    __data_start = .;
+    *(.data .data.*)
+    . = ALIGN(4);
+    __global_pointer$ = . + 0x800;
+    *(.srodata .srodata.*)
+    *(.sdata .sdata.*)
+    . = ALIGN(4);
+    __data_end = .;
+  } > RAM
+  __data_load = LOADADDR(.data);
+  .bss (NOLOAD) : ALIGN(4) {
+    __bss_start = .;
+    *(.sbss .sbss.*)
+    *(.bss .bss.*)
+    *(COMMON)
+    . = ALIGN(4);
+    __bss_end = .;
+  } > RAM
+  .boot_block (NOLOAD) : ALIGN(4) {
+    KEEP(*(.boot_block))
+  } > RAM
+  .stack (NOLOAD) : ALIGN(16) {
+    . += __stack_size;
+    __stack_top = .;
+  } > RAM
+  /DISCARD/ : { *(.comment) *(.riscv.attributes) *(.note*) }
+}
