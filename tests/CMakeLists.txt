@@ -12,11 +12,16 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 # (an object library: libsystemc's main() needs sc_main linked in, not left in an archive)
 add_library(sc_gtest_main OBJECT support/sc_gtest_main.cpp)
 target_link_libraries(sc_gtest_main PUBLIC GTest::gtest PkgConfig::SYSTEMC)
+# PARAM_NAMES: parameterised tests are named by their parameter's name only (no value suffix).
 function(lensvp_add_sc_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "PARAM_NAMES" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE sc_gtest_main ${T_LIBS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(T_PARAM_NAMES)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # The command-line tool, driven as a user would.
@@ -51,9 +56,14 @@ lensvp_add_sc_test(interp_cache_tests SOURCES models/interp_cache/interp_cache_t
 add_executable(firmware_unit_tests firmware/firmware_unit_test.cpp)
 target_link_libraries(firmware_unit_tests PRIVATE lensvp_core lensvp_fw GTest::gtest GTest::gtest_main)
 gtest_discover_tests(firmware_unit_tests DISCOVERY_TIMEOUT 60)
-lensvp_add_sc_test(firmware_tests SOURCES firmware/firmware_platform_test.cpp LIBS lensvp_rc100)
+lensvp_add_sc_test(firmware_tests PARAM_NAMES SOURCES firmware/firmware_platform_test.cpp LIBS lensvp_rc100)
+target_compile_definitions(firmware_tests PRIVATE LENSVP_FW_ELF="${LENSVP_FW_ELF}")
+if(TARGET firmware_rv32)
+  add_dependencies(firmware_tests firmware_rv32)
+endif()
 add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
          COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli
+                 -DRV32_CC=${LENSVP_RV32_CC}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_cli_test.cmake)
 
 # Calibration (models/calib): chessboards, straightness, the fit of k, OpenCV camera files.

@@ -1,6 +1,7 @@
-// The firmware (sw/) running on the RC100 platform's CPU model: whole simulations.  Each test
-// builds its own board and so runs in its own process (ctest; directly:
-// --gtest_filter=FirmwareBoot.<Test>).
+// The firmware (sw/) running on the RC100 platform: whole simulations, each in both modes - the
+// rv32 image on the RV32 core (`image`) and the host-compiled firmware on the host CPU model
+// (`host`).  Each test builds its own board and so runs in its own process (ctest; directly:
+// --gtest_filter=Mode/FirmwareBoot.<Test>/image).
 #include <gtest/gtest.h>
 
 #include <map>
@@ -19,8 +20,12 @@ namespace {
 constexpr std::uint32_t kK030 = 19661;  // round(0.3 * 2^16)
 constexpr std::uint32_t kStep = 3277;   // round(0.05 * 2^16)
 
-platform::Rc100Config config(int frames, models::SwapPolicy swap = models::SwapPolicy::vsync) {
+enum class Mode { host, image };
+std::string mode_name(const ::testing::TestParamInfo<Mode>& i) { return i.param == Mode::host ? "host" : "image"; }
+
+platform::Rc100Config config(Mode mode, int frames, models::SwapPolicy swap = models::SwapPolicy::vsync) {
   platform::Rc100Config c;
+  if (mode == Mode::image) c.firmware_image = LENSVP_FW_ELF;
   c.frames = frames;
   c.swap = swap;
   c.correction.k = 0.3;
@@ -28,6 +33,23 @@ platform::Rc100Config config(int frames, models::SwapPolicy swap = models::SwapP
   c.k_step = 0.05;
   return c;
 }
+
+// The suites, each run in both modes.
+#define LENSVP_FW_SUITE(S)                                                     \
+  class S : public ::testing::TestWithParam<Mode> {                           \
+   protected:                                                                 \
+    void SetUp() override {                                                   \
+      if (GetParam() == Mode::image && std::string(LENSVP_FW_ELF).empty())    \
+        GTEST_SKIP() << "no rv32 image (riscv64-unknown-elf-gcc missing)";    \
+    }                                                                         \
+  };                                                                          \
+  INSTANTIATE_TEST_SUITE_P(Mode, S, ::testing::Values(Mode::host, Mode::image), mode_name)
+LENSVP_FW_SUITE(FirmwareBoot);
+LENSVP_FW_SUITE(FirmwareLut);
+LENSVP_FW_SUITE(FirmwareKeys);
+LENSVP_FW_SUITE(FirmwareBanks);
+LENSVP_FW_SUITE(FirmwareFaults);
+LENSVP_FW_SUITE(FirmwareTrace);
 
 struct Sim {
   std::unique_ptr<platform::Rc100> board;
@@ -64,17 +86,20 @@ std::uint64_t expected_checksum(int src, std::uint32_t k_q16) {
 }  // namespace
 
 // Stated bound: the boot (LUT computed and loaded, registers, enable) is done within 100 us of
-// reset, so the second vsync (16.7 ms) latches the firmware's configuration; the first frame
+// reset for the host-compiled firmware (only its bus accesses take time) and within 8 ms for
+// the rv32 image (the LUT's binary searches are ~180k instructions at the core's 50 MHz), so the second vsync (16.7 ms) latches the firmware's configuration; the first frame
 // showing decoded video is on the DAC by 4 output frames (66.7 ms; the PAL decoder needs
 // two fields before it has a frame).
-TEST(FirmwareBoot, FirstCorrectedFrameOnTheDacWithinStatedTime) {
+TEST_P(FirmwareBoot, FirstCorrectedFrameOnTheDacWithinStatedTime) {
   Sim r;
-  run(config(6), r);
+  run(config(GetParam(), 6), r);
   const auto& b = *r.board;
-  ASSERT_TRUE(b.cpu->booted());
-  EXPECT_EQ(b.cpu->boot_result(), 0);
-  EXPECT_LT(b.cpu->boot_done_time(), sc_core::sc_time(100, sc_core::SC_US));
-  EXPECT_GT(b.cpu->boot_done_time(), sc_core::SC_ZERO_TIME) << "every access takes time";
+  const platform::FirmwareReport fw = b.firmware_report();
+  ASSERT_TRUE(fw.booted);
+  EXPECT_EQ(fw.boot_result, 0);
+  const bool image = GetParam() == Mode::image;
+  EXPECT_LT(fw.boot_done, image ? sc_core::sc_time(8, sc_core::SC_MS) : sc_core::sc_time(100, sc_core::SC_US));
+  EXPECT_GT(fw.boot_done, sc_core::SC_ZERO_TIME) << "every access takes time";
   // The boot takes longer than the time to the first vsync: output frame 0 is black, frame 1
   // is the first that runs the firmware's configuration.
   ASSERT_EQ(r.latched_frame.size(), 5u);
@@ -94,34 +119,43 @@ TEST(FirmwareBoot, FirstCorrectedFrameOnTheDacWithinStatedTime) {
   EXPECT_EQ(first->checksum, expected_checksum(first->source_frame, kK030)) << "corrected, bit for bit";
   // ID, IRQ_MASK, 256 LUT words, LUT_CTRL, CENTRE, NORM, NORM_SHIFT, K, FW_STATUS, CTRL,
   // STATUS, FW_STATUS.
-  EXPECT_EQ(b.cpu->boot_accesses(), 267u);
-  std::cout << "[ figures  ] boot done at " << b.cpu->boot_done_time() << " after " << b.cpu->boot_accesses()
+  EXPECT_EQ(fw.boot_accesses, 267u);
+  std::cout << "[ figures  ] boot done at " << fw.boot_done << " after " << fw.boot_accesses
             << " bus accesses; first corrected frame (output " << first->frame << ", input " << first->source_frame
             << ") complete on the DAC at " << shown << "\n";
   // Frame counting from the interrupts.
-  EXPECT_GE(lensvp_fw.vsyncs + 1, b.regs.peek(LENSVP_REG_OUT_FRAMES));
-  EXPECT_GE(lensvp_fw.vsyncs, b.regs.peek(LENSVP_REG_OUT_FRAMES) - 1);
-  EXPECT_GE(lensvp_fw.in_frames + 1, b.regs.peek(LENSVP_REG_IN_FRAMES));
-  EXPECT_GT(lensvp_fw.in_frames, 0u);
+  EXPECT_GE(fw.state.vsyncs + 1, b.regs.peek(LENSVP_REG_OUT_FRAMES));
+  EXPECT_GE(fw.state.vsyncs, b.regs.peek(LENSVP_REG_OUT_FRAMES) - 1);
+  EXPECT_GE(fw.state.in_frames + 1, b.regs.peek(LENSVP_REG_IN_FRAMES));
+  EXPECT_GT(fw.state.in_frames, 0u);
+  if (image) {  // the core's own figures: it mostly sleeps, each interrupt is taken within a few cycles
+    EXPECT_GT(b.rv32->instructions(), 100000u);
+    EXPECT_GT(b.rv32->busy_cycles(), b.rv32->instructions());
+    EXPECT_LT(b.rv32->busy_cycles(), b.rv32->clock().cycles_in(sc_core::sc_time_stamp()) / 5);
+    EXPECT_EQ(b.rv32->latency_samples(), fw.interrupts);
+    EXPECT_GT(b.rv32->worst_latency(), sc_core::SC_ZERO_TIME);
+    EXPECT_LT(b.rv32->worst_latency(), b.rv32->clock().cycles(20));
+  }
 }
 
-TEST(FirmwareLut, BlockRamHoldsTheCoresTable) {
+TEST_P(FirmwareLut, BlockRamHoldsTheCoresTable) {
   Sim r;
-  run(config(1), r);
+  run(config(GetParam(), 1), r);
   const core::MagnificationLut lut;
   for (int i = 0; i < core::MagnificationLut::kEntries; ++i)
     EXPECT_EQ(r.board->lut_ram.data()[i], lut.stored(i)) << "entry " << i;
   EXPECT_EQ(r.board->regs.peek(LENSVP_REG_LUT_CTRL), LENSVP_LUT_CTRL_VALID);
 }
 
-TEST(FirmwareKeys, KeyStepTakesEffectOnTheNextWholeOutputFrame) {
-  auto c = config(6);
+TEST_P(FirmwareKeys, KeyStepTakesEffectOnTheNextWholeOutputFrame) {
+  auto c = config(GetParam(), 6);
   c.keys = {{40.0, '+'}};  // mid output frame 2 (33.4 .. 50.0 ms)
   Sim r;
   run(c, r);
+  const platform::FirmwareReport fw = r.board->firmware_report();
   const auto& b = *r.board;
-  EXPECT_EQ(lensvp_fw.keys, 1u);
-  EXPECT_EQ(lensvp_fw.k_q16, kK030 + kStep);
+  EXPECT_EQ(fw.state.keys, 1u);
+  EXPECT_EQ(fw.state.k_q16, kK030 + kStep);
   ASSERT_EQ(r.latched_k.size(), 5u);  // frames 1..5 (frame 0 is over before the boot)
   for (std::size_t i = 0; i < r.latched_k.size(); ++i)
     EXPECT_EQ(r.latched_k[i], r.latched_frame[i] < 3 ? kK030 : kK030 + kStep) << "output frame " << r.latched_frame[i];
@@ -137,8 +171,8 @@ TEST(FirmwareKeys, KeyStepTakesEffectOnTheNextWholeOutputFrame) {
   EXPECT_GE(compared, 3);
 }
 
-TEST(FirmwareBanks, VsyncHandOverNeverTears) {
-  auto c = config(16);
+TEST_P(FirmwareBanks, VsyncHandOverNeverTears) {
+  auto c = config(GetParam(), 16);
   c.keys = {{30.0, '+'}, {110.0, '-'}, {170.0, '+'}};
   Sim r;
   run(c, r);
@@ -153,17 +187,18 @@ TEST(FirmwareBanks, VsyncHandOverNeverTears) {
   EXPECT_EQ(b.regs.peek(LENSVP_REG_CTRL) & LENSVP_CTRL_SWAP, LENSVP_CTRL_SWAP) << "the firmware chose vsync swap";
 }
 
-TEST(FirmwareKeys, OutOfRangeKIsRefusedThePreviousKeepsRunningAndTheErrorIsVisible) {
-  auto c = config(6);
+TEST_P(FirmwareKeys, OutOfRangeKIsRefusedThePreviousKeepsRunningAndTheErrorIsVisible) {
+  auto c = config(GetParam(), 6);
   c.correction.k = 0.9;
   // 0.95 and 1.0 fit (the corner pixels' r_u^2 is 0.997), 1.05 does not.
   c.keys = {{20.0, '+'}, {25.0, '+'}, {40.0, '+'}};
   Sim r;
   run(c, r);
+  const platform::FirmwareReport fw = r.board->firmware_report();
   const auto& b = *r.board;
   const std::uint32_t k090 = 58982, k100 = k090 + 2 * kStep;
-  EXPECT_EQ(lensvp_fw.k_refused, 1u);
-  EXPECT_EQ(lensvp_fw.k_q16, k100);
+  EXPECT_EQ(fw.state.k_refused, 1u);
+  EXPECT_EQ(fw.state.k_q16, k100);
   EXPECT_EQ(b.regs.peek(LENSVP_REG_K), k100) << "the refused k never reached the hardware";
   EXPECT_EQ(b.regs.peek(LENSVP_REG_FW_STATUS) & LENSVP_FW_STATUS_K_REFUSED, LENSVP_FW_STATUS_K_REFUSED);
   EXPECT_EQ(b.regs.peek(LENSVP_REG_STATUS) & LENSVP_STATUS_RUNNING, LENSVP_STATUS_RUNNING);
@@ -180,38 +215,40 @@ TEST(FirmwareKeys, OutOfRangeKIsRefusedThePreviousKeepsRunningAndTheErrorIsVisib
   }
 }
 
-TEST(FirmwareKeys, MinusStepsDownAndStopsAtZero) {
-  auto c = config(4);
+TEST_P(FirmwareKeys, MinusStepsDownAndStopsAtZero) {
+  auto c = config(GetParam(), 4);
   c.correction.k = 0.05;
   c.keys = {{10.0, '-'}, {12.0, '-'}, {14.0, 'x'}, {30.0, '+'}};
   Sim r;
   run(c, r);
-  EXPECT_EQ(lensvp_fw.keys, 4u);
-  EXPECT_EQ(lensvp_fw.k_refused, 0u);
-  EXPECT_EQ(lensvp_fw.k_q16, kStep);
+  const platform::FirmwareReport fw = r.board->firmware_report();
+  EXPECT_EQ(fw.state.keys, 4u);
+  EXPECT_EQ(fw.state.k_refused, 0u);
+  EXPECT_EQ(fw.state.k_q16, kStep);
   ASSERT_EQ(r.latched_k.size(), 3u);  // frames 1..3
   EXPECT_EQ(r.latched_k[0], 0u) << "k = 0 (identity) in frame 1";
   EXPECT_EQ(r.latched_k[1], kStep);
   EXPECT_EQ(r.latched_k[2], kStep);
 }
 
-TEST(FirmwareFaults, EnableBeforeLutIsCaughtNotSilentlyWrong) {
-  auto c = config(3);
+TEST_P(FirmwareFaults, EnableBeforeLutIsCaughtNotSilentlyWrong) {
+  auto c = config(GetParam(), 3);
   c.fw_fault_enable_before_lut = true;
   Sim r;
   run(c, r);
+  const platform::FirmwareReport fw = r.board->firmware_report();
   const auto& b = *r.board;
   const std::uint32_t status = b.regs.peek(LENSVP_REG_STATUS);
   EXPECT_EQ(status & LENSVP_STATUS_ERR_NO_LUT, LENSVP_STATUS_ERR_NO_LUT);
   EXPECT_EQ(status & LENSVP_STATUS_RUNNING, 0u) << "the hardware refused to run on an empty table";
   EXPECT_EQ(b.regs.peek(LENSVP_REG_CTRL) & LENSVP_CTRL_ENABLE, 0u);
   EXPECT_TRUE(r.latched_k.empty()) << "no frame ran";
-  EXPECT_GE(lensvp_fw.errors, 1u) << "the firmware saw the error";
+  EXPECT_GE(fw.state.errors, 1u) << "the firmware saw the error";
   EXPECT_EQ(b.regs.peek(LENSVP_REG_FW_STATUS) & LENSVP_FW_STATUS_HW_ERROR, LENSVP_FW_STATUS_HW_ERROR);
 }
 
-TEST(FirmwareTrace, BusTraceLogsEveryAccessWithItsTime) {
-  auto c = config(1);
+TEST_P(FirmwareTrace, BusTraceLogsEveryAccessWithItsTime) {
+  auto c = config(GetParam(), 1);
   c.trace_bus = "firmware_trace_test.log";
   Sim r;
   run(c, r);
@@ -222,5 +259,5 @@ TEST(FirmwareTrace, BusTraceLogsEveryAccessWithItsTime) {
   std::getline(in, line);
   EXPECT_NE(line.find(" R 0x40000000 0x4c565031"), std::string::npos) << line;  // probe: ID
   for (n = 1; std::getline(in, line);) ++n;
-  EXPECT_EQ(n, r.board->cpu->accesses());
+  EXPECT_EQ(n, r.board->firmware_report().bus_accesses);
 }
