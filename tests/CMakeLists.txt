@@ -96,3 +96,8 @@ lensvp_add_sc_test(resampling_unit_tests SOURCES models/resampling_unit/resampli
 lensvp_add_sc_test(hd720_tests SOURCES platform/hd720_test.cpp LIBS lensvp_hd720)
 add_test(NAME cli.hd720 COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_hd720
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/hd720_cli_test.cmake)
+
+# The RV32IMC core (models/rv32_cpu): the hart alone (plain C++), then the SystemC CPU on a bus.
+add_executable(rv32_core_tests models/rv32_cpu/rv32_core_test.cpp)
+target_link_libraries(rv32_core_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
+gtest_discover_tests(rv32_core_tests DISCOVERY_TIMEOUT 60)
