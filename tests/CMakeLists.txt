@@ -101,3 +101,4 @@ add_test(NAME cli.hd720 COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> 
 add_executable(rv32_core_tests models/rv32_cpu/rv32_core_test.cpp)
 target_link_libraries(rv32_core_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
 gtest_discover_tests(rv32_core_tests DISCOVERY_TIMEOUT 60)
+lensvp_add_sc_test(rv32_cpu_tests SOURCES models/rv32_cpu/rv32_cpu_test.cpp LIBS lensvp_models)

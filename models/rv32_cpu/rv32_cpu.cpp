@@ -153,12 +153,14 @@ bool Rv32Cpu::access(tlm::tlm_command cmd, std::uint32_t addr, unsigned size, st
   }
   const bool ok = gp.is_response_ok();
   if (on_device_access) on_device_access(Access{at, cmd == tlm::TLM_WRITE_COMMAND, addr, value, size, ok});
-  // The access is over at now + delay: synchronise there, so that the interrupt lines the
-  // access changed (an acknowledge, a new event) are seen before the next instruction.
+  // The access is over at now + delay: synchronise there, and one delta more, so that the
+  // interrupt lines the access changed (an acknowledge, a new mtimecmp: their processes run at
+  // that time) are seen before the next instruction.
   const sc_core::sc_time done = sc_core::sc_time_stamp() + delay;
   cycles = std::max(cycles, cycle_at(done));
   qk_.set(delay);
   qk_.sync();
+  sc_core::wait(sc_core::SC_ZERO_TIME);
   sample_lines();
   return ok;
 }
