@@ -102,3 +102,14 @@ add_executable(rv32_core_tests models/rv32_cpu/rv32_core_test.cpp)
 target_link_libraries(rv32_core_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
 gtest_discover_tests(rv32_core_tests DISCOVERY_TIMEOUT 60)
 lensvp_add_sc_test(rv32_cpu_tests SOURCES models/rv32_cpu/rv32_cpu_test.cpp LIBS lensvp_models)
+
+# The GDB stub driven by gdb-multiarch (when both it and the rv32 image are there).
+find_program(LENSVP_GDB gdb-multiarch)
+if(LENSVP_GDB AND LENSVP_FW_ELF)
+  add_test(NAME FirmwareGdb.BreakInspectStepAndContinueToTheEnd
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/firmware/gdb_test.sh $<TARGET_FILE:lensvp> ${LENSVP_FW_ELF}
+                   ${CMAKE_CURRENT_BINARY_DIR}/firmware_gdb)
+  set_tests_properties(FirmwareGdb.BreakInspectStepAndContinueToTheEnd PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "gdb-multiarch or the rv32 image missing: FirmwareGdb is skipped (scripts/deps installs gdb-multiarch)")
+endif()
