@@ -113,3 +113,13 @@ if(LENSVP_GDB AND LENSVP_FW_ELF)
 else()
   message(STATUS "gdb-multiarch or the rv32 image missing: FirmwareGdb is skipped (scripts/deps installs gdb-multiarch)")
 endif()
+
+# The hart against Unicorn 2 (libunicorn-dev) on random straight-line rv32imc code.
+pkg_check_modules(UNICORN IMPORTED_TARGET unicorn)
+if(UNICORN_FOUND)
+  add_executable(rv32_unicorn_tests models/rv32_cpu/rv32_unicorn_diff_test.cpp)
+  target_link_libraries(rv32_unicorn_tests PRIVATE lensvp_rv32 PkgConfig::UNICORN GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(rv32_unicorn_tests DISCOVERY_TIMEOUT 60)
+else()
+  message(STATUS "libunicorn-dev not found: the rv32 differential test is skipped (scripts/deps installs it)")
+endif()
