@@ -7,3 +7,8 @@ set_target_properties(bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 add_executable(bench_resampler bench_resampler.cpp)
 target_link_libraries(bench_resampler PRIVATE lensvp_resampler_core benchmark::benchmark)
 set_target_properties(bench_resampler PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The RV32 core's speed inside SystemC on a register-only loop: build/bench_rv32 [SECONDS]
+add_executable(bench_rv32 bench_rv32.cpp)
+target_link_libraries(bench_rv32 PRIVATE lensvp_models)
+set_target_properties(bench_rv32 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
