@@ -1,0 +1,174 @@
+// The GDB remote-serial-protocol stub against a scripted client on a real socket (what
+// gdb-multiarch sends), without a simulation: packets, acks, registers, memory, breakpoints,
+// resume, Ctrl-C and the exit report.  The whole exchange is bounded in time.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "rv32_cpu/gdb_stub.h"
+
+using namespace lensvp::rv32;
+
+namespace {
+
+struct FakeHart : GdbTarget {
+  std::uint32_t x[33] = {};
+  std::map<std::uint32_t, std::uint8_t> mem;
+  std::set<std::uint32_t> bps;
+  FakeHart() {
+    for (unsigned i = 1; i < 32; ++i) x[i] = 0x01010101u * i;
+    x[32] = 0x1f4;
+    for (std::uint32_t a = 0x1000; a < 0x1010; ++a) mem[a] = static_cast<std::uint8_t>(a);
+  }
+  bool read_register(unsigned n, std::uint32_t& v) override {
+    if (n > 32) return false;
+    v = x[n];
+    return true;
+  }
+  bool write_register(unsigned n, std::uint32_t v) override {
+    if (n > 32) return false;
+    x[n] = v;
+    return true;
+  }
+  std::size_t read_memory(std::uint32_t addr, std::uint8_t* out, std::size_t len) override {
+    std::size_t n = 0;
+    for (; n < len && mem.count(addr + n); ++n) out[n] = mem[addr + n];
+    return n;
+  }
+  std::size_t write_memory(std::uint32_t addr, const std::uint8_t* in, std::size_t len) override {
+    for (std::size_t n = 0; n < len; ++n) mem[addr + n] = in[n];
+    return len;
+  }
+  void set_breakpoint(std::uint32_t addr, bool on) override {
+    if (on) bps.insert(addr); else bps.erase(addr);
+  }
+};
+
+struct Client {
+  int fd = -1;
+  explicit Client(int port) {
+    fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    timeval tv{10, 0};  // no read may hang the test
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  }
+  ~Client() { ::close(fd); }
+  void send_raw(const std::string& s) { ASSERT_EQ(::send(fd, s.data(), s.size(), 0), static_cast<ssize_t>(s.size())); }
+  void send(const std::string& body) {
+    unsigned sum = 0;
+    for (char c : body) sum += static_cast<unsigned char>(c);
+    char cs[3];
+    std::snprintf(cs, sizeof cs, "%02x", sum & 0xFF);
+    send_raw("$" + body + "#" + cs);
+  }
+  char byte() {
+    char c = 0;
+    return ::recv(fd, &c, 1, 0) == 1 ? c : '\0';
+  }
+  // The next packet's body (acks before it are skipped); acknowledges it.
+  std::string reply() {
+    char c;
+    while ((c = byte()) != '$')
+      if (c == '\0') return "<timeout>";
+    std::string body;
+    while ((c = byte()) != '#') {
+      if (c == '\0') return "<timeout>";
+      body += c;
+    }
+    byte();
+    byte();
+    send_raw("+");
+    return body;
+  }
+  std::string ask(const std::string& body) {
+    send(body);
+    return reply();
+  }
+};
+
+}  // namespace
+
+TEST(GdbStub, ServesRegistersMemoryBreakpointsResumeAndCtrlC) {
+  GdbStub stub(0);
+  ASSERT_GT(stub.port(), 0);
+  FakeHart hart;
+  GdbStub::Resume first{}, second{};
+  bool interrupted = false;
+  std::thread server([&] {
+    stub.wait_for_client();
+    first = stub.stopped(hart, GdbStub::kSigtrap);
+    // "Running": poll for Ctrl-C, as the CPU does at each quantum (bounded: 10 s).
+    for (int k = 0; k < 10000 && !interrupted; ++k) {
+      interrupted = stub.interrupt_requested();
+      if (!interrupted) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    second = stub.stopped(hart, GdbStub::kSigint);
+    stub.exited(0);
+  });
+  {
+    Client c(stub.port());
+    const std::string sup = c.ask("qSupported:multiprocess+;swbreak+;xmlRegisters=i386");
+    EXPECT_NE(sup.find("qXfer:features:read+"), std::string::npos) << sup;
+    const std::string xml = c.ask("qXfer:features:read:target.xml:0,fff");
+    EXPECT_EQ(xml.substr(0, 6), "l<?xml") << xml.substr(0, 40);
+    EXPECT_NE(xml.find("<architecture>riscv:rv32</architecture>"), std::string::npos);
+    EXPECT_NE(xml.find("org.gnu.gdb.riscv.cpu"), std::string::npos);
+    EXPECT_EQ(c.ask("?"), "S05");
+    const std::string g = c.ask("g");
+    ASSERT_EQ(g.size(), 33u * 8);
+    EXPECT_EQ(g.substr(0, 8), "00000000");
+    EXPECT_EQ(g.substr(8, 8), "01010101");
+    EXPECT_EQ(g.substr(32 * 8), "f4010000") << "pc, little-endian";
+    EXPECT_EQ(c.ask("p20"), "f4010000");
+    EXPECT_EQ(c.ask("P5=78563412"), "OK");
+    EXPECT_EQ(hart.x[5], 0x12345678u);
+    EXPECT_EQ(c.ask("m1000,4"), "00010203");
+    EXPECT_EQ(c.ask("M1002,2:abcd"), "OK");
+    EXPECT_EQ(c.ask("m1000,4"), "0001abcd");
+    EXPECT_EQ(c.ask("m9000,4"), "E14") << "nothing there";
+    EXPECT_EQ(c.ask("Z0,1f8,2"), "OK");
+    EXPECT_EQ(hart.bps.count(0x1f8), 1u);
+    EXPECT_EQ(c.ask("z0,1f8,2"), "OK");
+    EXPECT_EQ(hart.bps.count(0x1f8), 0u);
+    EXPECT_EQ(c.ask("Z2,1000,4"), "") << "watchpoints: unsupported";
+    EXPECT_EQ(c.ask("vMustReplyEmpty"), "");
+    c.send("c");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    c.send_raw(std::string(1, '\x03'));
+    EXPECT_EQ(c.reply(), "S02") << "Ctrl-C stops with SIGINT";
+    c.send("k");
+    EXPECT_EQ(c.byte(), '+');
+  }
+  server.join();
+  EXPECT_EQ(first, GdbStub::Resume::run);
+  EXPECT_TRUE(interrupted);
+  EXPECT_EQ(second, GdbStub::Resume::kill);
+}
+
+TEST(GdbStub, ABusyPortIsRefusedWithAClearMessage) {
+  GdbStub a(0);
+  try {
+    GdbStub b(a.port());
+    FAIL() << "bound a port in use";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot listen on 127.0.0.1:" + std::to_string(a.port())), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(GdbStub(70000), std::invalid_argument);
+}
