@@ -60,6 +60,9 @@ lensvp_add_sc_test(firmware_tests PARAM_NAMES SOURCES firmware/firmware_platform
 target_compile_definitions(firmware_tests PRIVATE LENSVP_FW_ELF="${LENSVP_FW_ELF}")
 if(TARGET firmware_rv32)
   add_dependencies(firmware_tests firmware_rv32)
+  add_test(NAME FirmwareModes.SameBusTraceAndFramesForBootKeysAndFaults
+           COMMAND ${CMAKE_COMMAND} -DFW_TESTS=$<TARGET_FILE:firmware_tests> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_modes
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/modes_test.cmake)
 endif()
 add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
          COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli

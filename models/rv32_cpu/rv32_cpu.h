@@ -104,7 +104,7 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   std::unique_ptr<rv32::GdbStub> gdb_;
   enum class Mode { run, step, free } mode_ = Mode::run;  // free: no debugger (any more)
   bool dmi_ok_ = false, slept_ = false;
-  std::uint64_t sleep_cycles_ = 0, device_accesses_ = 0, traps_seen_ = 0;
+  std::uint64_t sleep_cycles_ = 0, device_accesses_ = 0;
   bool latency_open_ = false;
   sc_core::sc_time raised_at_, latency_worst_, latency_sum_;
   std::uint64_t latency_n_ = 0;

@@ -4,6 +4,7 @@
 // --gtest_filter=Mode/FirmwareBoot.<Test>/image).
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <map>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -57,9 +58,21 @@ struct Sim {
   std::vector<int> latched_frame;
 };
 
+// This test's name as a file name: Mode_FirmwareKeys.Test_image.
+std::string record_name() {
+  const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string n = std::string(t->test_suite_name()) + "." + t->name();
+  for (char& ch : n)
+    if (ch == '/') ch = '_';
+  return n;
+}
+
 // Builds the board and simulates it to the end; r must outlive the run (it is recorded into).
-void run(const platform::Rc100Config& c, Sim& r) {
+// Every run leaves its bus trace (<test>.trace) and displayed frames' checksums (<test>.frames)
+// for FirmwareModes.* (modes_test.cmake), which compares the image's with the host's.
+void run(platform::Rc100Config c, Sim& r) {
   sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+  if (c.trace_bus.empty()) c.trace_bus = record_name() + ".trace";
   r.board = std::make_unique<platform::Rc100>("rc100", c);
   auto& b = *r.board;
   tlm::tlm_global_quantum::instance().set(b.vga.line_period());
@@ -70,6 +83,9 @@ void run(const platform::Rc100Config& c, Sim& r) {
     r.latched_frame.push_back(int(b.regs.peek(LENSVP_REG_OUT_FRAMES)));
   };
   sc_core::sc_start();
+  b.trace_file->flush();
+  std::ofstream frames(record_name() + ".frames");
+  for (const auto& f : b.dac.frames()) frames << f.frame << " " << f.source_frame << " " << std::hex << f.checksum << std::dec << "\n";
 }
 
 // Checksum of the core's correction of input frame `src` with k (Q16.16).
@@ -249,11 +265,10 @@ TEST_P(FirmwareFaults, EnableBeforeLutIsCaughtNotSilentlyWrong) {
 
 TEST_P(FirmwareTrace, BusTraceLogsEveryAccessWithItsTime) {
   auto c = config(GetParam(), 1);
-  c.trace_bus = "firmware_trace_test.log";
+  c.trace_bus = record_name() + ".log";
   Sim r;
   run(c, r);
-  r.board->trace_file->flush();
-  std::ifstream in("firmware_trace_test.log");
+  std::ifstream in(record_name() + ".log");
   std::string line;
   std::size_t n = 0;
   std::getline(in, line);
