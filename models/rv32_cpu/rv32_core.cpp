@@ -44,7 +44,7 @@ Core::Decoded decode32(std::uint32_t in) {
   const unsigned rd = bits(in, 11, 7), rs1 = bits(in, 19, 15), rs2 = bits(in, 24, 20);
   const unsigned f3 = bits(in, 14, 12), f7 = bits(in, 31, 25);
   const std::int32_t imm_i = static_cast<std::int32_t>(in) >> 20;
-  const std::int32_t imm_s = (static_cast<std::int32_t>(in) >> 25 << 5) | static_cast<std::int32_t>(bits(in, 11, 7));
+  const std::int32_t imm_s = sext((bits(in, 31, 25) << 5) | bits(in, 11, 7), 12);
   const std::int32_t imm_b =
       sext((bits(in, 31, 31) << 12) | (bits(in, 7, 7) << 11) | (bits(in, 30, 25) << 5) | (bits(in, 11, 8) << 1), 13);
   const std::int32_t imm_u = static_cast<std::int32_t>(in & 0xFFFFF000u);
