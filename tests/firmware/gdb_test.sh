@@ -53,4 +53,11 @@ grep -q '^k=22938 keys=1$' gdb.out || fail "the key press's K write (0.3 + 0.05)
 grep -q '^mcause=0x8000000b$' gdb.out || fail "the key was not served from the external interrupt"
 grep -q 'exited normally' gdb.out || fail "the run did not end under gdb"
 grep -q '"k_final": *0.350006' s.json || fail "stats: $(cat s.json)"
+# The displayed frames under gdb are those of the same run without it, and the key changed them.
+timeout 120 "$lensvp" run --firmware "$elf" --frames 4 --keys keys.txt --stats plain.json --quiet
+printf '# no key\n' > nokey.txt
+timeout 120 "$lensvp" run --firmware "$elf" --frames 4 --keys nokey.txt --stats nokey.json --quiet
+sums() { tr -d ' \n' < "$1" | grep -o '"output_checksums":\[[^]]*\]'; }
+[ -n "$(sums s.json)" ] && [ "$(sums s.json)" = "$(sums plain.json)" ] || fail "gdb changed the displayed frames"
+[ "$(sums s.json)" != "$(sums nokey.json)" ] || fail "the key press did not change the displayed frames"
 echo "gdb session OK (port $port)"
