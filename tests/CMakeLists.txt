@@ -104,6 +104,13 @@ add_test(NAME cli.hd720 COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> 
 add_executable(rv32_core_tests models/rv32_cpu/rv32_core_test.cpp)
 target_link_libraries(rv32_core_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
 gtest_discover_tests(rv32_core_tests DISCOVERY_TIMEOUT 60)
+add_executable(elf_image_tests models/rv32_cpu/elf_image_test.cpp)
+target_link_libraries(elf_image_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
+target_compile_definitions(elf_image_tests PRIVATE LENSVP_FW_ELF="${LENSVP_FW_ELF}")
+if(TARGET firmware_rv32)
+  add_dependencies(elf_image_tests firmware_rv32)
+endif()
+gtest_discover_tests(elf_image_tests DISCOVERY_TIMEOUT 60)
 lensvp_add_sc_test(rv32_cpu_tests SOURCES models/rv32_cpu/rv32_cpu_test.cpp LIBS lensvp_models)
 
 # The GDB stub driven by gdb-multiarch (when both it and the rv32 image are there).
