@@ -13,7 +13,7 @@ printf '30 +\n' > keys.txt
 timeout 120 "$lensvp" run --firmware "$elf" --frames 4 --keys keys.txt --gdb 0 --stats s.json --quiet 2> lensvp.err &
 pid=$!
 port=""
-for _ in $(seq 200); do
+for _ in $(seq 600); do  # up to 60 s (sanitizer builds start slowly)
   port=$(grep -o '127\.0\.0\.1:[0-9]*' lensvp.err 2>/dev/null | head -1 | cut -d: -f2 || true)
   [ -n "$port" ] && break
   sleep 0.1
