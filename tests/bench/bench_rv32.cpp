@@ -3,6 +3,7 @@
 // the RC100's CPU clock (50 MHz) and quantum (one VGA line, 31.78 us).  Prints simulated
 // instructions per wall second.   build/bench_rv32 [SIMULATED_SECONDS]
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -66,11 +67,13 @@ int sc_main(int argc, char* argv[]) {
       ((ub >> 11) & 1) << 7 | 0x63);
 
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   sc_core::sc_start(sc_core::sc_time(seconds, sc_core::SC_SEC));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_s = double(std::clock() - c0) / CLOCKS_PER_SEC;  // the same on a loaded machine
   const double n = double(cpu.instructions());
   std::printf("rv32 register loop: %.0f instructions in %.3f s simulated, %.3f s wall: %.1f M instructions/s "
-              "(%.2fx real time at %.0f MHz, CPI %.2f)\n",
-              n, seconds, wall, n / wall / 1e6, seconds / wall, cpu_clock.mhz, double(cpu.cycles()) / n);
+              "(%.1f per CPU second; %.2fx real time at %.0f MHz, CPI %.2f)\n",
+              n, seconds, wall, n / wall / 1e6, n / cpu_s / 1e6, seconds / wall, cpu_clock.mhz, double(cpu.cycles()) / n);
   return 0;
 }
