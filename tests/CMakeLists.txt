@@ -14,11 +14,16 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 # (an object library: libsystemc's main() needs sc_main linked in, not left in an archive)
 add_library(sc_gtest_main OBJECT support/sc_gtest_main.cpp)
 target_link_libraries(sc_gtest_main PUBLIC GTest::gtest PkgConfig::SYSTEMC)
+# PARAM_NAMES: parameterised tests are named by their parameter's name only (no value suffix).
 function(lensvp_add_sc_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "PARAM_NAMES" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE sc_gtest_main ${T_LIBS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(T_PARAM_NAMES)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # The command-line tool, driven as a user would.
@@ -57,11 +62,19 @@ lensvp_add_sc_test(output_fifo_tests SOURCES models/output_fifo/output_fifo_test
 add_executable(firmware_unit_tests firmware/firmware_unit_test.cpp)
 target_link_libraries(firmware_unit_tests PRIVATE lensvp_core lensvp_fw GTest::gtest GTest::gtest_main)
 gtest_discover_tests(firmware_unit_tests DISCOVERY_TIMEOUT 60)
-lensvp_add_sc_test(firmware_tests SOURCES firmware/firmware_platform_test.cpp LIBS lensvp_rc100)
+lensvp_add_sc_test(firmware_tests PARAM_NAMES SOURCES firmware/firmware_platform_test.cpp LIBS lensvp_rc100)
+target_compile_definitions(firmware_tests PRIVATE LENSVP_FW_ELF="${LENSVP_FW_ELF}")
+if(TARGET firmware_rv32)
+  add_dependencies(firmware_tests firmware_rv32)
+  add_test(NAME FirmwareModes.SameBusTraceAndFramesForBootKeysAndFaults
+           COMMAND ${CMAKE_COMMAND} -DFW_TESTS=$<TARGET_FILE:firmware_tests> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_modes
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/modes_test.cmake)
+endif()
 add_test(NAME cli.run_report COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_run_report
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_report_test.cmake)
 add_test(NAME FirmwareCli.RunWithKeysTraceAndStats
          COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware_cli
+                 -DRV32_CC=${LENSVP_RV32_CC}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_cli_test.cmake)
 
 # Calibration (models/calib): chessboards, straightness, the fit of k, OpenCV camera files.
@@ -105,3 +118,40 @@ foreach(t errors sweep search cluster papers report)
   add_test(NAME study.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study/study_test.py
            $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/study_${t} ${t})
 endforeach()
+
+# The RV32IMC core (models/rv32_cpu): the hart alone (plain C++), then the SystemC CPU on a bus.
+add_executable(rv32_core_tests models/rv32_cpu/rv32_core_test.cpp)
+target_link_libraries(rv32_core_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
+gtest_discover_tests(rv32_core_tests DISCOVERY_TIMEOUT 60)
+add_executable(elf_image_tests models/rv32_cpu/elf_image_test.cpp)
+target_link_libraries(elf_image_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
+target_compile_definitions(elf_image_tests PRIVATE LENSVP_FW_ELF="${LENSVP_FW_ELF}")
+if(TARGET firmware_rv32)
+  add_dependencies(elf_image_tests firmware_rv32)
+endif()
+gtest_discover_tests(elf_image_tests DISCOVERY_TIMEOUT 60)
+lensvp_add_sc_test(rv32_cpu_tests SOURCES models/rv32_cpu/rv32_cpu_test.cpp LIBS lensvp_models)
+
+# The GDB stub driven by gdb-multiarch (when both it and the rv32 image are there).
+find_program(LENSVP_GDB gdb-multiarch)
+if(LENSVP_GDB AND LENSVP_FW_ELF)
+  add_test(NAME FirmwareGdb.BreakInspectStepAndContinueToTheEnd
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/firmware/gdb_test.sh $<TARGET_FILE:lensvp> ${LENSVP_FW_ELF}
+                   ${CMAKE_CURRENT_BINARY_DIR}/firmware_gdb)
+  set_tests_properties(FirmwareGdb.BreakInspectStepAndContinueToTheEnd PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "gdb-multiarch or the rv32 image missing: FirmwareGdb is skipped (scripts/deps installs gdb-multiarch)")
+endif()
+
+# The hart against Unicorn 2 (libunicorn-dev) on random straight-line rv32imc code.
+pkg_check_modules(UNICORN IMPORTED_TARGET unicorn)
+if(UNICORN_FOUND)
+  add_executable(rv32_unicorn_tests models/rv32_cpu/rv32_unicorn_diff_test.cpp)
+  target_link_libraries(rv32_unicorn_tests PRIVATE lensvp_rv32 PkgConfig::UNICORN GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(rv32_unicorn_tests DISCOVERY_TIMEOUT 60)
+else()
+  message(STATUS "libunicorn-dev not found: the rv32 differential test is skipped (scripts/deps installs it)")
+endif()
+add_executable(gdb_stub_tests models/rv32_cpu/gdb_stub_test.cpp)
+target_link_libraries(gdb_stub_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
+gtest_discover_tests(gdb_stub_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
