@@ -183,7 +183,7 @@ parts:
     search: {clock_mhz: {grid: 25.175, low: 25.175, high: 201.4}}
   - name: refused
     platform: rc100
-    options: {frames: 3, interp: cache1}
+    options: {frames: 3, interp: cache1, output_fifo: 256}
     axes: {k: [0.3]}
     search: {clock_mhz: {low: 0.5, high: 30, tolerance: 1.0}}
 """)
@@ -206,7 +206,8 @@ parts:
           float(four["required_clock_mhz"]) > float(four["min_clock_mhz"]) - 25.175, "four: required within one step")
     check(int(four["underruns_below"]) > 0 and int(four["underruns_above"]) == 0, "four: confirmed")
     check(float(c1["min_clock_mhz"]) == 25.175, f"cache1 keeps up at the pixel clock: {c1['min_clock_mhz']}")
-    # A clock the board refuses (exit 2: here below --clock-mhz's range) is "not valid", not a failure.
+    # A clock the board refuses (exit 2: here below --clock-mhz's range) is "not valid", not a failure
+    # (through an output FIFO, so that the clocks between are not refused as well).
     ref = rows["refused"]
     with open(os.path.join(out, "points", ref["point"], "point.json")) as f:
         probes = json.load(f)["search"]["probes"]
