@@ -132,18 +132,24 @@ class Report:
                  "Line: the model's required_clock_mhz; dots: the searched lowest clock without underruns "
                  "(bisection; confirmed above and below). Dotted: the 25.175 MHz VGA pixel clock.")
 
+    def marked_bars(self, rows, value, value_label, mark, mark_label, mark_style, xlabel, title):
+        # One bar a design, with a mark on each (what it needs, or what the display asks).
+        fig, ax = plt.subplots(figsize=(7, 0.5 + 0.45 * len(rows)))
+        names = [self.label(r) for r in rows]
+        ax.barh(names, [num(r[value]) for r in rows], color="#4c72b0", label=value_label)
+        ax.plot([num(r.get(mark)) for r in rows], names, mark_style, ms=17, mew=2, label=mark_label)
+        ax.invert_yaxis()
+        ax.set_xlabel(xlabel)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=2, frameon=False)
+        ax.set_title(title)
+        return fig
+
     def min_clock(self):
         rows = [r for r in self.ok if num(r.get("min_clock_mhz")) is not None]
         if not rows or ("k" in self.axes and self.varying(rows, "k")):
             return
-        fig, ax = plt.subplots(figsize=(7, 0.5 + 0.45 * len(rows)))
-        names = [self.label(r) for r in rows]
-        ax.barh(names, [num(r["min_clock_mhz"]) for r in rows], color="#4c72b0", label="searched min clock")
-        ax.plot([num(r.get("required_clock_mhz")) for r in rows], names, "k|", ms=18, mew=2, label="required_clock_mhz")
-        ax.invert_yaxis()
-        ax.set_xlabel("MHz")
-        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=2, frameon=False)
-        ax.set_title("Lowest core clock without underruns")
+        fig = self.marked_bars(rows, "min_clock_mhz", "searched min clock", "required_clock_mhz", "required_clock_mhz",
+                               "k|", "MHz", "Lowest core clock without underruns")
         self.add("Minimum clock per design", png(fig),
                  self.table(rows, ["part"] + self.axes + ["min_clock_mhz", "search_tolerance_mhz", "clock_above_mhz", "underruns_above",
                                                            "clock_below_mhz", "underruns_below", "required_clock_mhz"]))
@@ -181,14 +187,8 @@ class Report:
         rows = [r for r in self.ok if num(r.get("output_fps")) is not None]
         if not rows or ("clock_mhz" in self.axes and self.varying(rows, "clock_mhz")):
             return
-        fig, ax = plt.subplots(figsize=(7, 0.5 + 0.4 * len(rows)))
-        names = [self.label(r) for r in rows]
-        ax.barh(names, [num(r["output_fps"]) for r in rows], color="#4c72b0", label="output fps (no underrun)")
-        ax.plot([num(r.get("dac_fps")) for r in rows], names, "r|", ms=16, mew=2, label="display rate")
-        ax.invert_yaxis()
-        ax.set_xlabel("frames per second")
-        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=2, frameon=False)
-        ax.set_title("Frames displayed without underrun")
+        fig = self.marked_bars(rows, "output_fps", "output fps (no underrun)", "dac_fps", "display rate", "r|",
+                               "frames per second", "Frames displayed without underrun")
         self.add("Output frame rate per design", png(fig),
                  self.table(rows, ["part"] + self.axes + ["clock_mhz", "output_fps", "dac_fps", "underruns", "required_clock_mhz"]),
                  "Red: the display's frame rate; a design holds it when its bar reaches the mark.")

@@ -150,6 +150,20 @@ struct Bench {
   }
 };
 
+// Runs two frames; both must be the core's picture with no underrun.
+void expect_two_frames_of_the_core_on_time(Bench& tb, core::InterpVariant v) {
+  tb.scan.body = [&](Initiator& i) {
+    for (int f = 0; f < 2; ++f) tb.frame(i, f);
+  };
+  sc_core::sc_start();
+  ASSERT_EQ(tb.dac.frames().size(), 2u);
+  const std::uint64_t want = tb.expected(v);
+  for (const auto& f : tb.dac.frames()) {
+    EXPECT_EQ(f.underruns, 0u) << "frame " << f.frame;
+    EXPECT_EQ(f.checksum, want);
+  }
+}
+
 TEST(InterpolationUnit, OneRowCacheMatchesTheCoreWithOneFrameStoreReadPerPixel) {
   Bench tb(core::InterpVariant::cache1);
   tb.scan.body = [&](Initiator& i) {
@@ -215,16 +229,7 @@ TEST(InterpolationUnit, FourReadsPerPixelUnderrunAtThePixelClock) {
 
 TEST(InterpolationUnit, FourReadsPerPixelKeepUpAtFourClocksAPixel) {
   Bench tb(core::InterpVariant::four, 4 * 25.175);
-  tb.scan.body = [&](Initiator& i) {
-    for (int f = 0; f < 2; ++f) tb.frame(i, f);
-  };
-  sc_core::sc_start();
-  ASSERT_EQ(tb.dac.frames().size(), 2u);
-  const std::uint64_t want = tb.expected(core::InterpVariant::four);
-  for (const auto& f : tb.dac.frames()) {
-    EXPECT_EQ(f.underruns, 0u) << "frame " << f.frame;
-    EXPECT_EQ(f.checksum, want);
-  }
+  expect_two_frames_of_the_core_on_time(tb, core::InterpVariant::four);
   EXPECT_DOUBLE_EQ(tb.interp.required_clock_mhz(), 4 * 25.175);
 }
 
@@ -233,16 +238,7 @@ TEST(InterpolationUnit, FourReadsThroughAFifoKeepUpAboveTheirRequiredClock) {
   // 4 x 640/800 x 25.175 = 80.6 MHz (the FIFO filled in vertical blanking gives a little back),
   // far below the 100.7 MHz of lock-step.
   Bench tb(core::InterpVariant::four, 90.0, 256);
-  tb.scan.body = [&](Initiator& i) {
-    for (int f = 0; f < 2; ++f) tb.frame(i, f);
-  };
-  sc_core::sc_start();
-  ASSERT_EQ(tb.dac.frames().size(), 2u);
-  const std::uint64_t want = tb.expected(core::InterpVariant::four);
-  for (const auto& f : tb.dac.frames()) {
-    EXPECT_EQ(f.underruns, 0u) << "frame " << f.frame;
-    EXPECT_EQ(f.checksum, want);
-  }
+  expect_two_frames_of_the_core_on_time(tb, core::InterpVariant::four);
   const double need = tb.interp.required_clock_mhz();
   EXPECT_GT(need, 80.0);
   EXPECT_LT(need, 90.0);
