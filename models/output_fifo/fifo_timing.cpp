@@ -46,9 +46,12 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
     ready_ps[x] = ready;
     const double shown = row_shown + double(x) * raster_.pixel_ps;
     read_at[p & mask] = shown > ready ? shown : ready;
-    // Occupancy when p goes in: written and not yet read.
-    while (rd < p && read_at[rd & mask] <= write) ++rd;
-    fill = std::max(fill, int(p + 1 - rd));
+    // Occupancy when p goes in: written and not yet read (once it has been full, the most it
+    // held is known: the depth).
+    if (fill < depth_) {
+      while (rd < p && read_at[rd & mask] <= write) ++rd;
+      fill = std::max(fill, int(p + 1 - rd));
+    }
   }
   read_ = rd;
   written_ = p;
