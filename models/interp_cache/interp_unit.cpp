@@ -175,8 +175,6 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
       interp_->begin_frame();
       interp_->prime(coords, w, reader);
       start = free_at_ = earliest;
-      max_frame_cycles_ = std::max(max_frame_cycles_, frame_cycles_);
-      frame_cycles_ = 0;
     } else {
       interp_->scanline(coords, w, pixels_.data(), reader);
     }
@@ -197,7 +195,6 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
     start += clk_.cycles(waited);
     busy_cycles_ += reads;
     wait_cycles_ += waited;
-    frame_cycles_ += cycles;
     if (!rams_.empty()) {
       const std::uint64_t cr = after.cache_reads - before.cache_reads, cw = after.cache_writes - before.cache_writes;
       for (auto& ram : rams_) ram->account(0, cr, 0), ram->account(1, 0, cw);

@@ -77,8 +77,6 @@ class InterpolationUnit : public sc_core::sc_module {
   double required_clock_mhz() const;
   std::uint64_t busy_cycles() const { return busy_cycles_; }
   std::uint64_t wait_cycles() const { return wait_cycles_; }
-  // (the frame in progress included: the last frame is never closed by a priming pass)
-  std::uint64_t max_frame_cycles() const { return std::max(max_frame_cycles_, frame_cycles_); }
 
  private:
   struct BankReader {
@@ -116,7 +114,7 @@ class InterpolationUnit : public sc_core::sc_module {
   mutable FrameDemand demand_;
   mutable std::vector<std::uint64_t> replayed_;
   mutable double fifo_required_mhz_ = 0;
-  std::uint64_t busy_cycles_ = 0, wait_cycles_ = 0, frame_cycles_ = 0, max_frame_cycles_ = 0;
+  std::uint64_t busy_cycles_ = 0, wait_cycles_ = 0;
 };
 
 }  // namespace lensvp::models

@@ -18,7 +18,6 @@ FifoTiming::FifoTiming(int depth, double write_clock_ps, DisplayRaster raster)
 
 void FifoTiming::begin_frame() {
   first_ = -1;
-  written_ = 0;
   read_ = 0;
 }
 
@@ -54,7 +53,6 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
     }
   }
   read_ = rd;
-  written_ = p;
   max_fill_ = fill;
   backpressure_ps_ += hold;
   return hold;

@@ -63,7 +63,6 @@ class FifoTiming {
   DisplayRaster raster_;
   std::vector<double> read_at_;  // ring (a power of two > depth): when pixel q is read or dropped
   std::int64_t first_ = -1;      // the frame's first pixel written (-1: none yet)
-  std::int64_t written_ = 0;     // pixels of the frame written so far
   std::int64_t read_ = 0;        // pixels read by the last write (occupancy tracking)
   int max_fill_ = 0;
   double backpressure_ps_ = 0;

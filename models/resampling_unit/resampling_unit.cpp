@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "output_fifo/output_fifo.h"
-#include "resampling_unit/row_schedule.h"
 
 namespace lensvp::models {
 
@@ -71,22 +70,30 @@ ResamplingUnit::ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapa
   SC_THREAD(scan);
 }
 
-double ResamplingUnit::required_clock_mhz() const {
-  if (required_mhz_ >= 0) return required_mhz_;
-  if (path_.lockstep()) return required_mhz_ = dp_.initiation_interval() * sink_.timing().pixel_clock.mhz;
+RowWork ResamplingUnit::row_work(const resampler::FineResampler& core, const UnitDatapath& dp, int buffer_lines) {
   RowWork w;
-  w.width = core_->width();
-  w.ii = dp_.initiation_interval();
-  w.latency = dp_.latency_clocks();
-  w.buffer_lines = buffer_.geometry().capacity();
-  for (int y = 0; y < core_->height(); ++y) w.input_rows.push_back(core_->input_rows(y));
-  const Hd720Timing& t = sink_.timing();
+  w.width = core.width();
+  w.ii = dp.initiation_interval();
+  w.latency = dp.latency_clocks();
+  w.buffer_lines = buffer_lines;
+  for (int y = 0; y < core.height(); ++y) w.input_rows.push_back(core.input_rows(y));
+  return w;
+}
+
+double ResamplingUnit::fifo_required_clock_mhz(const RowWork& w, int depth, const Hd720Timing& t) {
   const DisplayRaster raster = display_raster(t);
   const double frame_ps = t.frame_period().to_seconds() * 1e12;
   const double mhz = lowest_clock_mhz(
-      [&](double f) { return late_pixels_through_fifo(w, f, path_.fifo_depth, raster, frame_ps) == 0; }, 1.0, 4000.0,
+      [&](double f) { return late_pixels_through_fifo(w, f, depth, raster, frame_ps) == 0; }, 1.0, 4000.0,
       kRequiredClockTolerance);
-  return required_mhz_ = mhz > 0 ? mhz : std::numeric_limits<double>::infinity();
+  return mhz > 0 ? mhz : std::numeric_limits<double>::infinity();
+}
+
+double ResamplingUnit::required_clock_mhz() const {
+  if (required_mhz_ >= 0) return required_mhz_;
+  if (path_.lockstep()) return required_mhz_ = dp_.initiation_interval() * sink_.timing().pixel_clock.mhz;
+  return required_mhz_ = fifo_required_clock_mhz(row_work(*core_, dp_, buffer_.geometry().capacity()),
+                                                 path_.fifo_depth, sink_.timing());
 }
 
 sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {

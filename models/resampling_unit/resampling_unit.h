@@ -51,6 +51,7 @@
 #include "hd_sink/hd_sink.h"
 #include "line_buffer/line_buffer.h"
 #include "output_fifo/display_path.h"
+#include "resampling_unit/row_schedule.h"
 #include "resampler_core/fine_resampler.h"
 
 namespace lensvp::models {
@@ -113,6 +114,11 @@ class ResamplingUnit : public sc_core::sc_module {
   // rows and fills through the FIFO (row_schedule.h) to kRequiredClockTolerance.  Frame-store
   // port waits are not included.
   double required_clock_mhz() const;
+  // The work a frame gives this datapath with this core and a line buffer of `buffer_lines`
+  // rows, and the lowest clock that work holds through an output FIFO of `depth` pixels onto
+  // `t` (plain computations: usable before any board is built).
+  static RowWork row_work(const resampler::FineResampler& core, const UnitDatapath& dp, int buffer_lines);
+  static double fifo_required_clock_mhz(const RowWork& w, int depth, const Hd720Timing& t);
   // Busiest frame's unit cycles (rows + waits for the fill), the frame in progress included.
   std::uint64_t max_frame_cycles() const { return std::max(max_frame_cycles_, frame_cycles_); }
   std::uint64_t fill_wait_cycles() const { return fill_wait_cycles_; }

@@ -24,13 +24,7 @@ platform::Hd720Config config(int frames, int fps, double clock = 105.0, int fifo
 
 // The unit's work over a frame, for replaying it through an output FIFO (row_schedule.h).
 models::RowWork row_work(const platform::Hd720& b) {
-  models::RowWork w;
-  w.width = b.core->width();
-  w.ii = b.unit.datapath().initiation_interval();
-  w.latency = b.unit.datapath().latency_clocks();
-  w.buffer_lines = b.line_buffer.geometry().capacity();
-  for (int y = 0; y < b.core->height(); ++y) w.input_rows.push_back(b.core->input_rows(y));
-  return w;
+  return models::ResamplingUnit::row_work(*b.core, b.unit.datapath(), b.line_buffer.geometry().capacity());
 }
 
 std::uint64_t late_at(const platform::Hd720& b, const models::Hd720Timing& t, double mhz, int depth) {
@@ -135,21 +129,10 @@ double required_by_replay(const platform::Hd720Config& c) {
   resampler::ResamplerConfig rc;
   rc.line_buffer_lines = c.line_buffer_lines;
   const resampler::FineResampler core(platform::hd720_mesh(c), resampler::make_fir_bank(c.taps, c.phases, c.window), rc);
-  models::RowWork w;
-  w.width = core.width();
-  w.ii = 2;
-  w.latency = models::UnitDatapath{}.latency_clocks();
   models::LineBufferGeometry g;
   g.lines = c.line_buffer_lines;
-  w.buffer_lines = g.capacity();
-  for (int y = 0; y < core.height(); ++y) w.input_rows.push_back(core.input_rows(y));
-  const models::Hd720Timing t = models::hd720_timing(c.fps);
-  return models::lowest_clock_mhz(
-      [&](double f) {
-        return models::late_pixels_through_fifo(w, f, c.output_fifo, models::display_raster(t),
-                                                t.frame_period().to_seconds() * 1e12) == 0;
-      },
-      1.0, 4000.0, models::kRequiredClockTolerance);
+  const models::RowWork w = models::ResamplingUnit::row_work(core, models::UnitDatapath{}, g.capacity());
+  return models::ResamplingUnit::fifo_required_clock_mhz(w, c.output_fifo, models::hd720_timing(c.fps));
 }
 
 TEST(Hd720, NoUnderrunJustAboveTheRequiredClock) {
