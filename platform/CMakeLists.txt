@@ -1,20 +1,37 @@
+# The boards as elaborated, drawn (lensvp run --diagram).
+add_library(lensvp_diagram STATIC diagram/board_diagram.cpp)
+target_include_directories(lensvp_diagram PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lensvp_diagram PUBLIC lensvp_models)
+
 # The boards: what is instantiated and how it is wired.
 add_library(lensvp_rc100 STATIC rc100/rc100.cpp rc100/boot_master.cpp rc100/fw_cpu.cpp rc100/keyboard.cpp)
 target_include_directories(lensvp_rc100 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lensvp_rc100 PUBLIC lensvp_models lensvp_fw)
+target_link_libraries(lensvp_rc100 PUBLIC lensvp_models lensvp_fw lensvp_diagram)
 
 add_library(lensvp_hd720 STATIC hd720/hd720.cpp)
 target_include_directories(lensvp_hd720 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lensvp_hd720 PUBLIC lensvp_resampling_unit)
+target_link_libraries(lensvp_hd720 PUBLIC lensvp_resampling_unit lensvp_diagram)
 
 # The simulator's entry point: the `lensvp` command.
 add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/cmd_run_hd720.cpp cli/run_common.cpp
-               cli/image_io.cpp cli/cmd_calibrate.cpp cli/calib_options.cpp cli/cmd_mesh.cpp cli/cmd_energy.cpp cli/cmd_study.cpp)
+               cli/image_io.cpp cli/cmd_calibrate.cpp cli/calib_options.cpp cli/cmd_mesh.cpp cli/cmd_energy.cpp cli/cmd_study.cpp
+               cli/version.cpp)
 target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp PRIVATE lensvp_rc100 lensvp_hd720 lensvp_calib lensvp_resampler_core CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(lensvp PRIVATE LENSVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(lensvp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# lensvp --version: the project's version and the git revision, looked up at every build.
+set(LENSVP_GIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/lensvp_git_revision.h)
+add_custom_target(lensvp_git_revision
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${LENSVP_GIT_HEADER}
+                          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/version.cmake
+                  BYPRODUCTS ${LENSVP_GIT_HEADER} COMMENT "" VERBATIM)
+add_dependencies(lensvp lensvp_git_revision)
+target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(lensvp PRIVATE LENSVP_VERSION="${PROJECT_VERSION}")
+target_link_libraries(lensvp PRIVATE Eigen3::Eigen)
 
 # `--firmware` without a file boots the rv32 image this build makes.
 target_compile_definitions(lensvp PRIVATE LENSVP_DEFAULT_FW_ELF="${LENSVP_FW_ELF}")

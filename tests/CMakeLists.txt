@@ -44,6 +44,15 @@ lensvp_add_sc_test(rc100_tests SOURCES platform/rc100_test.cpp LIBS lensvp_rc100
 # The display path (lock-step or output FIFO) of both boards against whole-board runs, each
 # point simulated in a child process.
 lensvp_add_sc_test(display_path_tests SOURCES platform/display_path_test.cpp LIBS lensvp_rc100 lensvp_hd720)
+# --diagram's walk of the elaborated boards.
+lensvp_add_sc_test(diagram_tests SOURCES platform/diagram_test.cpp LIBS lensvp_rc100 lensvp_hd720)
+target_compile_definitions(diagram_tests PRIVATE LENSVP_FW_ELF="${LENSVP_FW_ELF}")
+if(TARGET firmware_rv32)
+  add_dependencies(diagram_tests firmware_rv32)
+endif()
+# The diagrams README shows are the boards as elaborated today (scripts/figures remakes them).
+add_test(NAME cli.diagram COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_diagram
+         -DSRC=${PROJECT_SOURCE_DIR} -DFW_ELF=${LENSVP_FW_ELF} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/diagram_cli_test.cmake)
 
 # Shared test support (tests/support/*.h: the stimulus initiator) for every SystemC test.
 target_include_directories(sc_gtest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

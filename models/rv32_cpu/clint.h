@@ -32,6 +32,7 @@ class Clint : public sc_core::sc_module {
 
   std::uint64_t mtime_at(const sc_core::sc_time& t) const;
   std::uint64_t mtimecmp() const { return mtimecmp_; }
+  const Clock& timebase() const { return timebase_; }
 
  private:
   void b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);

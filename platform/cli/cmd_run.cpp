@@ -57,6 +57,8 @@ int run_rc100(const RunOptions& o) {
   if (o.gdb >= 0 && cfg.firmware_image.empty())
     throw UsageError("--gdb debugs the rv32 image: give it with --firmware [FILE.elf] (not --firmware host)");
   cfg.fw_boot_block = o.fw_config_given;
+  if (o.gdb >= 0 && !o.diagram.empty())
+    throw UsageError("--gdb and --diagram: --diagram draws the board without simulating, there is nothing to debug");
   cfg.gdb_port = o.gdb;
   cfg.cpu_mhz = o.cpu_mhz;
   cfg.k_step = o.k_step;
@@ -77,6 +79,7 @@ int run_rc100(const RunOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  if (write_board_diagram(o, *board, board->clock_domains())) return 0;
   // Temporal decoupling: one VGA line of lead at most.
   tlm::tlm_global_quantum::instance().set(board->vga.line_period());
   const double wall = simulate(o, board->pipeline.on_frame_done);
@@ -238,7 +241,10 @@ Runner add_run_command(CLI::App& app) {
                      ->capture_default_str();
   auto* window = cmd->add_option("--window", o->window, "hd720: FIR window: lanczos | hann | blackman")
                      ->check(CLI::IsMember({"lanczos", "hann", "blackman"}))->capture_default_str();
-  cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
+  cmd->add_option("--diagram", o->diagram,
+                  "write the board as elaborated (modules, socket bindings, address map, clocks, interrupt lines) "
+                  "to FILE.dot or FILE.svg (Graphviz), then stop without simulating");
+  cmd->add_flag("--force", o->force, "overwrite existing --stats / --out / --diagram files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar (and no model warnings unless --max-warnings)");
   cmd->add_option("--max-warnings", o->max_warnings, "print at most N model warnings such as underruns (default 10; 0 with --quiet)")
       ->check(CLI::Range(0, 1000000));

@@ -59,6 +59,7 @@ int run_hd720(const RunOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  if (write_board_diagram(o, *board, board->clock_domains())) return 0;
   // Temporal decoupling: one 720p line of lead at most.
   tlm::tlm_global_quantum::instance().set(board->video.line_period());
   const double wall = simulate(o, board->unit.on_frame_done);

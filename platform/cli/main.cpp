@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/version.h"
 
 // libsystemc prints its banner before sc_main runs unless this variable says DISABLE; a
 // command-line tool's stderr is for its own messages.  Set before main() (a user's own
@@ -27,6 +28,7 @@ int sc_main(int argc, char** argv) {
   sc_core::sc_report_handler::set_handler(report_to_stderr);
   CLI::App app{"lensvp - virtual platform of FPGA lens-distortion correction hardware"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", lensvp::cli::version_text(), "print the version, the git revision and the libraries', then exit");
   std::map<std::string, lensvp::cli::Runner> runners;
   runners["lut"] = lensvp::cli::add_lut_command(app);
   runners["correct"] = lensvp::cli::add_correct_command(app);

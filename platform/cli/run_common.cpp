@@ -5,12 +5,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <sstream>
 #include <iostream>
+#include <sstream>
+#include <stdexcept>
 #include <systemc>
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/version.h"
 
 namespace lensvp::cli {
 
@@ -45,7 +47,27 @@ std::string prepare_run_outputs(const RunOptions& o) {
   }
   if (!o.stats.empty() && !o.force && std::filesystem::exists(o.stats))
     throw UsageError("'" + o.stats + "' exists; pass --force to overwrite it");
+  if (!o.diagram.empty() && !o.force && std::filesystem::exists(o.diagram))
+    throw UsageError("'" + o.diagram + "' exists; pass --force to overwrite it");
   return o.out;
+}
+
+bool write_board_diagram(const RunOptions& o, const sc_core::sc_module& board,
+                         const std::vector<platform::ClockDomain>& clocks) {
+  if (o.diagram.empty()) return false;
+  sc_core::sc_start(sc_core::SC_ZERO_TIME);  // completes the bindings; no simulated time passes
+  const platform::BoardDiagram d = platform::draw_board(board, clocks);
+  if (!d.unresolved.empty())
+    throw std::runtime_error("--diagram: the target of " + d.unresolved.front() + " was not found among the board's sockets");
+  try {
+    platform::write_diagram(o.diagram, d.dot);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  if (!o.quiet)
+    std::cout << board.name() << ": " << d.modules.size() << " modules, " << d.edges.size() << " bindings -> "
+              << o.diagram << "\n";
+  return true;
 }
 
 double simulate(const RunOptions& o, std::function<void(int)>& on_frame_done) {
@@ -138,7 +160,9 @@ void write_stats(const RunOptions& o, const nlohmann::json& j) {
   if (o.stats.empty()) return;
   std::ofstream f(o.stats);
   if (!f) throw UsageError("cannot write '" + o.stats + "'");
-  f << j.dump(2) << "\n";
+  nlohmann::json with_version = j;
+  with_version["version"] = version_json();  // what produced the file
+  f << with_version.dump(2) << "\n";
 }
 
 }  // namespace lensvp::cli

@@ -9,6 +9,7 @@
 
 #include "cli/run_options.h"
 #include "common/display_frames.h"
+#include "diagram/board_diagram.h"
 #include "frame_store/frame_store.h"
 #include "output_fifo/display_path.h"
 #include "output_fifo/output_fifo.h"
@@ -48,6 +49,10 @@ double sustainable_fps(double frame_rate, double clock_mhz, double required_mhz,
 // --max-warnings: prints at most that many of the models' warnings (SC_REPORT_WARNING; default
 // 10, none with --quiet), and says how many it held back.
 void limit_warnings(const RunOptions& o);
+
+// --diagram FILE: when asked for, finishes elaborating the board (a zero-time start, nothing
+// simulated), writes its diagram and returns true; the run then ends there.
+bool write_board_diagram(const RunOptions& o, const sc_core::sc_module& board, const std::vector<platform::ClockDomain>& clocks);
 
 // --stats FILE, when asked for.
 void write_stats(const RunOptions& o, const nlohmann::json& j);

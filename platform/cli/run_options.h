@@ -30,6 +30,7 @@ struct RunOptions {
   int taps = 7, phases = 16;  // FIR bank
   std::string window = "lanczos";
   int output_fifo = -1;  // pixels between the unit and the display (-1: the board's default)
+  std::string diagram;   // --diagram FILE.dot|FILE.svg: draw the elaborated board instead of simulating
   bool k_given = false, clock_given = false;  // (the boards' defaults differ)
 };
 

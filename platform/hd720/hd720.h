@@ -19,6 +19,7 @@
 
 #include "block_ram/bram_geometry.h"
 #include "common/hd720_timing.h"
+#include "diagram/board_diagram.h"
 #include "frame_store/frame_store.h"
 #include "hd_sink/hd_sink.h"
 #include "hd_source/hd_source.h"
@@ -86,6 +87,12 @@ class Hd720 : public sc_core::sc_module {
   int fir_blocks() const { return bram().fir_bank; }
   int fifo_blocks() const { return fifo ? fifo->bram_blocks() : 0; }
   int bram_blocks_total() const { return bram().total() + fifo_blocks(); }
+  // Which clock drives which module, as wired above (for --diagram); the output FIFO crosses
+  // from the FPGA clock to the sample clock and is in neither.
+  std::vector<ClockDomain> clock_domains() const {
+    return {{fpga_clock.name, fpga_clock.mhz, {&frame_store, &line_buffer, &unit}},
+            {video.pixel_clock.name, video.pixel_clock.mhz, {&source, &sink}}};
+  }
 };
 
 }  // namespace lensvp::platform

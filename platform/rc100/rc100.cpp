@@ -197,6 +197,18 @@ void Rc100::load_image(const Rc100Config& c, std::ostream* trace) {
   if (c.gdb_port >= 0) rv32->attach_debugger(std::make_unique<rv32::GdbStub>(c.gdb_port));
 }
 
+std::vector<ClockDomain> Rc100::clock_domains() const {
+  std::vector<ClockDomain> d{
+      {core_clock.name, core_clock.mhz, {&regs, &lut_ram, &frame_store, &pipeline, &interp, cpu.get()}},
+      {decoder.timing().sample_clock.name, decoder.timing().sample_clock.mhz, {&decoder}},
+      {vga.pixel_clock.name, vga.pixel_clock.mhz, {&dac}}};
+  if (rv32) {
+    d.push_back({rv32->clock().name, rv32->clock().mhz, {rv32.get(), code_ram.get()}});
+    d.push_back({clint->timebase().name, clint->timebase().mhz, {clint.get()}});
+  }
+  return d;
+}
+
 FirmwareReport Rc100::firmware_report() const {
   FirmwareReport r;
   if (cpu) {

@@ -25,6 +25,7 @@
 #include "block_ram/block_ram.h"
 #include "common/tie_off.h"
 #include "control_regs/control_regs.h"
+#include "diagram/board_diagram.h"
 #include "distortion_pipeline/distortion_unit.h"
 #include "frame_store/frame_store.h"
 #include "interp_cache/interp_unit.h"
@@ -119,6 +120,9 @@ class Rc100 : public sc_core::sc_module {
 
   bool has_firmware() const { return cpu || rv32; }
   FirmwareReport firmware_report() const;
+  // Which clock drives which module, as wired above (for --diagram); the output FIFO, the
+  // bus, the boot master and the keyboard are in none.
+  std::vector<ClockDomain> clock_domains() const;
 
  private:
   void load_image(const Rc100Config& c, std::ostream* trace);

@@ -1,0 +1,237 @@
+#include "diagram/board_diagram.h"
+
+#include <cxxabi.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <typeinfo>
+
+#include <tlm>
+#include <tlm_utils/multi_socket_bases.h>
+
+#include "router/router.h"
+
+extern char** environ;
+
+namespace lensvp::platform {
+
+namespace {
+
+using FwIf = tlm::tlm_fw_transport_if<>;
+
+// The model's class, without namespaces or template arguments: "FrameStore", "VgaDac".
+std::string class_name(const sc_core::sc_object& o) {
+  int status = 0;
+  std::unique_ptr<char, void (*)(void*)> d(abi::__cxa_demangle(typeid(o).name(), nullptr, nullptr, &status), std::free);
+  std::string s = status == 0 && d ? d.get() : typeid(o).name();
+  if (auto t = s.find('<'); t != std::string::npos) s.resize(t);
+  if (auto c = s.rfind("::"); c != std::string::npos) s = s.substr(c + 2);
+  return s;
+}
+
+// The object an interface pointer stands for, whatever base it was reached through.
+template <class T>
+const void* identity(T* p) {
+  return dynamic_cast<const void*>(p);
+}
+
+std::string hex(std::uint64_t v) {
+  std::ostringstream s;
+  s << "0x" << std::hex << std::setw(8) << std::setfill('0') << v;
+  return s.str();
+}
+
+struct Walk {
+  std::vector<const sc_core::sc_module*> modules;
+  std::vector<const sc_core::sc_object*> initiators;  // TLM initiator sockets (single and multi)
+  std::map<const void*, const sc_core::sc_object*> target_of;  // interface -> target socket
+  std::vector<const sc_core::sc_port_base*> bool_ports;
+
+  void visit(const sc_core::sc_object* o) {
+    if (auto* m = dynamic_cast<const sc_core::sc_module*>(o)) modules.push_back(m);
+    if (auto* s = dynamic_cast<const tlm::tlm_base_socket_if*>(o)) {
+      const auto cat = s->get_socket_category();
+      if (cat & tlm::TLM_INITIATOR_SOCKET) {
+        initiators.push_back(o);
+      } else if (cat == tlm::TLM_MULTI_TARGET_SOCKET) {
+        auto* multi = dynamic_cast<tlm_utils::multi_target_base_if<>*>(const_cast<sc_core::sc_object*>(o));
+        if (multi)
+          for (auto* b : multi->get_binders()) target_of.emplace(identity(b), o);
+      } else if (cat == tlm::TLM_TARGET_SOCKET) {
+        auto* e = dynamic_cast<const sc_core::sc_export_base*>(o);
+        if (e && e->get_interface()) target_of.emplace(identity(e->get_interface()), o);
+      }
+    } else if (auto* p = dynamic_cast<const sc_core::sc_port_base*>(o)) {
+      if (dynamic_cast<const sc_core::sc_signal_in_if<bool>*>(p->get_interface())) bool_ports.push_back(p);
+    }
+    for (auto* c : o->get_child_objects()) visit(c);
+  }
+};
+
+// The interfaces an initiator socket is bound to, in bind order.
+std::vector<const void*> bound_interfaces(const sc_core::sc_object* socket) {
+  std::vector<const void*> out;
+  auto* mutable_socket = const_cast<sc_core::sc_object*>(socket);
+  if (auto* multi = dynamic_cast<tlm_utils::multi_init_base_if<>*>(mutable_socket)) {
+    for (auto* fw : multi->get_sockets()) out.push_back(identity(fw));
+  } else if (auto* port = dynamic_cast<sc_core::sc_port_b<FwIf>*>(mutable_socket)) {
+    for (int i = 0; i < port->size(); ++i) out.push_back(identity((*port)[i]));
+  }
+  return out;
+}
+
+const sc_core::sc_object* owner(const sc_core::sc_object* o) { return o->get_parent_object(); }
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+}  // namespace
+
+BoardDiagram draw_board(const sc_core::sc_module& board, const std::vector<ClockDomain>& clocks) {
+  Walk w;
+  for (auto* c : board.get_child_objects()) w.visit(c);
+  BoardDiagram d;
+  std::set<const sc_core::sc_object*> has_children;
+  for (auto* m : w.modules) {
+    d.modules.push_back(m->name());
+    if (m->get_parent_object() != &board) has_children.insert(m->get_parent_object());
+  }
+
+  // Bindings.
+  for (auto* init : w.initiators) {
+    const auto targets = bound_interfaces(init);
+    const auto* router = dynamic_cast<const models::Router*>(owner(init));
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      auto t = w.target_of.find(targets[i]);
+      if (t == w.target_of.end()) {
+        d.unresolved.push_back(init->name());
+        continue;
+      }
+      DiagramEdge e{owner(init)->name(), init->basename(), owner(t->second)->name(), t->second->basename(), ""};
+      e.label = e.from_socket + " -> " + e.to_socket;
+      if (router)
+        for (const auto& r : router->regions())
+          if (r.target_index == i) e.label += "\\n" + r.name + " " + hex(r.base) + "-" + hex(r.last());
+      d.edges.push_back(e);
+    }
+  }
+  // Bool signals: every writing port to every reading port.
+  std::map<const sc_core::sc_object*, std::pair<std::vector<const sc_core::sc_port_base*>, std::vector<const sc_core::sc_port_base*>>> lines;
+  std::vector<const sc_core::sc_object*> line_order;
+  for (auto* p : w.bool_ports) {
+    auto* sig = dynamic_cast<const sc_core::sc_object*>(p->get_interface());
+    if (!sig) continue;
+    if (!lines.count(sig)) line_order.push_back(sig);
+    const bool writes = dynamic_cast<const sc_core::sc_inout<bool>*>(p) != nullptr;
+    (writes ? lines[sig].first : lines[sig].second).push_back(p);
+  }
+  for (auto* sig : line_order)
+    for (auto* wp : lines[sig].first)
+      for (auto* rp : lines[sig].second) {
+        std::string label = sig->basename();
+        if (label != wp->basename() || label != rp->basename()) label += ": " + std::string(wp->basename()) + " -> " + rp->basename();
+        d.edges.push_back({owner(wp)->name(), wp->basename(), owner(rp)->name(), rp->basename(), label, true});
+      }
+
+  // Graphviz: clock domains as clusters, modules with modules inside as nested clusters.
+  std::map<const sc_core::sc_object*, std::size_t> domain_of;
+  for (std::size_t i = 0; i < clocks.size(); ++i)
+    for (auto* m : clocks[i].modules)
+      if (m) domain_of.emplace(m, i);
+  std::ostringstream g;
+  g << "// " << board.name() << " as elaborated: lensvp run --diagram (generated, do not edit)\n";
+  g << "digraph " << quoted(board.name()) << " {\n  rankdir=LR;\n  compound=true;\n  label=" << quoted(board.name())
+    << ";\n  labelloc=t;\n  node [shape=box, style=rounded, fontname=Helvetica, fontsize=11];\n"
+    << "  edge [fontname=Helvetica, fontsize=9];\n";
+  std::function<void(const sc_core::sc_module*, const std::string&)> emit = [&](const sc_core::sc_module* m,
+                                                                                 const std::string& indent) {
+    const std::string node = quoted(m->name());
+    const std::string label = quoted(std::string(m->basename()) + "\\n" + class_name(*m));
+    if (!has_children.count(m)) {
+      g << indent << node << " [label=" << label << "];\n";
+      return;
+    }
+    g << indent << "subgraph " << quoted(std::string("cluster_") + m->name()) << " {\n"
+      << indent << "  label=" << quoted(m->basename()) << ";\n  " << indent << "style=rounded;\n";
+    g << indent << "  " << node << " [label=" << label << "];\n";
+    for (auto* c : w.modules)
+      if (c->get_parent_object() == m) emit(c, indent + "  ");
+    g << indent << "}\n";
+  };
+  for (std::size_t i = 0; i < clocks.size(); ++i) {
+    std::ostringstream mhz;
+    mhz << clocks[i].mhz;
+    g << "  subgraph " << quoted("cluster_clock_" + clocks[i].name) << " {\n    label="
+      << quoted(clocks[i].name + " clock, " + mhz.str() + " MHz") << ";\n    style=dashed;\n    color=gray40;\n";
+    for (auto* m : w.modules)
+      if (m->get_parent_object() == &board) {
+        auto it = domain_of.find(m);
+        if (it != domain_of.end() && it->second == i) emit(m, "    ");
+      }
+    g << "  }\n";
+  }
+  for (auto* m : w.modules)
+    if (m->get_parent_object() == &board && !domain_of.count(m)) emit(m, "  ");
+  for (const auto& e : d.edges) {
+    g << "  " << quoted(e.from_module) << " -> " << quoted(e.to_module) << " [label=" << quoted(e.label);
+    if (e.signal) g << ", style=dashed, color=firebrick, fontcolor=firebrick";
+    g << "];\n";
+  }
+  g << "}\n";
+  d.dot = g.str();
+  return d;
+}
+
+void write_diagram(const std::string& path, const std::string& dot) {
+  auto ends_with = [&](const char* ext) {
+    const std::string e = ext;
+    return path.size() > e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
+  };
+  const bool svg = ends_with(".svg");
+  if (!svg && !ends_with(".dot"))
+    throw std::runtime_error("--diagram '" + path + "': give a file ending .dot (Graphviz source) or .svg (rendered)");
+  const std::string tmp = path + ".tmp";
+  const std::string src = svg ? path + ".dot.tmp" : tmp;
+  {
+    std::ofstream f(src, std::ios::binary | std::ios::trunc);
+    f << dot;
+    f.close();
+    if (!f) {
+      std::remove(src.c_str());
+      throw std::runtime_error("--diagram: cannot write '" + src + "'");
+    }
+  }
+  if (svg) {
+    std::vector<std::string> args{"dot", "-Tsvg", "-o", tmp, src};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    int status = -1;
+    const int spawned = posix_spawnp(&pid, "dot", nullptr, nullptr, argv.data(), environ);
+    if (spawned == 0) waitpid(pid, &status, 0);
+    std::remove(src.c_str());
+    if (spawned != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error(spawned != 0 ? "--diagram " + path +
+                                                  ": rendering SVG needs Graphviz's `dot` (apt-get install graphviz); "
+                                                  "or give a .dot file"
+                                            : "--diagram " + path + ": Graphviz's dot failed to render it");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("--diagram: cannot write '" + path + "'");
+  }
+}
+
+}  // namespace lensvp::platform
