@@ -50,6 +50,12 @@ target_compile_definitions(diagram_tests PRIVATE LENSVP_FW_ELF="${LENSVP_FW_ELF}
 if(TARGET firmware_rv32)
   add_dependencies(diagram_tests firmware_rv32)
 endif()
+# The reference documents against the program and the register header.
+add_test(NAME docs.cli_reference COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_test.py cli_reference
+         $<TARGET_FILE:lensvp> ${PROJECT_SOURCE_DIR}/platform/cli/README.md)
+add_test(NAME docs.register_map COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_test.py register_map
+         ${PROJECT_SOURCE_DIR}/sw/include/lensvp_regs.h ${PROJECT_SOURCE_DIR}/sw/README.md
+         ${PROJECT_SOURCE_DIR}/models/control_regs/README.md)
 # The diagrams README shows are the boards as elaborated today (scripts/figures remakes them).
 add_test(NAME cli.diagram COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_diagram
          -DSRC=${PROJECT_SOURCE_DIR} -DFW_ELF=${LENSVP_FW_ELF} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/diagram_cli_test.cmake)
