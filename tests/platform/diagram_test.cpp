@@ -27,6 +27,15 @@ const platform::DiagramEdge* edge_to(const platform::BoardDiagram& d, const std:
   return nullptr;
 }
 
+// The board's drawing once its bindings are complete (a zero-time start).
+template <class Board>
+platform::BoardDiagram drawn(const Board& board) {
+  sc_core::sc_start(sc_core::SC_ZERO_TIME);
+  platform::BoardDiagram d = platform::draw_board(board, board.clock_domains());
+  EXPECT_TRUE(d.unresolved.empty());
+  return d;
+}
+
 }  // namespace
 
 TEST(BoardDiagram, Rc100WithTheRv32FirmwareDrawsEveryBindingRegionAndInterruptLine) {
@@ -35,9 +44,7 @@ TEST(BoardDiagram, Rc100WithTheRv32FirmwareDrawsEveryBindingRegionAndInterruptLi
   cfg.firmware = true;
   cfg.firmware_image = LENSVP_FW_ELF;
   platform::Rc100 board("rc100", cfg);
-  sc_core::sc_start(sc_core::SC_ZERO_TIME);
-  const platform::BoardDiagram d = platform::draw_board(board, board.clock_domains());
-  EXPECT_TRUE(d.unresolved.empty());
+  const platform::BoardDiagram d = drawn(board);
   EXPECT_TRUE(has_edge(d, "rc100.decoder", "out", "rc100.frame_store", "write_port"));
   EXPECT_TRUE(has_edge(d, "rc100.interp", "frame_read", "rc100.frame_store", "read_port"));
   EXPECT_TRUE(has_edge(d, "rc100.pipeline", "coords_out", "rc100.interp", "coords_in"));
@@ -72,9 +79,7 @@ TEST(BoardDiagram, Rc100OutputFifoSitsBetweenTheInterpolatorAndTheDac) {
   cfg.output_fifo = 64;
   cfg.clock_mhz = 30;
   platform::Rc100 board("rc100", cfg);
-  sc_core::sc_start(sc_core::SC_ZERO_TIME);
-  const platform::BoardDiagram d = platform::draw_board(board, board.clock_domains());
-  EXPECT_TRUE(d.unresolved.empty());
+  const platform::BoardDiagram d = drawn(board);
   EXPECT_TRUE(has_edge(d, "rc100.interp", "pixels_out", "rc100.output_fifo", "in"));
   EXPECT_TRUE(has_edge(d, "rc100.output_fifo", "out", "rc100.dac", "in"));
   EXPECT_FALSE(has_edge(d, "rc100.interp", "pixels_out", "rc100.dac", "in"));
@@ -87,9 +92,7 @@ TEST(BoardDiagram, Hd720LockStepDrivesTheSinkDirectly) {
   cfg.output_fifo = 0;
   cfg.clock_mhz = 148.5;
   platform::Hd720 board("hd720", cfg);
-  sc_core::sc_start(sc_core::SC_ZERO_TIME);
-  const platform::BoardDiagram d = platform::draw_board(board, board.clock_domains());
-  EXPECT_TRUE(d.unresolved.empty());
+  const platform::BoardDiagram d = drawn(board);
   EXPECT_EQ(d.edges.size(), 5u);
   EXPECT_TRUE(has_edge(d, "hd720.source", "out", "hd720.frame_store", "write_port"));
   EXPECT_TRUE(has_edge(d, "hd720.unit", "fill", "hd720.line_buffer", "fill"));
