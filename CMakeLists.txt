@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(LENSVP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(LENSVP_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(LENSVP_TLM_CHECK "Insert the TLM-2.0 base-protocol checker (models/tlm_check) on every socket binding" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(LENSVP_SANITIZE)

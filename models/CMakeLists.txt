@@ -41,9 +41,12 @@ add_library(lensvp_models STATIC
   line_buffer/line_buffer.cpp
   rv32_cpu/rv32_cpu.cpp
   rv32_cpu/code_ram.cpp
-  rv32_cpu/clint.cpp)
+  rv32_cpu/clint.cpp
+  tlm_check/tlm_checker.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
 target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC)
+# Checked build: the boards bind every socket through a TlmChecker (tlm_check/bind_checked.h).
+target_compile_definitions(lensvp_models PUBLIC $<$<BOOL:${LENSVP_TLM_CHECK}>:LENSVP_TLM_CHECK=1>)
 
 # The fine-resampling unit (wraps the resampler core; used by the hd720 board).
 add_library(lensvp_resampling_unit STATIC resampling_unit/resampling_unit.cpp resampling_unit/bram_budget.cpp

@@ -155,3 +155,8 @@ endif()
 add_executable(gdb_stub_tests models/rv32_cpu/gdb_stub_test.cpp)
 target_link_libraries(gdb_stub_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
 gtest_discover_tests(gdb_stub_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# The TLM-2.0 base-protocol checker (models/tlm_check): each rule reported exactly when broken,
+# and every target of both boards keeping every rule (through a checker, hand-built payloads).
+lensvp_add_sc_test(tlm_check_tests SOURCES models/tlm_check/tlm_checker_test.cpp models/tlm_check/target_protocol_test.cpp
+                   LIBS lensvp_models)

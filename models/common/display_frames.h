@@ -13,6 +13,7 @@
 
 #include "common/late_pixels.h"
 #include "common/scanline.h"
+#include "common/scanline_target.h"
 
 namespace lensvp::models {
 
@@ -33,10 +34,11 @@ class DisplayFrames {
   // Row ext.row of frame ext.frame, `data` its width·channels bytes, `late` its late pixels.
   void show_row(const ScanlineExt& ext, const std::uint8_t* data, const LatePixels& late);
   // A scanline transaction on a raster (VgaTiming, Hd720Timing: pixel_time(f, y, x), pixel
-  // clock, h_active, v_active): checked (one row of pixels with a ScanlineExt, else a generic
-  // error), its late pixels found, shown.
+  // clock, h_active, v_active): checked (accept_scanline_write; then one row of pixels with a
+  // ScanlineExt, else a generic error), its late pixels found, shown.
   template <class Timing>
   void show_scanline(tlm::tlm_generic_payload& gp, const Timing& t) {
+    if (!accept_scanline_write(gp)) return;
     ScanlineExt* ext = nullptr;
     gp.get_extension(ext);
     const std::size_t bytes = std::size_t(t.h_active) * std::size_t(image_.channels());

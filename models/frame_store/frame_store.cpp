@@ -68,27 +68,43 @@ FrameStore::FrameStore(sc_core::sc_module_name name, int width, int height, int 
   read_port.register_transport_dbg(this, &FrameStore::transport_dbg);
 }
 
+// Where an address lands: bank and offset, or false past the banks (no narrowing: an
+// address at 2^52 is past the banks, not bank 0).
+bool FrameStore::locate(std::uint64_t addr, int& bank, std::uint64_t& off) const {
+  const std::uint64_t b = addr / stride_;
+  off = addr % stride_;
+  if (b > 1 || off >= banks_[0].data.size()) return false;
+  bank = int(b);
+  return true;
+}
+
 void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& delay) {
-  const std::uint64_t addr = gp.get_address();
-  const int bank = int(addr / stride_);
-  const std::uint64_t off = addr % stride_;
   const std::uint64_t len = gp.get_data_length();
-  if (bank > 1 || off + len > banks_[0].data.size()) {
+  int bank = 0;
+  std::uint64_t off = 0;
+  if (!locate(gp.get_address(), bank, off) || len > banks_[0].data.size() - off) {
     gp.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
     return;
   }
-  if (len == 0 || len % std::uint64_t(c_) || off % std::uint64_t(c_) || gp.get_byte_enable_ptr()) {
+  if (gp.get_byte_enable_ptr()) {  // the SRAM writes whole pixels
+    gp.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
+    return;
+  }
+  // Bursts of whole pixels at consecutive addresses (no streaming: the SRAM address counts).
+  if (len == 0 || len % std::uint64_t(c_) || off % std::uint64_t(c_) || gp.get_streaming_width() != len) {
     gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+    return;
+  }
+  if (gp.get_command() == tlm::TLM_IGNORE_COMMAND) {  // no access, no port cycles (booking: reserve())
+    gp.set_response_status(tlm::TLM_OK_RESPONSE);
     return;
   }
   Bank& b = banks_[std::size_t(bank)];
   const std::uint64_t pixels = len / std::uint64_t(c_);
   sc_time waited;
-  const sc_time start = sc_core::sc_time_stamp() + delay;
-  const sc_time end = b.port.reserve(who, start, pixels, &waited);
-  if (gp.get_command() == tlm::TLM_IGNORE_COMMAND) {
-    // Timing only: a DMI reader booking the port cycles of the reads it made.
-  } else if (gp.is_write()) {
+  const sc_time now = sc_core::sc_time_stamp();
+  const sc_time end = b.port.reserve(who, now + delay, pixels, &waited);  // end >= now + delay
+  if (gp.is_write()) {
     std::memcpy(b.data.data() + off, gp.get_data_ptr(), len);
     b.pixels_written += pixels;
     // Rows written carry the input frame being written (tearing is judged from them).
@@ -98,27 +114,35 @@ void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& del
   } else {
     std::memcpy(gp.get_data_ptr(), b.data.data() + off, len);
   }
-  delay = end - sc_core::sc_time_stamp();
+  delay = end - now;
   gp.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 
 bool FrameStore::get_dmi(tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi) {
   // Read-only DMI onto one whole bank; the user books its port cycles with reserve().
-  const int bank = int(gp.get_address() / stride_);
-  if (bank > 1) return false;
+  int bank = 0;
+  std::uint64_t off = 0;
+  const std::uint64_t size = banks_[0].data.size();
+  if (!locate(gp.get_address(), bank, off)) {
+    // Denied: the gap the address is in (after a bank's frame up to the next bank, or past both).
+    const std::uint64_t b = gp.get_address() / stride_;
+    dmi.set_start_address(b > 1 ? 2 * stride_ : b * stride_ + size);
+    dmi.set_end_address(b > 1 ? ~std::uint64_t(0) : b * stride_ + stride_ - 1);
+    return false;
+  }
   dmi.allow_read();
   dmi.set_dmi_ptr(banks_[std::size_t(bank)].data.data());
-  dmi.set_start_address(std::uint64_t(bank) * stride_);
-  dmi.set_end_address(std::uint64_t(bank) * stride_ + banks_[0].data.size() - 1);
+  dmi.set_start_address(bank_base(bank));
+  dmi.set_end_address(bank_base(bank) + size - 1);
   dmi.set_read_latency(clk_.period());
   return true;
 }
 
+// Untimed, no port cycles; clipped at the end of the bank's frame.  Ignore: nothing done.
 unsigned FrameStore::transport_dbg(tlm::tlm_generic_payload& gp) {
-  const std::uint64_t addr = gp.get_address();
-  const int bank = int(addr / stride_);
-  const std::uint64_t off = addr % stride_;
-  if (bank > 1 || off >= banks_[0].data.size()) return 0;
+  int bank = 0;
+  std::uint64_t off = 0;
+  if (gp.get_command() == tlm::TLM_IGNORE_COMMAND || !locate(gp.get_address(), bank, off)) return 0;
   const unsigned n = unsigned(std::min<std::uint64_t>(gp.get_data_length(), banks_[0].data.size() - off));
   std::uint8_t* mem = banks_[std::size_t(bank)].data.data() + off;
   if (gp.is_write()) std::memcpy(mem, gp.get_data_ptr(), n);

@@ -74,7 +74,9 @@ class FrameStore : public sc_core::sc_module {
   void set_policy(SwapPolicy p) { policy_ = p; }
   const std::uint8_t* bank_data(int bank) const { return banks_[std::size_t(bank)].data.data(); }
 
-  // Port booking for a DMI user (the interpolator's reads of a line).
+  // Port booking for a DMI user (the interpolator's reads of a line): `cycles` port cycles on
+  // `bank` from `start` on, arbitrated with the bus bursts; returns the end, `waited` the wait.
+  // This is the only way to book port time (a TLM_IGNORE_COMMAND burst books nothing).
   sc_core::sc_time reserve(int bank, Initiator who, sc_core::sc_time start, std::uint64_t cycles,
                            sc_core::sc_time* waited) {
     return banks_[std::size_t(bank)].port.reserve(who, start, cycles, waited);
@@ -115,6 +117,7 @@ class FrameStore : public sc_core::sc_module {
     std::uint64_t pixels_written = 0;
   };
 
+  bool locate(std::uint64_t addr, int& bank, std::uint64_t& off) const;
   void b_transport(int who, tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
   void b_transport_write(tlm::tlm_generic_payload& gp, sc_core::sc_time& d) { b_transport(kDecoder, gp, d); }
   void b_transport_read(tlm::tlm_generic_payload& gp, sc_core::sc_time& d) { b_transport(kDisplay, gp, d); }

@@ -13,7 +13,10 @@ template <class Socket>
 sc_core::sc_time write_row(Socket& out, tlm_utils::tlm_quantumkeeper& qk, std::uint64_t address, std::uint8_t* data,
                            unsigned bytes, const sc_core::sc_time& arrival, const char* report_id) {
   tlm::tlm_generic_payload gp;
-  sc_core::sc_time delay = arrival - sc_core::sc_time_stamp();
+  // A row that arrived while the writer was still held by its previous burst (the port
+  // oversubscribed) is written from now: a delay is never negative.
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  sc_core::sc_time delay = arrival > now ? arrival - now : sc_core::SC_ZERO_TIME;
   gp.set_command(tlm::TLM_WRITE_COMMAND);
   gp.set_address(address);
   gp.set_data_ptr(data);
@@ -23,7 +26,7 @@ sc_core::sc_time write_row(Socket& out, tlm_utils::tlm_quantumkeeper& qk, std::u
   gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
   out->b_transport(gp, delay);
   if (!gp.is_response_ok()) SC_REPORT_ERROR(report_id, "frame-store write failed");
-  const sc_core::sc_time end = sc_core::sc_time_stamp() + delay;
+  const sc_core::sc_time end = now + delay;
   qk.set(delay);
   if (qk.need_sync()) qk.sync();
   return end;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "common/scanline_target.h"
 #include "distortion_pipeline/distortion_unit.h"
 #include "output_fifo/output_fifo.h"
 
@@ -23,6 +24,7 @@ InterpolationUnit::InterpolationUnit(sc_core::sc_module_name name, Clock core_cl
       pixels_(std::size_t(store.width()) * kChannels), ready_(std::size_t(store.width())) {
   static_assert(DistortionUnit::kLatencyClocks == FrameDemand::kPipelineClocks, "one pipeline latency");
   coords_in.register_b_transport(this, &InterpolationUnit::b_transport);
+  frame_read.register_invalidate_direct_mem_ptr(this, &InterpolationUnit::invalidate_dmi);
   demand_.width = store.width();
   set_variant(variant);
 }
@@ -53,17 +55,30 @@ int InterpolationUnit::bram_blocks() const {
   return n;
 }
 
+// The bank's frame by DMI: the grant must cover the whole frame (width x height pixels from
+// the bank's base, as the store places it), and is dropped when the store invalidates it.
 const std::uint8_t* InterpolationUnit::bank_ptr(int bank) {
   if (!dmi_[bank]) {
     tlm::tlm_generic_payload gp;
     tlm::tlm_dmi dmi;
+    const std::uint64_t base = store_.bank_base(bank);
+    const std::uint64_t last = base + std::uint64_t(store_.width()) * store_.height() * kChannels - 1;
     gp.set_command(tlm::TLM_READ_COMMAND);
-    gp.set_address(store_.bank_base(bank));
-    if (!frame_read->get_direct_mem_ptr(gp, dmi) || !dmi.is_read_allowed())
-      SC_REPORT_FATAL("lensvp/interp", "frame store refused DMI");
-    dmi_[bank] = dmi.get_dmi_ptr();
+    gp.set_address(base);
+    if (!frame_read->get_direct_mem_ptr(gp, dmi) || !dmi.is_read_allowed() || dmi.get_start_address() > base ||
+        dmi.get_end_address() < last)
+      SC_REPORT_FATAL("lensvp/interp", "frame store refused DMI onto a whole bank");
+    dmi_[bank] = dmi.get_dmi_ptr() + (base - dmi.get_start_address());
   }
   return dmi_[bank];
+}
+
+void InterpolationUnit::invalidate_dmi(sc_dt::uint64 start, sc_dt::uint64 end) {
+  const std::uint64_t bytes = std::uint64_t(store_.width()) * store_.height() * kChannels;
+  for (int bank = 0; bank < 2; ++bank) {
+    const std::uint64_t base = store_.bank_base(bank);
+    if (start <= base + bytes - 1 && base <= end) dmi_[bank] = nullptr;
+  }
 }
 
 sc_time InterpolationUnit::book_reads(int bank, sc_time start, std::uint64_t cycles) {
@@ -132,6 +147,7 @@ double InterpolationUnit::required_clock_mhz() const {
 }
 
 void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay) {
+  if (!accept_scanline_write(gp)) return;
   ScanlineExt* ext = nullptr;
   gp.get_extension(ext);
   const int w = store_.width();

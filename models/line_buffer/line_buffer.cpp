@@ -36,12 +36,28 @@ void LineBuffer::clear() {
 
 void LineBuffer::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
   const std::uint64_t rb = row_bytes();
-  if (!gp.is_write() || gp.get_data_length() != rb || gp.get_address() % rb || gp.get_byte_enable_ptr() ||
-      gp.get_streaming_width() != rb) {
+  const std::uint64_t addr = gp.get_address();
+  if (addr % rb || addr / rb >= std::uint64_t(g_.frame_rows)) {  // no narrowing: any 64-bit address
+    gp.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    return;
+  }
+  if (gp.is_read()) {  // port B is the fill's: reads go by DMI on port A
+    gp.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
+    return;
+  }
+  if (gp.get_byte_enable_ptr()) {
+    gp.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
+    return;
+  }
+  if (gp.get_data_length() != rb || gp.get_streaming_width() != rb) {
     gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);  // one whole row a burst
     return;
   }
-  const int r = int(gp.get_address() / rb);
+  if (gp.get_command() == tlm::TLM_IGNORE_COMMAND) {  // no access
+    gp.set_response_status(tlm::TLM_OK_RESPONSE);
+    return;
+  }
+  const int r = int(addr / rb);
   const std::size_t s = std::size_t(g_.slot_of(r));
   std::memcpy(data_.data() + g_.row_offset(r), gp.get_data_ptr(), rb);
   held_[s] = r;
@@ -52,11 +68,17 @@ void LineBuffer::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& del
   gp.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 
-bool LineBuffer::get_dmi(tlm::tlm_generic_payload&, tlm::tlm_dmi& dmi) {
+bool LineBuffer::get_dmi(tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi) {
+  const std::uint64_t bytes = data_.size() * 2;
+  if (gp.get_address() >= bytes) {  // nothing past the storage
+    dmi.set_start_address(bytes);
+    dmi.set_end_address(~std::uint64_t(0));
+    return false;
+  }
   dmi.allow_read();
   dmi.set_dmi_ptr(reinterpret_cast<unsigned char*>(data_.data()));
   dmi.set_start_address(0);
-  dmi.set_end_address(data_.size() * 2 - 1);
+  dmi.set_end_address(bytes - 1);
   dmi.set_read_latency(clk_.period());
   return true;
 }

@@ -11,8 +11,9 @@
 // Sockets: `fill` (target): a write of one input row — address row · (channels · width · 2),
 // data: the row's 16-bit samples, channels interleaved per pixel (as the core's row functions
 // take them) — is a burst of `width` clocks on port B (the row's memories of all channels are
-// written in parallel, one sample a clock each).  `read` (target): DMI read-only
-// onto the storage for the vertical unit, which reports its port-A reads with account_reads().
+// written in parallel, one sample a clock each); a row past frame_rows is an address error, a
+// read a command error.  `read` (target): DMI read-only onto the storage for the vertical
+// unit, which reports its port-A reads with account_reads().
 #pragma once
 
 #include <cstdint>
@@ -31,6 +32,7 @@ struct LineBufferGeometry {
   int taps = 7;          // memories per channel (one per vertical tap)
   int channels = 3;
   int sample_bits = 16;  // unsigned 16-bit samples
+  int frame_rows = 720;  // input rows a frame: the fill's address space is rows 0..frame_rows-1
 
   int slots() const { return (lines + taps - 1) / taps; }  // S: lines per memory
   int capacity() const { return taps * slots(); }          // rows held (>= lines)

@@ -1,5 +1,7 @@
 #include "output_fifo/output_fifo.h"
 
+#include "common/scanline_target.h"
+
 namespace lensvp::models {
 
 OutputFifo::OutputFifo(sc_core::sc_module_name name, int depth, int channels, Clock write_clock,
@@ -13,6 +15,7 @@ OutputFifo::OutputFifo(sc_core::sc_module_name name, int depth, int channels, Cl
 }
 
 void OutputFifo::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) {
+  if (!accept_scanline_write(gp)) return;
   ScanlineExt* ext = nullptr;
   gp.get_extension(ext);
   const int w = timing_.raster().width;

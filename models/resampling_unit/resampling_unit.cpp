@@ -66,6 +66,7 @@ ResamplingUnit::ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapa
   vert_.resize(n);
   out16_.resize(n);
   out8_.resize(n);
+  buffer_read.register_invalidate_direct_mem_ptr(this, &ResamplingUnit::invalidate_dmi);
   SC_HAS_PROCESS(ResamplingUnit);
   SC_THREAD(scan);
 }
@@ -96,6 +97,29 @@ double ResamplingUnit::required_clock_mhz() const {
                                                  path_.fifo_depth, sink_.timing());
 }
 
+// The line buffer's storage by DMI: the grant must cover all of it; dropped when the buffer
+// invalidates it.
+const std::uint16_t* ResamplingUnit::buffer_ptr() {
+  if (!lb_) {
+    tlm::tlm_generic_payload gp;
+    tlm::tlm_dmi dmi;
+    const LineBufferGeometry& g = buffer_.geometry();
+    const std::uint64_t last = std::uint64_t(g.capacity()) * g.channels * g.width * 2 - 1;
+    gp.set_command(tlm::TLM_READ_COMMAND);
+    gp.set_address(0);
+    if (!buffer_read->get_direct_mem_ptr(gp, dmi) || !dmi.is_read_allowed() || dmi.get_start_address() != 0 ||
+        dmi.get_end_address() < last)
+      SC_REPORT_FATAL(kId, "line buffer refused DMI onto its storage");
+    lb_ = reinterpret_cast<const std::uint16_t*>(dmi.get_dmi_ptr());
+  }
+  return lb_;
+}
+
+void ResamplingUnit::invalidate_dmi(sc_dt::uint64 start, sc_dt::uint64) {
+  const LineBufferGeometry& g = buffer_.geometry();
+  if (start <= std::uint64_t(g.capacity()) * g.channels * g.width * 2 - 1) lb_ = nullptr;
+}
+
 sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {
   const Clock& clk = dp_.clock;
   const int w = core_->width();
@@ -107,6 +131,7 @@ sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {
   gp.set_data_ptr(line8_.data());
   gp.set_data_length(unsigned(line8_.size()));
   gp.set_streaming_width(unsigned(line8_.size()));
+  gp.set_byte_enable_ptr(nullptr);
   gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
   sc_time delay = rel(earliest);
   frame_read->b_transport(gp, delay);
@@ -117,6 +142,7 @@ sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {
   resampler::widen_8_to_16(line8_.data(), line16_.data(), line8_.size());
   buffer_.set_fill_frame(store_.row_frame(bank, r));
   gp.set_command(tlm::TLM_WRITE_COMMAND);
+  gp.set_dmi_allowed(false);  // the payload is reused: nothing of the read's answer carries over
   gp.set_address(std::uint64_t(r) * buffer_.row_bytes());
   gp.set_data_ptr(reinterpret_cast<unsigned char*>(line16_.data()));
   gp.set_data_length(unsigned(buffer_.row_bytes()));
@@ -133,15 +159,6 @@ void ResamplingUnit::scan() {
   const Clock& clk = dp_.clock;
   const int w = core_->width(), h = core_->height(), ii = dp_.initiation_interval(), lat = dp_.latency_clocks();
   const int capacity = buffer_.geometry().capacity();
-  {
-    tlm::tlm_generic_payload gp;
-    tlm::tlm_dmi dmi;
-    gp.set_command(tlm::TLM_READ_COMMAND);
-    gp.set_address(0);
-    if (!buffer_read->get_direct_mem_ptr(gp, dmi) || !dmi.is_read_allowed())
-      SC_REPORT_FATAL(kId, "line buffer refused DMI");
-    lb_ = reinterpret_cast<const std::uint16_t*>(dmi.get_dmi_ptr());
-  }
   // Clocks a pixel: II, or in lock-step the N clocks of a sample if that is longer.
   const int step = path_.lockstep() ? std::max(ii, path_.clocks_per_pixel) : ii;
   const sc_time row_time = clk.cycles(std::uint64_t(w) * std::uint64_t(step));
@@ -181,9 +198,10 @@ void ResamplingUnit::scan() {
 
       // The pixels: the core's vertical then horizontal unit on the line buffer's rows.
       rows_.clear();
+      const std::uint16_t* lb = buffer_ptr();
       for (int r = first; r <= last; ++r) {
         if (!buffer_.holds(r)) SC_REPORT_FATAL(kId, "line buffer no longer holds a row the unit reads");
-        rows_.push_back(lb_ + buffer_.geometry().row_offset(r));
+        rows_.push_back(lb + buffer_.geometry().row_offset(r));
       }
       core_->vertical_row(y, rows_.data(), vert_.data(), kChannels);
       core_->horizontal_row(y, vert_.data(), out16_.data(), kChannels);
@@ -201,6 +219,8 @@ void ResamplingUnit::scan() {
       for (int r = first + 1; r <= last; ++r)
         if (buffer_.row_frame(r) != ext.source_frame) ext.mixed_source = true;
       gp.set_command(tlm::TLM_WRITE_COMMAND);
+      gp.set_dmi_allowed(false);  // reused line after line
+      gp.set_byte_enable_ptr(nullptr);
       gp.set_address(std::uint64_t(y));
       gp.set_data_ptr(out8_.data());
       gp.set_data_length(unsigned(out8_.size()));

@@ -129,6 +129,8 @@ class ResamplingUnit : public sc_core::sc_module {
   // Loads input row r into the line buffer, starting no earlier than `earliest`; returns when
   // it is in.
   sc_core::sc_time fill_row(int r, sc_core::sc_time earliest);
+  const std::uint16_t* buffer_ptr();
+  void invalidate_dmi(sc_dt::uint64 start, sc_dt::uint64 end);
   sc_core::sc_time rel(const sc_core::sc_time& t) const {
     return t > sc_core::sc_time_stamp() ? t - sc_core::sc_time_stamp() : sc_core::SC_ZERO_TIME;
   }

@@ -106,17 +106,29 @@ void Router::b_transport(int /*id*/, tlm::tlm_generic_payload& trans, sc_core::s
 }
 
 // Debug accesses are clipped at the region's end (the return value says how much was done).
+// A clipped access goes on as a payload of its own: the initiator's data length is never
+// changed, not even for the duration of the call.
 unsigned int Router::transport_dbg(int /*id*/, tlm::tlm_generic_payload& trans) {
   const std::uint64_t addr = trans.get_address();
   const Region* r = decode(addr);
   if (!r) return 0;
   const unsigned int len = trans.get_data_length();
   const std::uint64_t room = r->last() - addr + 1;
-  if (len > room) trans.set_data_length(static_cast<unsigned int>(room));
+  const int target_index = static_cast<int>(r->target_index);
+  if (len > room) {
+    tlm::tlm_generic_payload clipped;
+    clipped.set_command(trans.get_command());
+    clipped.set_address(addr - r->base);
+    clipped.set_data_ptr(trans.get_data_ptr());
+    clipped.set_data_length(static_cast<unsigned int>(room));
+    clipped.set_streaming_width(static_cast<unsigned int>(room));
+    clipped.set_byte_enable_ptr(trans.get_byte_enable_ptr());
+    clipped.set_byte_enable_length(trans.get_byte_enable_length());
+    return initiator[target_index]->transport_dbg(clipped);
+  }
   trans.set_address(addr - r->base);
-  const unsigned int n = initiator[static_cast<int>(r->target_index)]->transport_dbg(trans);
+  const unsigned int n = initiator[target_index]->transport_dbg(trans);
   trans.set_address(addr);
-  trans.set_data_length(len);
   return n;
 }
 

@@ -48,6 +48,11 @@ void Clint::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay
   delay += clk_.cycles(1);
   const sc_core::sc_time at = sc_core::sc_time_stamp() + delay;
   unsigned char* p = trans.get_data_ptr();
+  std::uint32_t probe = 0;
+  if (trans.get_command() == tlm::TLM_IGNORE_COMMAND) {  // no access: the address is checked only
+    trans.set_response_status(read(off, at, probe) ? tlm::TLM_OK_RESPONSE : tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    return;
+  }
   bool ok;
   if (trans.get_command() == tlm::TLM_WRITE_COMMAND) {
     ok = write(off, at, std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |

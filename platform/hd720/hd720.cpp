@@ -36,6 +36,7 @@ std::shared_ptr<const resampler::FineResampler> make_core(const Hd720Config& c) 
 models::LineBufferGeometry buffer_geometry(const Hd720Config& c, const resampler::FineResampler& core) {
   models::LineBufferGeometry g;
   g.width = Hd720::kWidth;
+  g.frame_rows = Hd720::kHeight;
   g.lines = c.line_buffer_lines;
   g.taps = core.bank().taps;
   g.channels = models::ResamplingUnit::kChannels;
@@ -65,17 +66,18 @@ Hd720::Hd720(sc_core::sc_module_name name, const Hd720Config& c)
       sink("sink", video),
       unit("unit", datapath(c, *core), core, frame_store, line_buffer, sink, c.frames, path) {
   if (!c.out_dir.empty()) sink.set_output_dir(c.out_dir);
-  source.out.bind(frame_store.write_port);
-  unit.frame_read.bind(frame_store.read_port);
-  unit.fill.bind(line_buffer.fill);
-  unit.buffer_read.bind(line_buffer.read);
+  using models::bind_checked;
+  bind_checked(source.out, frame_store.write_port, checkers, "check_source_store");
+  bind_checked(unit.frame_read, frame_store.read_port, checkers, "check_unit_store");
+  bind_checked(unit.fill, line_buffer.fill, checkers, "check_unit_fill");
+  bind_checked(unit.buffer_read, line_buffer.read, checkers, "check_unit_buffer_read");
   if (path.lockstep()) {
-    unit.pixels_out.bind(sink.in);
+    bind_checked(unit.pixels_out, sink.in, checkers, "check_unit_sink");
   } else {
     fifo = std::make_unique<models::OutputFifo>("output_fifo", path.fifo_depth, models::ResamplingUnit::kChannels,
                                                 fpga_clock, models::display_raster(video), video.frame_period(), fpga);
-    unit.pixels_out.bind(fifo->in);
-    fifo->out.bind(sink.in);
+    bind_checked(unit.pixels_out, fifo->in, checkers, "check_unit_fifo");
+    bind_checked(fifo->out, sink.in, checkers, "check_fifo_sink");
   }
 }
 

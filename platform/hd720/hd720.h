@@ -28,6 +28,7 @@
 #include "resampler_core/mesh.h"
 #include "resampling_unit/bram_budget.h"
 #include "resampling_unit/resampling_unit.h"
+#include "tlm_check/bind_checked.h"
 
 namespace lensvp::platform {
 
@@ -80,6 +81,7 @@ class Hd720 : public sc_core::sc_module {
   models::HdSink sink;
   models::ResamplingUnit unit;
   std::unique_ptr<models::OutputFifo> fifo;  // unless --output-fifo 0
+  models::TlmCheckers checkers;  // checked build (LENSVP_TLM_CHECK): one per socket binding
 
   models::BramBudget bram() const;
   int mesh_blocks() const { return bram().mesh; }

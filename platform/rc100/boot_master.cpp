@@ -18,12 +18,16 @@ void BootMaster::write32(std::uint64_t addr, std::uint32_t value) {
   gp.set_streaming_width(4);
   gp.set_byte_enable_ptr(nullptr);
   gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-  bus->b_transport(gp, local_);
+  sc_core::sc_time delay = qk_.get_local_time();
+  bus->b_transport(gp, delay);
+  qk_.set(delay);
   ++accesses_;
   if (!gp.is_response_ok()) SC_REPORT_ERROR("lensvp/boot", ("write failed at " + std::to_string(addr)).c_str());
+  if (qk_.need_sync()) qk_.sync();
 }
 
 void BootMaster::boot() {
+  qk_.reset();
   const core::MagnificationLut lut;
   for (int i = 0; i < core::MagnificationLut::kEntries; ++i) write32(LENSVP_LUT_BASE + 4u * unsigned(i), lut.stored(i));
   const core::PipelineParams& p = s_.params;
@@ -36,7 +40,7 @@ void BootMaster::boot() {
   const std::uint32_t interp = std::uint32_t(s_.interp == core::InterpVariant::four ? 0 : s_.interp == core::InterpVariant::cache1 ? 1 : 2);
   write32(LENSVP_REGS_BASE + LENSVP_REG_CTRL,
           LENSVP_CTRL_ENABLE | interp << LENSVP_CTRL_INTERP_SHIFT | (s_.swap_vsync ? LENSVP_CTRL_SWAP : 0));
-  wait(local_);  // the writes took this long
+  qk_.sync();  // the writes took this long
 }
 
 }  // namespace lensvp::platform

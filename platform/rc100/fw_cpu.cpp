@@ -57,10 +57,12 @@ void FirmwareCpu::access(tlm::tlm_command cmd, std::uint32_t addr, std::uint32_t
             std::uint32_t(data[3]) << 24;
   if (trace_) write_bus_trace(*trace_, at, cmd == tlm::TLM_WRITE_COMMAND, addr, value, gp.is_response_ok());
   if (!gp.is_response_ok()) {
+    // A bus error: the host-compiled firmware has no trap to take it (the rv32 core does), so
+    // the run cannot go on as the firmware expects.
     std::ostringstream m;
     m << "firmware " << (cmd == tlm::TLM_READ_COMMAND ? "read" : "write") << " at 0x" << std::hex << addr
       << " failed: " << gp.get_response_string();
-    SC_REPORT_WARNING("lensvp/cpu", m.str().c_str());
+    SC_REPORT_ERROR("lensvp/cpu", m.str().c_str());
   }
   if (qk_.need_sync()) qk_.sync();
 }

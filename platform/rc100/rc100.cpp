@@ -67,16 +67,17 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
       msip("msip") {
   // Video path.
   if (!c.out_dir.empty()) dac.set_output_dir(c.out_dir);
-  decoder.out.bind(frame_store.write_port);
-  interp.frame_read.bind(frame_store.read_port);
-  pipeline.coords_out.bind(interp.coords_in);
+  using models::bind_checked;
+  bind_checked(decoder.out, frame_store.write_port, checkers, "check_decoder_store");
+  bind_checked(interp.frame_read, frame_store.read_port, checkers, "check_interp_store");
+  bind_checked(pipeline.coords_out, interp.coords_in, checkers, "check_pipeline_interp");
   if (path.lockstep()) {
-    interp.pixels_out.bind(dac.in);
+    bind_checked(interp.pixels_out, dac.in, checkers, "check_interp_dac");
   } else {
     fifo = std::make_unique<models::OutputFifo>("output_fifo", path.fifo_depth, 3, core_clock,
                                                 models::display_raster(vga), vga.frame_period(), fpga);
-    interp.pixels_out.bind(fifo->in);
-    fifo->out.bind(dac.in);
+    bind_checked(interp.pixels_out, fifo->in, checkers, "check_interp_fifo");
+    bind_checked(fifo->out, dac.in, checkers, "check_fifo_dac");
     pipeline.set_decoupled(true);
   }
   regs.irq.bind(irq);
@@ -93,7 +94,7 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
     }
     if (c.firmware_image.empty()) {
       cpu = std::make_unique<FirmwareCpu>("cpu", core_clock, firmware_config(c), trace);
-      cpu->bus.bind(bus.target);
+      bind_checked(cpu->bus, bus.target, checkers, "check_cpu_bus");
       cpu->irq.bind(irq);
     } else {
       load_image(c, trace);
@@ -103,21 +104,21 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
     boot = std::make_unique<BootMaster>(
         "boot", BootMaster::Settings{core::make_pipeline_params(sized(c.correction)), c.interp,
                                      c.swap == models::SwapPolicy::vsync});
-    boot->bus.bind(bus.target);
+    bind_checked(boot->bus, bus.target, checkers, "check_boot_bus");
   }
-  bus.initiator.bind(regs.bus);
-  bus.initiator.bind(lut_ram.port_a);
+  bind_checked(bus.initiator, regs.bus, checkers, "check_bus_regs");
+  bind_checked(bus.initiator, lut_ram.port_a, checkers, "check_bus_lut");
   bus.map(0, LENSVP_REGS_BASE, 4u * LENSVP_REG_COUNT, "regs");
   bus.map(1, LENSVP_LUT_BASE, lut_ram.size_bytes(), "lut_ram");
   auto tie = [this](tlm::tlm_target_socket<>& port) {
     tie_offs.push_back(std::make_unique<models::TieOff>(sc_core::sc_gen_unique_name("tie_off")));
-    tie_offs.back()->socket.bind(port);
+    models::bind_checked(tie_offs.back()->socket, port, checkers, sc_core::sc_gen_unique_name("check_tie_off"));
   };
-  pipeline.lut_port.bind(lut_ram.port_b);
+  bind_checked(pipeline.lut_port, lut_ram.port_b, checkers, "check_pipeline_lut");
   for (std::size_t i = 0; i < interp.cache_rams().size(); ++i) {
     auto& ram = *interp.cache_rams()[i];
     if (i == 0) {  // debug window onto the (first) row cache
-      bus.initiator.bind(ram.port_a);
+      bind_checked(bus.initiator, ram.port_a, checkers, "check_bus_row_cache");
       bus.map(2, LENSVP_CACHE_BASE, ram.size_bytes(), "row_cache");
     } else {
       tie(ram.port_a);
@@ -125,8 +126,8 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
     tie(ram.port_b);
   }
   if (rv32) {  // the core's own memory and timer (targets 3 and 4)
-    bus.initiator.bind(code_ram->port);
-    bus.initiator.bind(clint->bus);
+    bind_checked(bus.initiator, code_ram->port, checkers, "check_bus_code_ram");
+    bind_checked(bus.initiator, clint->bus, checkers, "check_bus_clint");
     bus.map(3, kCodeRamBase, kCodeRamSize, "code_ram");
     bus.map(4, kClintBase, models::Clint::kSize, "clint");
   }
@@ -181,7 +182,7 @@ void Rc100::load_image(const Rc100Config& c, std::ostream* trace) {
   p.ram_size = kCodeRamSize;
   p.reset_pc = image->entry;
   rv32 = std::make_unique<models::Rv32Cpu>("rv32", p);
-  rv32->bus.bind(bus.target);
+  models::bind_checked(rv32->bus, bus.target, checkers, "check_rv32_bus");
   rv32->meip.bind(irq);
   rv32->mtip.bind(mtip);
   rv32->msip.bind(msip);

@@ -38,6 +38,7 @@
 #include "rc100/keyboard.h"
 #include "router/router.h"
 #include "vga_dac/vga_dac.h"
+#include "tlm_check/bind_checked.h"
 #include "video_decoder/video_decoder.h"
 
 namespace lensvp::platform {
@@ -116,6 +117,7 @@ class Rc100 : public sc_core::sc_module {
   sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> irq;  // written from whichever process raises it
   sc_core::sc_signal<bool> mtip, msip;                      // CLINT -> RV32 core
   std::vector<std::unique_ptr<models::TieOff>> tie_offs;  // unused block-RAM ports
+  models::TlmCheckers checkers;  // checked build (LENSVP_TLM_CHECK): one per socket binding
 
   bool has_firmware() const { return cpu || rv32; }
   FirmwareReport firmware_report() const;

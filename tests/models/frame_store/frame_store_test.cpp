@@ -234,7 +234,7 @@ TEST(FrameStore, AddressAndBurstErrorsTakeNoTimeAndBookNothing) {
     // Not whole pixels, misaligned, byte enables, no data.
     EXPECT_EQ(status(pixel_addr(0, 0, 0), 4), tlm::TLM_BURST_ERROR_RESPONSE);
     EXPECT_EQ(status(pixel_addr(0, 0, 0) + 1, 3), tlm::TLM_BURST_ERROR_RESPONSE);
-    EXPECT_EQ(status(pixel_addr(0, 0, 0), 3, be), tlm::TLM_BURST_ERROR_RESPONSE);
+    EXPECT_EQ(status(pixel_addr(0, 0, 0), 3, be), tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
     EXPECT_EQ(status(pixel_addr(0, 0, 0), 0), tlm::TLM_BURST_ERROR_RESPONSE);
     // The whole bank in one burst is fine.
     EXPECT_EQ(i.transport(tlm::TLM_READ_COMMAND, pixel_addr(1, 0, 0), buf.data(), kW * kH * kC, i.last_delay),
@@ -272,14 +272,19 @@ TEST(FrameStore, DmiOnTheReadPortIsTheBankStorageReadOnly) {
   EXPECT_FALSE(gw) << "the decoder writes by bursts only";
 }
 
-TEST(FrameStore, IgnoreCommandBooksPortTimeWithoutMovingData) {
+TEST(FrameStore, ReserveBooksPortTimeForADmiReaderAndIgnoreBooksNothing) {
   Bench tb;
   std::vector<unsigned char> marker(kW * kC, 0xAB);
-  sc_time d_book, d_write;
+  sc_time d_ignore, d_write, book_end;
   tb.display.body = [&](Initiator& i) {
-    // The interpolator's way: data went by DMI, the reads of 8 pixels are booked.
-    EXPECT_EQ(i.transport(tlm::TLM_IGNORE_COMMAND, pixel_addr(0, 0, 0), marker.data(), unsigned(marker.size()), d_book),
+    // An ignore command is no access: OK, no time, no port cycles, no data moved.
+    EXPECT_EQ(i.transport(tlm::TLM_IGNORE_COMMAND, pixel_addr(0, 0, 0), marker.data(), unsigned(marker.size()),
+                          d_ignore),
               tlm::TLM_OK_RESPONSE);
+    // The interpolator's way: data went by DMI, the reads of 8 pixels are booked.
+    sc_time waited;
+    book_end = tb.store.reserve(0, FrameStore::kDisplay, sc_core::sc_time_stamp(), kW, &waited);
+    EXPECT_EQ(waited, sc_core::SC_ZERO_TIME);
   };
   tb.decoder.body = [&](Initiator& i) {
     sc_core::wait(kClk.cycles(3));
@@ -287,7 +292,8 @@ TEST(FrameStore, IgnoreCommandBooksPortTimeWithoutMovingData) {
     EXPECT_EQ(i.transport(tlm::TLM_WRITE_COMMAND, pixel_addr(0, 0, 3), px.data(), kC, d_write), tlm::TLM_OK_RESPONSE);
   };
   sc_core::sc_start();
-  EXPECT_EQ(d_book, kClk.cycles(kW));
+  EXPECT_EQ(d_ignore, sc_core::SC_ZERO_TIME);
+  EXPECT_EQ(book_end, kClk.cycles(kW));
   for (unsigned char b : marker) ASSERT_EQ(b, 0xAB);  // nothing read into it
   for (int i = 0; i < kW * kC; ++i) ASSERT_EQ(tb.store.bank_data(0)[i], 0);  // nothing written
   // The decoder's write waited for the booked reads: it ends 1 cycle after them.

@@ -315,7 +315,10 @@ TEST(VgaDac, RefusesMalformedScanlines) {
     st.push_back(gp.get_response_status());
   };
   sc_core::sc_start();
-  EXPECT_EQ(st, std::vector<tlm::tlm_response_status>(5, tlm::TLM_GENERIC_ERROR_RESPONSE));
+  // A read is a command error (the base protocol's answer), the malformed writes generic errors.
+  std::vector<tlm::tlm_response_status> expected(5, tlm::TLM_GENERIC_ERROR_RESPONSE);
+  expected[0] = tlm::TLM_COMMAND_ERROR_RESPONSE;
+  EXPECT_EQ(st, expected);
   EXPECT_EQ(tb.dac.underruns(), 0u);
   EXPECT_EQ(tb.px(0, 0), cv::Vec3b(0, 0, 0));
 }
