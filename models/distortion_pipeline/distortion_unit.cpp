@@ -79,6 +79,13 @@ sc_time DistortionUnit::send(std::vector<core::Coord>& coords, ScanlineExt& ext,
   return next;
 }
 
+void DistortionUnit::sync_to(const sc_time& t) {
+  const sc_time now = sc_core::sc_time_stamp();
+  if (t <= now) return;
+  qk_.set(t - now);
+  qk_.sync();
+}
+
 void DistortionUnit::scan() {
   const VgaTiming& vga = dac_.timing();
   const int w = store_.width(), h = store_.height();
@@ -122,8 +129,14 @@ void DistortionUnit::scan() {
         lut_.account(0, std::uint64_t(w), 0);  // entry idx on port A
         lut_.account(1, std::uint64_t(w), 0);  // entry idx+1 (or idx-1) on port B
       }
+      // The bank roles and the rows' input-frame tags are the decoder's.  The bank multiplexer
+      // takes a line's bank when the previous line starts (its line-start loads are fetched
+      // in that line's blanking): this process, and the interpolator it calls, reads them
+      // synchronised to exactly then, never up to a quantum off.
+      const sc_time latch = ext.start;  // still the previous line's start
       ext.row = y;
       ext.start = decoupled_ ? next : vga.line_start(f, y);  // lock-step: the line's horizontal blanking
+      sync_to(latch);
       // With the immediate policy a swap takes effect from the next line (a tear).
       if (p) ext.bank = store_.bank_for_line(ext.start);
       next = send(coords, ext, next_vsync);

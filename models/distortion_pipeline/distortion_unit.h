@@ -56,6 +56,8 @@ class DistortionUnit : public sc_core::sc_module {
   // Sends a line at ext.start; returns when the interpolator can take the next one.  This
   // process's local time goes no further than `limit`.
   sc_core::sc_time send(std::vector<core::Coord>& coords, ScanlineExt& ext, const sc_core::sc_time& limit);
+  // Simulated time catches up with t (if behind): what other processes wrote by t is visible.
+  void sync_to(const sc_core::sc_time& t);
 
   Clock clk_;
   ControlRegs& regs_;

@@ -123,6 +123,12 @@ void ResamplingUnit::invalidate_dmi(sc_dt::uint64 start, sc_dt::uint64) {
 sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {
   const Clock& clk = dp_.clock;
   const int w = core_->width();
+  // The bank roles and the rows' input-frame tags are the source's: read at the fill's time,
+  // never ahead of it (at most one sync a fill, the unit's only view of the source's state).
+  if (earliest > sc_core::sc_time_stamp()) {
+    qk_.set(rel(earliest));
+    qk_.sync();
+  }
   const int bank = store_.bank_for_line(earliest);  // the immediate policy swaps between rows
   // One row from the frame store: a read burst of w pixels on the bank's SRAM port.
   tlm::tlm_generic_payload gp;
