@@ -42,6 +42,7 @@ lensvp_add_sc_test(control_regs_tests SOURCES models/control_regs/control_regs_t
 # Whole-board runs of the RC100 platform (each test its own process).
 lensvp_add_sc_test(rc100_tests SOURCES platform/rc100_test.cpp LIBS lensvp_rc100)
 lensvp_add_sc_test(fw_cpu_tests SOURCES platform/fw_cpu_test.cpp LIBS lensvp_rc100)
+lensvp_add_sc_test(checked_board_tests SOURCES platform/checked_board_test.cpp LIBS lensvp_rc100 lensvp_hd720)
 # The display path (lock-step or output FIFO) of both boards against whole-board runs, each
 # point simulated in a child process.
 lensvp_add_sc_test(display_path_tests SOURCES platform/display_path_test.cpp LIBS lensvp_rc100 lensvp_hd720)

@@ -360,6 +360,84 @@ TEST_F(InterpInputProtocol, TheOutputFifoTakesOnlyWholeLineWrites) {
   EXPECT_EQ(cv::countNonZero(dac.last_image().reshape(1) == 50), 0) << "no line reached the DAC";
 }
 
+// A frame-store read port stand-in that grants DMI onto one of two whole-bank buffers and can
+// move it (invalidating first, as the protocol requires).
+struct MovingBank : sc_core::sc_module {
+  tlm_utils::simple_target_socket<MovingBank> socket;
+  std::vector<std::uint8_t> a, b;
+  bool use_b = false;
+  std::uint64_t base;
+  MovingBank(sc_core::sc_module_name n, std::size_t bytes, std::uint64_t bank_base)
+      : sc_module(n), socket("socket"), a(bytes, 10), b(bytes, 90), base(bank_base) {
+    socket.register_get_direct_mem_ptr(this, &MovingBank::dmi);
+  }
+  bool dmi(tlm::tlm_generic_payload&, tlm::tlm_dmi& d) {
+    d.set_dmi_ptr(use_b ? b.data() : a.data());
+    d.set_start_address(base);
+    d.set_end_address(base + a.size() - 1);
+    d.allow_read();
+    return true;
+  }
+  void move() {
+    use_b = true;
+    socket->invalidate_direct_mem_ptr(base, base + a.size() - 1);
+  }
+};
+
+TEST_F(InterpInputProtocol, TheInterpolatorTakesDmiAgainAfterTheStoreInvalidatesIt) {
+  VgaTiming vga;
+  FrameStore store("store", 640, 480, 3, kClk, SwapPolicy::immediate);
+  VgaDac dac("dac", vga, 3);
+  InterpolationUnit interp("interp", kClk, vga, store, core::InterpVariant::cache1, spartan2_xc2s200());
+  MovingBank bank("bank", std::size_t(640) * 480 * 3, store.bank_base(1));
+  TieOff read_tie("read_tie"), write_tie("write_tie");
+  Checked scan("scan");
+  TlmChecker to_bank("to_bank");
+  scan.to(interp.coords_in);
+  interp.frame_read.bind(to_bank.in);
+  to_bank.out.bind(bank.socket);
+  interp.pixels_out.bind(dac.in);
+  read_tie.socket.bind(store.read_port);
+  write_tie.socket.bind(store.write_port);
+  std::vector<std::unique_ptr<TieOff>> cache_ties;
+  for (auto& ram : interp.cache_rams())
+    for (auto* port : {&ram->port_a, &ram->port_b}) {
+      cache_ties.push_back(std::make_unique<TieOff>(sc_core::sc_gen_unique_name("cache_tie")));
+      cache_ties.back()->socket.bind(*port);
+    }
+  std::vector<core::Coord> coords(640);
+  for (int x = 0; x < 640; ++x) coords[std::size_t(x)] = {x << kCoordFracBits, 7 << kCoordFracBits};
+  scan.init.body = [&](Initiator& i) {
+    auto send = [&](int row) {
+      ScanlineExt ext;
+      ext.row = row;
+      ext.bank = 1;
+      ext.start = row < 0 ? vga.line_start(0, 0) - vga.line_period() * 2.0 : vga.line_start(0, row);
+      sc_core::wait(ext.start - sc_core::sc_time_stamp());
+      tlm::tlm_generic_payload gp;
+      gp.set_command(tlm::TLM_WRITE_COMMAND);
+      gp.set_address(std::uint64_t(std::max(row, 0)));
+      gp.set_data_ptr(reinterpret_cast<unsigned char*>(coords.data()));
+      gp.set_data_length(unsigned(coords.size() * sizeof(core::Coord)));
+      gp.set_streaming_width(gp.get_data_length());
+      gp.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+      gp.set_extension(&ext);
+      sc_time d;
+      i.socket->b_transport(gp, d);
+      gp.clear_extension(&ext);
+      EXPECT_EQ(gp.get_response_status(), tlm::TLM_OK_RESPONSE);
+    };
+    send(-1);
+    send(0);
+    bank.move();
+    send(1);
+    dac.end_frame(0);
+  };
+  sc_core::sc_start();
+  EXPECT_EQ(dac.last_image().at<cv::Vec3b>(0, 100), cv::Vec3b(10, 10, 10));
+  EXPECT_EQ(dac.last_image().at<cv::Vec3b>(1, 100), cv::Vec3b(90, 90, 90)) << "read through the withdrawn pointer";
+}
+
 // ---- router ----------------------------------------------------------------------------------
 
 // A target that looks at the initiator's own payload while a debug access is in it.
