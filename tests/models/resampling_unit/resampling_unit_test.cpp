@@ -9,6 +9,7 @@
 #include "resampler_core/fir_bank.h"
 #include "output_fifo/output_fifo.h"
 #include "resampling_unit/resampling_unit.h"
+#include "tlm_check/tlm_checker.h"
 
 namespace lensvp::models {
 namespace {
@@ -167,6 +168,56 @@ TEST(ResamplingUnit, InLockStepAtTheSampleClockEveryPixelButTheFirstIsLate) {
 TEST(ResamplingUnit, LockStepRefusesAClockThatIsNoMultipleOfTheSampleClock) {
   EXPECT_THROW(display_path(105.0, 74.25, 0, "resampling unit"), std::invalid_argument);
   EXPECT_EQ(display_path(148.5, 74.25, 0, "resampling unit").clocks_per_pixel, 2);
+}
+
+// The unit reuses its scanline payload line after line: a target that sets the DMI-allowed hint
+// (as the base protocol lets it) must not leave it set on the next line's request — the
+// checker in front of it would report it.
+struct HintingTap : sc_core::sc_module {
+  tlm_utils::simple_target_socket<HintingTap> in;
+  tlm_utils::simple_initiator_socket<HintingTap> out;
+  int lines = 0;
+  explicit HintingTap(sc_core::sc_module_name n) : sc_module(n), in("in"), out("out") {
+    in.register_b_transport(this, &HintingTap::b_transport);
+  }
+  void b_transport(tlm::tlm_generic_payload& gp, sc_time& d) {
+    ++lines;
+    out->b_transport(gp, d);
+    gp.set_dmi_allowed(true);
+  }
+};
+
+TEST(ResamplingUnit, AReusedScanlinePayloadStartsEveryLineWithTheDmiHintCleared) {
+  Clock clk{"unit", 105.0};
+  const Hd720Timing timing = hd720_timing(50);
+  auto core = std::make_shared<const resampler::FineResampler>(resampler::mesh_from_barrel(resampler::default_lens()),
+                                                               resampler::make_fir_bank());
+  FrameStore store("store", 1280, 720, 3, clk, SwapPolicy::immediate, 0x400000);
+  HdSource source("source", std::make_shared<FrameSource>("@pattern", cv::Size(1280, 720), 16.0 / 9.0), store, timing);
+  LineBuffer buffer("buffer", LineBufferGeometry{}, virtex2_xc2v1000(), clk);
+  HdSink sink("sink", timing);
+  UnitDatapath dp;
+  dp.clock = clk;
+  ResamplingUnit unit("unit", dp, core, store, buffer, sink, 1, display_path(105.0, 74.25, 512, "resampling unit"));
+  OutputFifo fifo("fifo", 512, 3, clk, display_raster(timing), timing.frame_period(), virtex2_xc2v1000());
+  TlmChecker check("check");
+  HintingTap tap("tap");
+  source.out.bind(store.write_port);
+  unit.frame_read.bind(store.read_port);
+  unit.fill.bind(buffer.fill);
+  unit.buffer_read.bind(buffer.read);
+  unit.pixels_out.bind(check.in);
+  check.out.bind(tap.in);
+  tap.out.bind(fifo.in);
+  fifo.out.bind(sink.in);
+  tlm::tlm_global_quantum::instance().set(timing.line_period());
+  sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+  sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  sc_core::sc_report_handler::set_actions(TlmChecker::kMsgId, sc_core::SC_ERROR, sc_core::SC_DISPLAY);
+  sc_core::sc_start();
+  EXPECT_EQ(tap.lines, 720);
+  EXPECT_EQ(check.violations(TlmChecker::Rule::dmi_allowed_on_entry), 0u);
+  EXPECT_EQ(check.violations(), 0u);
 }
 
 }  // namespace
