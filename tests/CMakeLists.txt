@@ -41,6 +41,8 @@ lensvp_add_sc_test(control_regs_tests SOURCES models/control_regs/control_regs_t
 
 # Whole-board runs of the RC100 platform (each test its own process).
 lensvp_add_sc_test(rc100_tests SOURCES platform/rc100_test.cpp LIBS lensvp_rc100)
+lensvp_add_sc_test(fw_cpu_tests SOURCES platform/fw_cpu_test.cpp LIBS lensvp_rc100)
+lensvp_add_sc_test(checked_board_tests SOURCES platform/checked_board_test.cpp LIBS lensvp_rc100 lensvp_hd720)
 # The display path (lock-step or output FIFO) of both boards against whole-board runs, each
 # point simulated in a child process.
 lensvp_add_sc_test(display_path_tests SOURCES platform/display_path_test.cpp LIBS lensvp_rc100 lensvp_hd720)
@@ -170,3 +172,8 @@ endif()
 add_executable(gdb_stub_tests models/rv32_cpu/gdb_stub_test.cpp)
 target_link_libraries(gdb_stub_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
 gtest_discover_tests(gdb_stub_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# The TLM-2.0 base-protocol checker (models/tlm_check): each rule reported exactly when broken,
+# and every target of both boards keeping every rule (through a checker, hand-built payloads).
+lensvp_add_sc_test(tlm_check_tests SOURCES models/tlm_check/tlm_checker_test.cpp models/tlm_check/target_protocol_test.cpp
+                   LIBS lensvp_models)
