@@ -20,6 +20,7 @@
 #include <tlm_utils/multi_socket_bases.h>
 
 #include "router/router.h"
+#include "tlm_check/tlm_checker.h"
 
 extern char** environ;
 
@@ -28,6 +29,7 @@ namespace lensvp::platform {
 namespace {
 
 using FwIf = tlm::tlm_fw_transport_if<>;
+using TlmCheckerType = models::TlmChecker;
 
 // The model's class, without namespaces or template arguments: "FrameStore", "VgaDac".
 std::string class_name(const sc_core::sc_object& o) {
@@ -57,12 +59,17 @@ struct Walk {
   std::map<const void*, const sc_core::sc_object*> target_of;  // interface -> target socket
   std::vector<const sc_core::sc_port_base*> bool_ports;
 
+  // A protocol checker (checked build) is a wire in the drawing: not a module, its `in` is
+  // followed through to what its `out` is bound to.
+  static bool is_checker(const sc_core::sc_object* o) { return dynamic_cast<const TlmCheckerType*>(o) != nullptr; }
+
   void visit(const sc_core::sc_object* o) {
-    if (auto* m = dynamic_cast<const sc_core::sc_module*>(o)) modules.push_back(m);
+    auto* m = dynamic_cast<const sc_core::sc_module*>(o);
+    if (m && !is_checker(m)) modules.push_back(m);
     if (auto* s = dynamic_cast<const tlm::tlm_base_socket_if*>(o)) {
       const auto cat = s->get_socket_category();
       if (cat & tlm::TLM_INITIATOR_SOCKET) {
-        initiators.push_back(o);
+        if (!is_checker(o->get_parent_object())) initiators.push_back(o);
       } else if (cat == tlm::TLM_MULTI_TARGET_SOCKET) {
         auto* multi = dynamic_cast<tlm_utils::multi_target_base_if<>*>(const_cast<sc_core::sc_object*>(o));
         if (multi)
@@ -92,6 +99,20 @@ std::vector<const void*> bound_interfaces(const sc_core::sc_object* socket) {
 
 const sc_core::sc_object* owner(const sc_core::sc_object* o) { return o->get_parent_object(); }
 
+// The target socket an interface leads to, through any protocol checkers on the way.
+const sc_core::sc_object* target_socket(const Walk& w, const void* iface) {
+  for (int hops = 0; hops < 8; ++hops) {
+    auto t = w.target_of.find(iface);
+    if (t == w.target_of.end()) return nullptr;
+    auto* checker = dynamic_cast<const models::TlmChecker*>(owner(t->second));
+    if (!checker) return t->second;
+    const auto next = bound_interfaces(&checker->out);
+    if (next.size() != 1) return nullptr;
+    iface = next.front();
+  }
+  return nullptr;
+}
+
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
 }  // namespace
@@ -111,12 +132,12 @@ BoardDiagram draw_board(const sc_core::sc_module& board, const std::vector<Clock
     const auto targets = bound_interfaces(init);
     const auto* router = dynamic_cast<const models::Router*>(owner(init));
     for (std::size_t i = 0; i < targets.size(); ++i) {
-      auto t = w.target_of.find(targets[i]);
-      if (t == w.target_of.end()) {
+      const sc_core::sc_object* t = target_socket(w, targets[i]);
+      if (!t) {
         d.unresolved.push_back(init->name());
         continue;
       }
-      DiagramEdge e{owner(init)->name(), init->basename(), owner(t->second)->name(), t->second->basename(), ""};
+      DiagramEdge e{owner(init)->name(), init->basename(), owner(t)->name(), t->basename(), ""};
       e.label = e.from_socket + " -> " + e.to_socket;
       if (router)
         for (const auto& r : router->regions())
