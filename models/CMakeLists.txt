@@ -1,3 +1,7 @@
+# Outputs written whole or not at all, bounded text readers (plain C++).
+add_library(lensvp_fileio STATIC fileio/safe_file.cpp)
+target_include_directories(lensvp_fileio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(lensvp_fileio PUBLIC cxx_std_17)
 add_subdirectory(core)
 
 # Image and video files: liblensvp_media.so (OpenCV imgcodecs + videoio, ~220 shared libraries)
@@ -9,7 +13,7 @@ set_target_properties(lensvp_media_plugin PROPERTIES OUTPUT_NAME lensvp_media PR
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_library(lensvp_media STATIC media/media.cpp)
 target_include_directories(lensvp_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lensvp_media PUBLIC opencv_core ${CMAKE_DL_LIBS})
+target_link_libraries(lensvp_media PUBLIC lensvp_fileio opencv_core ${CMAKE_DL_LIBS})
 target_compile_definitions(lensvp_media PRIVATE LENSVP_MEDIA_PLUGIN_PATH="$<TARGET_FILE:lensvp_media_plugin>")
 add_dependencies(lensvp_media lensvp_media_plugin)
 add_subdirectory(calib)

@@ -6,6 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/mapping.h"
+#include "fileio/safe_file.h"
+
 namespace lensvp::calib {
 
 namespace {
@@ -37,10 +40,11 @@ nlohmann::json config_json(const core::CorrectionConfig& cfg, const nlohmann::js
 
 void write_text_file(const std::string& path, const std::string& text, bool force) {
   if (!force && std::filesystem::exists(path)) throw std::invalid_argument("'" + path + "' exists; pass --force to overwrite it");
-  std::ofstream f(path);
-  if (!f) throw std::invalid_argument("cannot write '" + path + "'");
-  f << text;
-  if (!f.flush()) throw std::invalid_argument("cannot write '" + path + "'");
+  try {
+    fileio::write_file(path, text);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
 }
 
 void write_config(const std::string& path, const nlohmann::json& j, bool force) {
@@ -48,27 +52,42 @@ void write_config(const std::string& path, const nlohmann::json& j, bool force) 
 }
 
 core::CorrectionConfig read_config(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::invalid_argument("config '" + path + "': no such file or not readable");
+  const std::string text = fileio::read_bounded(path, "config", kMaxConfigBytes);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(f);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument("config '" + path + "' is not JSON (" + std::string(e.what()) + ")");
   }
   const auto where = "config '" + path + "'";
   core::CorrectionConfig cfg;
   try {
-    if (!j.is_object() || j.value("lensvp_config", 0) != kConfigVersion)
+    if (!j.is_object() || !j.contains("lensvp_config") || !j["lensvp_config"].is_number_integer() ||
+        j["lensvp_config"] != kConfigVersion)
       throw std::invalid_argument(where + " is not a lensvp configuration (\"lensvp_config\": " +
-                                  std::to_string(kConfigVersion) + " missing)");
-    cfg.width = j.at("width").get<int>();
-    cfg.height = j.at("height").get<int>();
-    cfg.k = j.at("k").get<double>();
+                                  std::to_string(kConfigVersion) + " missing" +
+                                  (j.is_object() && j.contains("lensvp_config") ? "; it says " + j["lensvp_config"].dump()
+                                                                                : std::string()) + ")");
+    // Integers that are integers in range, numbers that are finite; messages quote the file.
+    const auto size = [&](const char* key) {
+      const nlohmann::json& v = j.at(key);
+      if (!v.is_number_integer() || v < 1 || v > core::kMaxDimension)
+        throw std::invalid_argument(where + ": \"" + key + "\": " + v.dump() + " is not an image size (an integer 1.." +
+                                    std::to_string(core::kMaxDimension) + ")");
+      return v.get<int>();
+    };
+    const auto number = [&](const nlohmann::json& v, const std::string& key) {
+      if (!v.is_number() || !std::isfinite(v.get<double>()))
+        throw std::invalid_argument(where + ": \"" + key + "\": " + v.dump() + " is not a finite number");
+      return v.get<double>();
+    };
+    cfg.width = size("width");
+    cfg.height = size("height");
+    cfg.k = number(j.at("k"), "k");
     const auto& c = j.at("centre");
     if (!c.is_array() || c.size() != 2) throw std::invalid_argument(where + ": \"centre\" is not [x, y]");
-    cfg.centre_x = c[0].get<double>();
-    cfg.centre_y = c[1].get<double>();
+    cfg.centre_x = number(c[0], "centre");
+    cfg.centre_y = number(c[1], "centre");
     cfg.norm = core::normalisation_from_string(j.at("norm").get<std::string>());
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(where + ": " + e.what());
@@ -76,7 +95,7 @@ core::CorrectionConfig read_config(const std::string& path) {
   if (std::round(2 * cfg.centre_x) != 2 * cfg.centre_x || std::round(2 * cfg.centre_y) != 2 * cfg.centre_y)
     throw std::invalid_argument(where + ": \"centre\" is not in half pixels");
   // (a negative centre would mean "the image centre" to the core: not what the file says)
-  if (cfg.centre_x < 0 || cfg.centre_y < 0)
+  if (cfg.centre_x < 0 || cfg.centre_y < 0 || cfg.centre_x > cfg.width - 1 || cfg.centre_y > cfg.height - 1)
     throw std::invalid_argument(where + ": \"centre\" [" + std::to_string(cfg.centre_x) + ", " +
                                 std::to_string(cfg.centre_y) + "] is outside the image");
   nlohmann::json fw;

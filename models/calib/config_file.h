@@ -11,6 +11,8 @@
 namespace lensvp::calib {
 
 constexpr int kConfigVersion = 1;
+// A configuration file larger than this is refused (it is a few hundred bytes).
+constexpr std::size_t kMaxConfigBytes = 1 << 20;
 
 // The file's object: {"lensvp_config": 1, "width", "height", "k", "centre": [x, y], "norm",
 // "firmware": {...}, "calibration": provenance}.  The firmware values come from

@@ -63,7 +63,11 @@ const DisplayedFrame& DisplayFrames::end_frame(int f) {
   if (!out_dir_.empty()) {
     std::ostringstream name;
     name << out_dir_ << "/frame_" << std::setw(5) << std::setfill('0') << f << ".png";
-    if (!media::imwrite(name.str(), image_)) SC_REPORT_ERROR(id_.c_str(), ("cannot write " + name.str()).c_str());
+    try {
+      if (!media::imwrite(name.str(), image_)) SC_REPORT_ERROR(id_.c_str(), ("cannot write " + name.str()).c_str());
+    } catch (const std::runtime_error& e) {  // a failed write: nothing of the file is left
+      SC_REPORT_ERROR(id_.c_str(), e.what());
+    }
   }
   frames_.push_back(current_);
   current_ = DisplayedFrame{};

@@ -8,6 +8,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "fileio/safe_file.h"
 #include "media/media_api.h"
 
 namespace lensvp::media {
@@ -61,7 +62,14 @@ const PluginApi& api() {
 
 cv::Mat imread(const std::string& path, int flags) { return api().imread(path, flags); }
 
-bool imwrite(const std::string& path, const cv::Mat& image) { return api().imwrite(path, image); }
+bool imwrite(const std::string& path, const cv::Mat& image) {
+  const auto dot = path.rfind('.'), slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return false;
+  std::vector<unsigned char> bytes;
+  if (!api().imencode(path.substr(dot), image, bytes)) return false;
+  fileio::write_file(path, bytes.data(), bytes.size());  // whole or not at all; throws on a failed write
+  return true;
+}
 
 std::unique_ptr<VideoReader> open_video(const std::string& path) {
   return std::unique_ptr<VideoReader>(api().open_video(path));

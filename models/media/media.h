@@ -15,6 +15,8 @@
 namespace lensvp::media {
 
 // cv::imread / cv::imwrite (cv::IMREAD_* flags); throw std::runtime_error when the plugin cannot be loaded.
+// imwrite encodes in memory (cv::imencode) and writes with fileio::write_file: false for an
+// extension OpenCV cannot write, std::runtime_error when a write fails (nothing is left then).
 cv::Mat imread(const std::string& path, int flags);
 bool imwrite(const std::string& path, const cv::Mat& image);
 

@@ -3,6 +3,7 @@
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "media/media.h"
 
@@ -12,9 +13,11 @@ struct PluginApi {
   int version;  // kPluginApiVersion
   cv::Mat (*imread)(const std::string& path, int flags);
   bool (*imwrite)(const std::string& path, const cv::Mat& image);
+  // cv::imencode (ext: ".png"); false for an extension OpenCV cannot write
+  bool (*imencode)(const std::string& ext, const cv::Mat& image, std::vector<unsigned char>& bytes);
   VideoReader* (*open_video)(const std::string& path);
 };
-constexpr int kPluginApiVersion = 1;
+constexpr int kPluginApiVersion = 2;
 
 }  // namespace lensvp::media
 

@@ -20,9 +20,16 @@ class CvVideoReader final : public VideoReader {
 
 cv::Mat plugin_imread(const std::string& path, int flags) { return cv::imread(path, flags); }
 bool plugin_imwrite(const std::string& path, const cv::Mat& image) { return cv::imwrite(path, image); }
+bool plugin_imencode(const std::string& ext, const cv::Mat& image, std::vector<unsigned char>& bytes) {
+  try {
+    return cv::imencode(ext, image, bytes);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
 VideoReader* plugin_open_video(const std::string& path) { return new CvVideoReader(path); }
 
-const PluginApi kApi{kPluginApiVersion, plugin_imread, plugin_imwrite, plugin_open_video};
+const PluginApi kApi{kPluginApiVersion, plugin_imread, plugin_imwrite, plugin_imencode, plugin_open_video};
 
 }  // namespace
 }  // namespace lensvp::media

@@ -12,6 +12,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "core/magnification.h"
+#include "fileio/safe_file.h"
 
 namespace lensvp::resampler {
 
@@ -276,8 +277,7 @@ std::pair<double, double> max_displacement(const DisplacementMesh& m) {
 // ---- mesh file -------------------------------------------------------------------------------
 
 void write_mesh(const std::string& path, const DisplacementMesh& m) {
-  std::ofstream out(path);
-  if (!out) throw std::invalid_argument("cannot write mesh file '" + path + "'");
+  std::ostringstream out;
   out << "lensvp-mesh 1\n"
       << "# node displacements in px (input = output + d), nodes at (i*square, j*square), row-major\n"
       << "width " << m.width << "\nheight " << m.height << "\nsquare " << m.square << "\n"
@@ -285,17 +285,20 @@ void write_mesh(const std::string& path, const DisplacementMesh& m) {
       << std::setprecision(17);
   for (int j = 0; j <= m.rows; ++j)
     for (int i = 0; i <= m.cols; ++i) out << m.node_dx[m.node(i, j)] << " " << m.node_dy[m.node(i, j)] << "\n";
-  if (!out) throw std::invalid_argument("error writing mesh file '" + path + "'");
+  try {
+    fileio::write_file(path, out.str());
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(std::string("mesh file: ") + e.what());
+  }
 }
 
 DisplacementMesh read_mesh(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read mesh file '" + path + "': no such file or not readable");
+  fileio::LineReader in(path, "mesh file", kMaxMeshFileBytes);
   int line_no = 0;
   std::string line;
   auto next = [&](std::istringstream& s) {
-    while (std::getline(in, line)) {
-      ++line_no;
+    while (in.next(line)) {
+      line_no = in.line_no();
       const auto hash = line.find('#');
       if (hash != std::string::npos) line.resize(hash);
       if (line.find_first_not_of(" \t\r") != std::string::npos) {
@@ -332,7 +335,8 @@ DisplacementMesh read_mesh(const std::string& path) {
   for (int k = 0; k < nc * nr; ++k) {
     double a = 0, b = 0;
     if (!next(s)) throw bad("file ends after " + std::to_string(k) + " of " + std::to_string(nc * nr) + " nodes");
-    if (!(s >> a >> b) || (s >> word)) throw bad("expected 'DX DY' (two numbers, px)");
+    if (!(s >> a >> b) || (s >> word) || !std::isfinite(a) || !std::isfinite(b))
+      throw bad("expected 'DX DY' (two finite numbers, px)");
     dx.push_back(a);
     dy.push_back(b);
   }

@@ -71,6 +71,9 @@ DisplacementMesh mesh_from_barrel(const core::CorrectionConfig& cfg, int square 
 // OpenCV's camera model: the map cv::initUndistortRectifyMap(K, dist, I, K, ...) gives.
 DisplacementMesh mesh_from_camera(const cv::Mat& camera_matrix, const cv::Mat& dist_coeffs, cv::Size size,
                                   int square = 64);
+// A mesh file larger than this is refused (a 4096x4096 raster at square 2: ~200 MB), and so
+// is a line longer than 4096 characters.
+constexpr std::size_t kMaxMeshFileBytes = std::size_t(256) << 20;
 DisplacementMesh read_mesh(const std::string& path);   // text file, format in README.md
 void write_mesh(const std::string& path, const DisplacementMesh& m);
 

@@ -1,18 +1,21 @@
 #include "rc100/keyboard.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "fileio/safe_file.h"
+
 namespace lensvp::platform {
 
 std::vector<KeyEvent> read_key_script(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read key script '" + path + "'");
+  fileio::LineReader in(path, "key script", kMaxKeyScriptBytes);
   std::vector<KeyEvent> ev;
   std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
+  while (in.next(line)) {
+    const int n = in.line_no();
     const auto hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
     std::istringstream ls(line);
@@ -22,7 +25,7 @@ std::vector<KeyEvent> read_key_script(const std::string& path) {
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank
       throw std::invalid_argument(path + ":" + std::to_string(n) + ": expected 'time_ms key'");
     }
-    if (!(ls >> key) || key.size() != 1 || (ls >> extra) || t < 0)
+    if (!(ls >> key) || key.size() != 1 || (ls >> extra) || !(t >= 0) || !std::isfinite(t))
       throw std::invalid_argument(path + ":" + std::to_string(n) + ": expected 'time_ms key' (time >= 0, one character)");
     ev.push_back({t, key[0]});
   }

@@ -17,6 +17,8 @@ struct KeyEvent {
 };
 
 // Parses a key script; throws std::invalid_argument naming the file and line on a bad line.
+// A key script larger than this (or with a line over 4096 characters) is refused.
+constexpr std::size_t kMaxKeyScriptBytes = 1 << 20;
 std::vector<KeyEvent> read_key_script(const std::string& path);
 
 class Keyboard : public sc_core::sc_module {

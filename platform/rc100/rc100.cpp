@@ -87,9 +87,12 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
     if (c.trace_bus == "-") {
       trace = &std::cerr;
     } else if (!c.trace_bus.empty()) {
-      trace_file = std::make_unique<std::ofstream>(c.trace_bus);
-      if (!*trace_file) throw std::invalid_argument("cannot write the bus trace '" + c.trace_bus + "'");
-      trace = trace_file.get();
+      try {
+        trace_file = std::make_unique<fileio::OutputFile>(c.trace_bus);
+      } catch (const std::runtime_error& e) {
+        throw std::invalid_argument(std::string("--trace-bus: ") + e.what());
+      }
+      trace = &trace_file->stream();
     }
     if (c.firmware_image.empty()) {
       cpu = std::make_unique<FirmwareCpu>("cpu", core_clock, firmware_config(c), trace);

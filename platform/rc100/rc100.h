@@ -25,6 +25,7 @@
 #include "block_ram/block_ram.h"
 #include "common/tie_off.h"
 #include "control_regs/control_regs.h"
+#include "fileio/safe_file.h"
 #include "distortion_pipeline/distortion_unit.h"
 #include "frame_store/frame_store.h"
 #include "interp_cache/interp_unit.h"
@@ -105,7 +106,7 @@ class Rc100 : public sc_core::sc_module {
   models::DistortionUnit pipeline;
   models::Router bus;
   std::unique_ptr<BootMaster> boot;  // without firmware
-  std::unique_ptr<std::ofstream> trace_file;
+  std::unique_ptr<fileio::OutputFile> trace_file;  // --trace-bus FILE (written whole at finish_trace)
   std::unique_ptr<FirmwareCpu> cpu;  // with the host-compiled firmware
   // With an rv32 image: the image, the core, its code RAM and timer.
   std::unique_ptr<rv32::ElfImage> image;
@@ -119,6 +120,11 @@ class Rc100 : public sc_core::sc_module {
 
   bool has_firmware() const { return cpu || rv32; }
   FirmwareReport firmware_report() const;
+  // --trace-bus FILE: after the simulation, writes it into place (std::runtime_error when a
+  // write or the close failed; nothing is left then).
+  void finish_trace() {
+    if (trace_file) trace_file->commit();
+  }
 
  private:
   void load_image(const Rc100Config& c, std::ostream* trace);

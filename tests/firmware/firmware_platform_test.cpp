@@ -83,7 +83,7 @@ void run(platform::Rc100Config c, Sim& r) {
     r.latched_frame.push_back(int(b.regs.peek(LENSVP_REG_OUT_FRAMES)));
   };
   sc_core::sc_start();
-  b.trace_file->flush();
+  b.finish_trace();
   std::ofstream frames(record_name() + ".frames");
   for (const auto& f : b.dac.frames()) frames << f.frame << " " << f.source_frame << " " << std::hex << f.checksum << std::dec << "\n";
 }

@@ -1,0 +1,69 @@
+// Files the tool writes and the text files it reads, safely: an output is written whole or
+// not at all (a temporary file beside it, renamed over it once every write and the close
+// succeeded), and a text reader never takes more than a bounded file size or line length.
+#pragma once
+
+#include <cstddef>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+namespace lensvp::fileio {
+
+// Writes `data` to `path`.  A regular file (or a new one) is written to a temporary file in
+// the same directory and renamed over `path` on success, so a failure (full disk, a signal)
+// never leaves a partial file; an existing non-regular file (a device such as /dev/stdout or
+// /dev/full, a FIFO) is written in place.  Every write, the flush and the close are checked:
+// throws std::runtime_error "cannot write 'PATH': <reason>" on any failure (nothing left behind).
+void write_file(const std::string& path, const std::string& data);
+void write_file(const std::string& path, const void* data, std::size_t size);
+
+// The same for a file written piece by piece (a trace): stream() is the file; commit()
+// flushes, closes, checks and renames it into place (throws as write_file); destroyed without
+// commit() (an error on the way), the temporary file is removed and `path` is untouched.
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path);
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  std::ostream& stream() { return out_; }
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, temp_;  // temp_ empty: written in place
+  std::ofstream out_;
+  bool done_ = false;
+};
+
+// A file's contents for a text reader: refused (std::invalid_argument, one line naming
+// `what`, the file and the limit) when it is missing, not a regular file or a character
+// device, or larger than max_bytes (counted as read: /dev/zero is refused too).
+std::string read_bounded(const std::string& path, const std::string& what, std::size_t max_bytes);
+
+// Lines of a text file (read as it goes, within max_bytes), each at most max_line characters ('\r\n' taken as
+// '\n'); a longer line is refused as "PATH:N: line longer than max_line characters".
+class LineReader {
+ public:
+  LineReader(const std::string& path, const std::string& what, std::size_t max_bytes, std::size_t max_line = 4096);
+  ~LineReader();
+  LineReader(const LineReader&) = delete;
+  LineReader& operator=(const LineReader&) = delete;
+  // The next line (without its newline); false at the end of the file.
+  bool next(std::string& line);
+  int line_no() const { return line_no_; }
+
+ private:
+  std::invalid_argument too_big() const;
+  std::string path_, what_, buf_;
+  std::size_t max_bytes_, max_line_, pos_ = 0, read_ = 0;
+  int fd_ = -1, line_no_ = 0;
+  bool eof_ = false;
+};
+
+// Async-signal-safe: removes the temporary file of a write_file in progress (if any), for a
+// signal handler about to _exit.
+void remove_pending_temporary() noexcept;
+
+}  // namespace lensvp::fileio
