@@ -1,21 +1,76 @@
 #include "calib/camera.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 #include "calib/lm.h"
+#include "fileio/safe_file.h"
 #include "core/magnification.h"
 
 namespace lensvp::calib {
 
+namespace {
+
+// Deepest nesting of flow collections ([ {) and XML elements in a camera file: OpenCV's
+// parser recurses once a level, so an absurd depth would overflow the stack.
+int nesting_depth(const std::string& text) {
+  int depth = 0, worst = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '[' || c == '{') {
+      worst = std::max(worst, ++depth);
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    } else if (c == '<' && i + 1 < text.size()) {
+      const char n = text[i + 1];
+      if (n == '/') depth = std::max(0, depth - 1);
+      else if (n != '?' && n != '!') worst = std::max(worst, ++depth);
+    } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '>') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+  return worst;
+}
+
+// An image size node: an integer in 2..kMaxDimension, quoted as written when it is not.
+int size_node(const cv::FileNode& n, const std::string& path, const char* name) {
+  const auto bad = [&](const std::string& written) {
+    return std::invalid_argument("'" + path + "': " + name + " " + written + " is not an image size (an integer 2.." +
+                                 std::to_string(core::kMaxDimension) + ")");
+  };
+  if (n.isString()) throw bad("'" + n.string() + "'");
+  if (n.isReal()) {
+    std::ostringstream s;
+    s << std::setprecision(17) << n.real();
+    throw bad(s.str());
+  }
+  if (!n.isInt()) throw bad("(not a number)");
+  const int v = int(n);
+  if (v < 2 || v > core::kMaxDimension) throw bad(std::to_string(v));
+  return v;
+}
+
+}  // namespace
+
 CameraModel read_camera(const std::string& path, bool need_size) {
-  if (!std::filesystem::exists(path)) throw std::invalid_argument("'" + path + "': no such file");
+  std::string text;
+  try {
+    text = fileio::read_bounded(path, "camera file", kMaxCameraFileBytes);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()).replace(0, std::string("camera file ").size(), ""));
+  }
+  if (nesting_depth(text) > kMaxCameraNesting)
+    throw std::invalid_argument("'" + path + "' nests more than " + std::to_string(kMaxCameraNesting) +
+                                " levels deep: not an OpenCV calibration file");
   cv::FileStorage fs;
   try {
-    fs.open(path, cv::FileStorage::READ);
+    // (read from memory: the format is told by its first characters, XML, JSON or YAML)
+    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception&) {
   }
   if (!fs.isOpened()) throw std::invalid_argument("'" + path + "' is not a cv::FileStorage file (YAML, XML or JSON)");
@@ -29,7 +84,7 @@ CameraModel read_camera(const std::string& path, bool need_size) {
     need("camera_matrix") >> cam.camera_matrix;
     need("distortion_coefficients") >> cam.dist_coeffs;
     if (need_size || !fs["image_width"].empty() || !fs["image_height"].empty())
-      cam.size = {int(need("image_width")), int(need("image_height"))};
+      cam.size = {size_node(need("image_width"), path, "image_width"), size_node(need("image_height"), path, "image_height")};
   } catch (const cv::Exception&) {
     throw std::invalid_argument("'" + path + "': camera_matrix / distortion_coefficients are not matrices");
   }
@@ -42,6 +97,8 @@ CameraModel read_camera(const std::string& path, bool need_size) {
                                 " values; allowed 4, 5, 8, 12 or 14 (OpenCV's pin-hole model; not fisheye)");
   cam.dist_coeffs = cam.dist_coeffs.reshape(1, 1);
   cam.dist_coeffs.convertTo(cam.dist_coeffs, CV_64F);
+  if (!cv::checkRange(cam.camera_matrix) || !cv::checkRange(cam.dist_coeffs))
+    throw std::invalid_argument("'" + path + "': camera_matrix / distortion_coefficients hold NaN or infinite values");
   if ((need_size || !cam.size.empty()) &&
       (cam.size.width < 2 || cam.size.height < 2 || cam.size.width > core::kMaxDimension ||
        cam.size.height > core::kMaxDimension))

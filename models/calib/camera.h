@@ -19,6 +19,11 @@ struct CameraModel {
 // distortion_coefficients, image_width and image_height, as OpenCV's calibration sample
 // writes them.  Throws std::invalid_argument naming the file and the node.  Without
 // need_size the image size nodes may be absent (size stays 0x0; the caller supplies it).
+// A file larger than kMaxCameraFileBytes, or nesting deeper than kMaxCameraNesting
+// (OpenCV's parser would overflow its stack), is refused before OpenCV sees it; image_width
+// and image_height must be integers in 2..core::kMaxDimension, the matrices finite.
+constexpr std::size_t kMaxCameraFileBytes = std::size_t(4) << 20;
+constexpr int kMaxCameraNesting = 64;
 CameraModel read_camera(const std::string& path, bool need_size = true);
 void write_camera(const std::string& path, const CameraModel& cam);
 
