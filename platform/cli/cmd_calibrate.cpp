@@ -13,7 +13,9 @@
 #include "calib/config_file.h"
 #include "calib/fit.h"
 #include "cli/calib_options.h"
+#include "cli/checked_options.h"
 #include "cli/commands.h"
+#include "cli/outputs.h"
 #include "cli/image_io.h"
 #include "resampler_core/mesh.h"
 
@@ -27,14 +29,18 @@ struct CalibrateOptions {
   bool fit_centre = false, image_centre = false, json = false, force = false, compare = false;
 };
 
+// The chessboard search's cost grows with the image: photos larger than this are refused.
+constexpr double kMaxCalibPixels = 25e6;
+
 std::string size_str(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
 nlohmann::json firmware_values(const core::CorrectionConfig& cfg) { return calib::config_json(cfg)["firmware"]; }
 
 // --mesh-out: the same correction as the fine resampler's displacement mesh (64 px squares),
-// from the full camera model when there is one, else from the one-parameter k.
-nlohmann::json write_mesh_out(const std::string& path, const core::CorrectionConfig& cfg, const calib::CameraModel* cam) {
-  resampler::DisplacementMesh m;
+// from the full camera model when there is one, else from the one-parameter k (built, not
+// written: `m` is written with the other outputs).
+nlohmann::json make_mesh_out(const std::string& path, const core::CorrectionConfig& cfg, const calib::CameraModel* cam,
+                             resampler::DisplacementMesh& m) {
   resampler::MeshError err;
   try {
     if (cam) {
@@ -47,7 +53,6 @@ nlohmann::json write_mesh_out(const std::string& path, const core::CorrectionCon
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--mesh-out: the correction does not fit the resampler's mesh: ") + e.what());
   }
-  resampler::write_mesh(path, m);
   return {{"file", path},          {"model", cam ? "opencv" : "one-parameter"},
           {"width", m.width},      {"height", m.height},
           {"square", m.square},    {"cols", m.cols},
@@ -56,28 +61,34 @@ nlohmann::json write_mesh_out(const std::string& path, const core::CorrectionCon
           {"max_abs_dy_px", err.max_abs_dy}};
 }
 
-// --config / --fw-header / --mesh-out, once the correction is known (none written when one
-// of them would overwrite a file without --force).
+// Every output and input path, checked before any work (cli/outputs.h): none missing its
+// directory, none overwritten without --force, no two naming the same file.
+void check_outputs(const CalibrateOptions& o, const CLI::App& cmd) {
+  OutputPaths out(o.force);
+  for (const auto& image : o.images) out.input("IMAGES", image);
+  if (cmd.get_option("--opencv")->count()) out.input("--opencv", o.opencv);
+  if (cmd.get_option("--config")->count()) out.file("--config", o.config);
+  if (cmd.get_option("--fw-header")->count()) out.file("--fw-header", o.fw_header);
+  if (cmd.get_option("--mesh-out")->count()) out.file("--mesh-out", o.mesh_out);
+}
+
+// --config / --fw-header / --mesh-out, once the correction is known: all made first, then
+// written (each whole or not at all).
 void write_outputs(const CalibrateOptions& o, const core::CorrectionConfig& cfg, const nlohmann::json& provenance,
                    nlohmann::json& j, const calib::CameraModel* cam = nullptr) {
-  const std::string* outputs[] = {&o.config, &o.fw_header, &o.mesh_out};
-  for (const std::string* path : outputs) {
-    if (path->empty()) continue;
-    if (!o.force && std::filesystem::exists(*path)) throw UsageError("'" + *path + "' exists; pass --force to overwrite it");
-    for (const std::string* other : outputs)
-      if (other != path && !other->empty() && std::filesystem::weakly_canonical(*other) == std::filesystem::weakly_canonical(*path))
-        throw UsageError("--config, --fw-header and --mesh-out name the same file '" + *path + "': give each its own");
-  }
-  if (!o.mesh_out.empty()) j["mesh"] = write_mesh_out(o.mesh_out, cfg, cam);
-  if (!o.config.empty()) {
-    calib::write_config(o.config, calib::config_json(cfg, provenance), true);
-    j["config"] = o.config;
-  }
-  if (!o.fw_header.empty()) {
-    const std::string from = provenance.contains("images") ? "fitted to the chessboard images " + provenance["images"].dump()
-                                                           : "from " + provenance.value("source", std::string());
-    calib::write_text_file(o.fw_header, calib::firmware_header(cfg, from), true);
-    j["fw_header"] = o.fw_header;
+  resampler::DisplacementMesh mesh;
+  nlohmann::json mesh_j;
+  if (!o.mesh_out.empty()) mesh_j = make_mesh_out(o.mesh_out, cfg, cam, mesh);
+  const std::string config = o.config.empty() ? "" : calib::config_json(cfg, provenance).dump(2) + "\n";
+  const std::string from = provenance.contains("images") ? "fitted to the chessboard images " + provenance["images"].dump()
+                                                         : "from " + provenance.value("source", std::string());
+  const std::string header = o.fw_header.empty() ? "" : calib::firmware_header(cfg, from);
+  try {
+    if (!o.mesh_out.empty()) resampler::write_mesh(o.mesh_out, mesh), j["mesh"] = mesh_j;
+    if (!o.config.empty()) calib::write_text_file(o.config, config, true), j["config"] = o.config;
+    if (!o.fw_header.empty()) calib::write_text_file(o.fw_header, header, true), j["fw_header"] = o.fw_header;
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
 }
 
@@ -124,6 +135,10 @@ int calibrate_images(const CalibrateOptions& o) {
   std::string first;
   for (const auto& path : o.images) {
     const cv::Mat img = read_image(path);
+    if (img.cols > core::kMaxDimension || img.rows > core::kMaxDimension || double(img.cols) * img.rows > kMaxCalibPixels)
+      throw UsageError("'" + path + "' is " + size_str(img.cols, img.rows) + ": calibrate takes images up to " +
+                       std::to_string(core::kMaxDimension) + " px a side and " + std::to_string(int(kMaxCalibPixels / 1e6)) +
+                       " Mpixel (a 6000x4000 photo)");
     if (first.empty()) {
       first = path;
       size = img.size();
@@ -343,7 +358,7 @@ Runner add_calibrate_command(CLI::App& app) {
                 "when they constrain it, else the image centre; with --opencv: the principal point)");
   cmd->add_flag("--image-centre", o->image_centre, "photos: keep the centre of distortion at the image centre");
   cmd->add_option("--norm", o->norm, "normalisation of k, as for correct: corner | edge")
-      ->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
+      ->check(one_of({"corner", "edge"}))->capture_default_str();
   cmd->add_option("--config", o->config, "write the configuration file (read by correct/run --config)");
   cmd->add_option("--fw-header", o->fw_header, "write a C header with a lensvp_fw_config initializer");
   cmd->add_option("--mesh-out", o->mesh_out, "write the correction as the fine resampler's displacement mesh (full model with --opencv)");
@@ -351,7 +366,10 @@ Runner add_calibrate_command(CLI::App& app) {
   cmd->add_flag("--compare", o->compare, "with --opencv: the core's correction vs cv::undistort, PSNR and straightness");
   cmd->add_flag("--json", o->json, "print the figures as one JSON object");
   cmd->add_flag("--force", o->force, "overwrite existing --config / --fw-header / --mesh-out files");
-  return [o] { return o->opencv.empty() ? calibrate_images(*o) : calibrate_opencv(*o); };
+  return [o, cmd] {
+    check_outputs(*o, *cmd);
+    return o->opencv.empty() ? calibrate_images(*o) : calibrate_opencv(*o);
+  };
 }
 
 }  // namespace lensvp::cli

@@ -5,7 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/calib_options.h"
+#include "cli/checked_options.h"
 #include "cli/commands.h"
+#include "cli/outputs.h"
 #include "cli/image_io.h"
 #include "cli/options.h"
 #include "cli/stats_json.h"
@@ -29,12 +31,12 @@ Runner add_correct_command(CLI::App& app) {
   cmd->add_option("OUT", o->out, "corrected image to write (format from its extension)")->required();
   cmd->add_option("--k", o->k, "normalised distortion parameter k (>= 0; k*r_u^2 < 1 over the image); required without --config");
   cmd->add_option("--interp", o->interp, "interpolator: four | cache1 | cache2")
-      ->check(CLI::IsMember({"four", "cache1", "cache2"}))->capture_default_str();
+      ->check(one_of({"four", "cache1", "cache2"}))->capture_default_str();
   cmd->add_option("--centre", o->centre, "centre of distortion X,Y in pixels (default: image centre)");
   cmd->add_option("--norm", o->norm, "where r_u^2 = 1: corner (half diagonal) | edge (half width)")
-      ->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
+      ->check(one_of({"corner", "edge"}))->capture_default_str();
   cmd->add_option("--frac-bits", o->frac_bits, "fraction bits of the distorted coordinates")
-      ->check(CLI::Range(1, 10))->capture_default_str();
+      ->check(range(1, 10))->capture_default_str();
   cmd->add_option("--config", o->config, "k, centre and norm from a lensvp calibrate file (--k/--centre/--norm override it)");
   cmd->add_option("--board", o->board, "chessboard (inner corners) whose straightness is measured in OUT")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the figures as one JSON object");
@@ -42,6 +44,10 @@ Runner add_correct_command(CLI::App& app) {
   return [o, cmd] {
     if (o->config.empty() && cmd->get_option("--k")->count() == 0) throw UsageError("--k K is required (or --config FILE)");
     board_option(o->board);
+    OutputPaths outputs(o->force);
+    outputs.input("IN", o->in);
+    if (!o->config.empty() || cmd->get_option("--config")->count()) outputs.input("--config", o->config);
+    outputs.file("OUT", o->out);
     const cv::Mat in = read_image(o->in);
     if (!o->config.empty())
       check_config_size(apply_config_file(o->config, *cmd, o->k, o->centre, o->norm), o->config, in.cols, in.rows);
@@ -49,7 +55,7 @@ Runner add_correct_command(CLI::App& app) {
     cfg.k = o->k;
     cfg.norm = core::normalisation_from_string(o->norm);
     cfg.frac_bits = o->frac_bits;
-    if (!o->centre.empty()) std::tie(cfg.centre_x, cfg.centre_y) = parse_centre(o->centre);
+    if (!o->centre.empty()) std::tie(cfg.centre_x, cfg.centre_y) = parse_centre(o->centre, in.cols, in.rows);
     const auto variant = core::interp_variant_from_string(o->interp);
     const core::MagnificationLut lut;
     const auto result = core::correct_image(in, cfg, variant, lut);

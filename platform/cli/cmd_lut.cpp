@@ -4,8 +4,11 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli/commands.h"
+#include "cli/outputs.h"
+#include "fileio/safe_file.h"
 #include "core/magnification.h"
 
 namespace lensvp::cli {
@@ -16,7 +19,8 @@ Runner add_lut_command(CLI::App& app) {
   auto force = std::make_shared<bool>(false);
   cmd->add_option("--dump", *dump, "write the stored entries as CSV: index,stored_bits,stored_value,exact_m");
   cmd->add_flag("--force", *force, "overwrite the --dump file if it exists");
-  return [dump, force] {
+  return [dump, force, cmd] {
+    if (cmd->get_option("--dump")->count()) OutputPaths(*force).file("--dump", *dump);
     const core::MagnificationLut lut;
     const auto acc = lut.accuracy();
     std::cout << std::setprecision(6) << "magnification LUT: 256 entries x 16 bits (M in Q1.17, leading 1 implicit), "
@@ -26,16 +30,18 @@ Runner add_lut_command(CLI::App& app) {
               << std::setprecision(6) << acc.worst_input / 65536.0 << " (input 0x" << std::hex << acc.worst_input
               << std::dec << ", entry " << (acc.worst_input >> 8) << ")\n";
     if (!dump->empty()) {
-      if (!*force && std::filesystem::exists(*dump)) throw UsageError("'" + *dump + "' exists; pass --force to overwrite it");
-      std::ofstream out(*dump);
-      if (!out) throw UsageError("cannot write '" + *dump + "'");
+      std::ostringstream out;
       out << "index,stored_bits,stored_value,exact_m\n" << std::setprecision(17);
       for (int i = 0; i < core::MagnificationLut::kEntries; ++i) {
         const std::uint16_t w = lut.stored(i);
         out << i << ",0x" << std::hex << std::setw(4) << std::setfill('0') << w << std::dec << std::setfill(' ') << ","
             << core::MagnificationLut::stored_value(w) << "," << core::magnification_exact(i / 256.0) << "\n";
       }
-      if (!out) throw UsageError("error writing '" + *dump + "'");
+      try {
+        fileio::write_file(*dump, out.str());
+      } catch (const std::runtime_error& e) {
+        throw UsageError(std::string("--dump: ") + e.what());
+      }
       std::cout << "wrote " << core::MagnificationLut::kEntries << " entries to " << *dump << "\n";
     }
     return 0;

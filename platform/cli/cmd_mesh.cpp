@@ -8,7 +8,9 @@
 #include "block_ram/bram_geometry.h"
 #include "calib/camera.h"
 #include "resampling_unit/bram_budget.h"
+#include "cli/checked_options.h"
 #include "cli/commands.h"
+#include "cli/outputs.h"
 #include "resampler_core/fine_resampler.h"
 
 namespace lensvp::cli {
@@ -32,11 +34,11 @@ Runner add_mesh_command(CLI::App& app) {
   auto* camera = cmd->add_option("--camera", o->camera,
                                  "OpenCV FileStorage YAML with camera_matrix and distortion_coefficients");
   auto* mesh = cmd->add_option("--mesh", o->mesh, "read the mesh from a mesh file");
-  auto* square = cmd->add_option("--square", o->square, "mesh square size, px")->check(CLI::Range(2, 1024))
+  auto* square = cmd->add_option("--square", o->square, "mesh square size, px")->check(range(2, 1024))
                      ->capture_default_str();
-  auto* width = cmd->add_option("--width", o->width, "output width, px")->check(CLI::Range(1, 4096))
+  auto* width = cmd->add_option("--width", o->width, "output width, px")->check(range(1, 4096))
                     ->capture_default_str();
-  auto* height = cmd->add_option("--height", o->height, "output height, px")->check(CLI::Range(1, 4096))
+  auto* height = cmd->add_option("--height", o->height, "output height, px")->check(range(1, 4096))
                      ->capture_default_str();
   cmd->add_option("--out", o->out, "write the mesh file");
   cmd->add_flag("--json", o->json, "print the figures as one JSON object");
@@ -46,9 +48,11 @@ Runner add_mesh_command(CLI::App& app) {
   mesh->excludes(square)->excludes(width)->excludes(height);
   width->needs(height);
   height->needs(width);
-  return [o, k, camera, width] {
-    if (!o->out.empty() && !o->force && std::filesystem::exists(o->out))
-      throw UsageError("'" + o->out + "' exists; pass --force to overwrite it");
+  return [o, k, camera, width, mesh, cmd] {
+    OutputPaths outputs(o->force);
+    if (mesh->count()) outputs.input("--mesh", o->mesh);
+    if (camera->count()) outputs.input("--camera", o->camera);
+    if (cmd->get_option("--out")->count()) outputs.file("--out", o->out);
     resampler::DisplacementMesh m;
     resampler::MeshError err;
     bool have_error = false;

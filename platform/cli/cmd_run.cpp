@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "cli/calib_options.h"
+#include "cli/checked_options.h"
 #include "cli/commands.h"
 #include "cli/options.h"
 #include "cli/run_common.h"
@@ -41,7 +42,9 @@ int run_rc100(const RunOptions& o) {
   cfg.frames = o.frames;
   cfg.correction.k = o.k;
   cfg.correction.norm = core::normalisation_from_string(o.norm);
-  if (!o.centre.empty()) std::tie(cfg.correction.centre_x, cfg.correction.centre_y) = parse_centre(o.centre);
+  if (!o.centre.empty())
+    std::tie(cfg.correction.centre_x, cfg.correction.centre_y) =
+        parse_centre(o.centre, platform::Rc100::kWidth, platform::Rc100::kHeight);
   cfg.correction.width = platform::Rc100::kWidth;
   cfg.correction.height = platform::Rc100::kHeight;
   core::make_pipeline_params(cfg.correction);  // refuse a bad k before building anything
@@ -80,6 +83,11 @@ int run_rc100(const RunOptions& o) {
   // Temporal decoupling: one VGA line of lead at most.
   tlm::tlm_global_quantum::instance().set(board->vga.line_period());
   const double wall = simulate(o, board->pipeline.on_frame_done);
+  try {
+    board->finish_trace();
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("--trace-bus: ") + e.what());
+  }
 
   const platform::Rc100& b = *board;
   const double sim_s = sc_core::sc_time_stamp().to_seconds();
@@ -154,7 +162,7 @@ int run_rc100(const RunOptions& o) {
 
   write_stats(o, j);
   if (!o.quiet) {
-    std::cout << std::fixed << std::setprecision(2) << "rc100: " << frames.size() << " output frames in " << sim_s * 1e3
+    std::cout << std::fixed << std::setprecision(2) << interrupted_line() << "rc100: " << frames.size() << " output frames in " << sim_s * 1e3
               << " ms simulated (" << wall << " s wall, " << j["sim_frames_per_wall_s"].get<double>() << " frames/s, "
               << j["sim_mpix_per_s"].get<double>() << " Mpix/s)\n"
               << "  input  " << b.decoder.frames_written() << " frames (" << j["input_fps"].get<double>() << " fps), "
@@ -186,7 +194,7 @@ int run_rc100(const RunOptions& o) {
                 << f["irq_latency_ns"]["mean"].get<double>() << " ns\n";
     }
   }
-  return 0;
+  return run_interrupted() ? 128 + run_interrupted() : 0;
 }
 
 }  // namespace
@@ -195,22 +203,22 @@ Runner add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "simulate a whole platform");
   auto o = std::make_shared<RunOptions>();
   cmd->add_option("--platform", o->platform, "board to simulate: rc100 | hd720")
-      ->check(CLI::IsMember({"rc100", "hd720"}))->capture_default_str();
+      ->check(one_of({"rc100", "hd720"}))->capture_default_str();
   cmd->add_option("--input", o->input, "image or video file (default: built-in test pattern)");
-  cmd->add_option("--frames", o->frames, "output frames to simulate")->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_option("--frames", o->frames, "output frames to simulate")->check(range(1, 1000000))->capture_default_str();
   cmd->add_option("--k", o->k, "normalised distortion parameter k (hd720: the resampler core's default lens)")->capture_default_str();
   cmd->add_option("--centre", o->centre, "centre of distortion X,Y in pixels (default: image centre)");
-  cmd->add_option("--norm", o->norm, "where r_u^2 = 1: corner | edge")->check(CLI::IsMember({"corner", "edge"}))->capture_default_str();
+  cmd->add_option("--norm", o->norm, "where r_u^2 = 1: corner | edge")->check(one_of({"corner", "edge"}))->capture_default_str();
   cmd->add_option("--interp", o->interp, "interpolator: four | cache1 | cache2")
-      ->check(CLI::IsMember({"four", "cache1", "cache2"}))->capture_default_str();
+      ->check(one_of({"four", "cache1", "cache2"}))->capture_default_str();
   cmd->add_option("--clock-mhz", o->clock_mhz, "FPGA core clock (SRAM, pipeline, interpolator) in MHz (hd720: 105)")
-      ->check(CLI::Range(1.0, 1000.0))->capture_default_str();
+      ->check(range(1.0, 1000.0))->capture_default_str();
   cmd->add_option("--output-fifo", o->output_fifo,
                   "pixels of FIFO between the correction unit and the display, crossing from the core clock to the "
                   "pixel clock (rc100 default 0: none, lock-step; hd720 default 512)")
-      ->check(CLI::Range(0, models::kMaxOutputFifo));
+      ->check(range(0, models::kMaxOutputFifo));
   cmd->add_option("--swap", o->swap, "bank swap policy: immediate | vsync")
-      ->check(CLI::IsMember({"immediate", "vsync"}))->capture_default_str();
+      ->check(one_of({"immediate", "vsync"}))->capture_default_str();
   cmd->add_option("--out", o->out, "directory for the displayed frames (PNG)");
   cmd->add_option("--stats", o->stats, "write the figures as one JSON object to this file");
   auto* firmware = cmd->add_option("--firmware", o->firmware_image,
@@ -218,30 +226,30 @@ Runner add_run_command(CLI::App& app) {
                                    "core (default: the one the build made, or FILE.elf), or 'host' (host-compiled)")
                        ->expected(0, 1);
   cmd->add_option("--gdb", o->gdb, "rv32 image: GDB stub on 127.0.0.1:PORT (0: any free port); waits for gdb-multiarch")
-      ->check(CLI::Range(0, 65535));
-  cmd->add_option("--cpu-mhz", o->cpu_mhz, "rv32 image: the RV32 core's clock in MHz")->check(CLI::Range(1.0, 1000.0))
+      ->check(range(0, 65535));
+  cmd->add_option("--cpu-mhz", o->cpu_mhz, "rv32 image: the RV32 core's clock in MHz")->check(range(1.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--keys", o->keys, "keyboard script: 'time_ms key' lines, keys + and - step k (with --firmware)");
-  cmd->add_option("--k-step", o->k_step, "k change per key press (with --firmware)")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  cmd->add_option("--k-step", o->k_step, "k change per key press (with --firmware)")->check(range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--trace-bus", o->trace_bus, "log the firmware's bus accesses with simulated times to FILE ('-': stderr)");
   cmd->add_option("--config", o->config, "k, centre and norm from a lensvp calibrate file (--k/--centre/--norm override it)");
   cmd->add_option("--board", o->board, "chessboard (inner corners) whose straightness the last frame is measured for")
       ->capture_default_str();
   auto* fps = cmd->add_option("--fps", o->fps, "hd720: source and sink frame rate, 50 | 60 (default 50)")
-                  ->check(CLI::IsMember({50, 60}));
+                  ->check(one_of({"50", "60"}));
   auto* mesh = cmd->add_option("--mesh", o->mesh, "hd720: displacement mesh file instead of the barrel model");
   auto* lines = cmd->add_option("--line-buffer", o->line_buffer, "hd720: line-buffer depth, lines")
-                    ->check(CLI::Range(1, 1024))->capture_default_str();
-  auto* taps = cmd->add_option("--taps", o->taps, "hd720: FIR taps (both units)")->check(CLI::Range(2, 16))
+                    ->check(range(1, 1024))->capture_default_str();
+  auto* taps = cmd->add_option("--taps", o->taps, "hd720: FIR taps (both units)")->check(range(2, 16))
                    ->capture_default_str();
-  auto* phases = cmd->add_option("--phases", o->phases, "hd720: FIR sub-pixel phases")->check(CLI::Range(2, 256))
+  auto* phases = cmd->add_option("--phases", o->phases, "hd720: FIR sub-pixel phases")->check(range(2, 256))
                      ->capture_default_str();
   auto* window = cmd->add_option("--window", o->window, "hd720: FIR window: lanczos | hann | blackman")
-                     ->check(CLI::IsMember({"lanczos", "hann", "blackman"}))->capture_default_str();
+                     ->check(one_of({"lanczos", "hann", "blackman"}))->capture_default_str();
   cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar (and no model warnings unless --max-warnings)");
   cmd->add_option("--max-warnings", o->max_warnings, "print at most N model warnings such as underruns (default 10; 0 with --quiet)")
-      ->check(CLI::Range(0, 1000000));
+      ->check(range(0, 1000000));
   auto* k = cmd->get_option("--k");
   auto* clock = cmd->get_option("--clock-mhz");
   return [o, cmd, k, clock, fps, mesh, lines, taps, phases, window, firmware] {
@@ -249,6 +257,7 @@ Runner add_run_command(CLI::App& app) {
     for (const char* lens : {"--k", "--centre", "--norm", "--config", "--interp", "--swap", "--k-step"})
       if (cmd->get_option(lens)->count()) o->fw_config_given = true;
     board_option(o->board);
+    check_run_outputs(*o, *cmd);
     limit_warnings(*o);
     // One simulation a process: OpenCV's worker threads (the last frame's chessboard search)
     // cost more CPU spinning than they save (measured: 190 -> 120 ms CPU for 10 rc100 frames).

@@ -27,7 +27,8 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
   if (!o.mesh.empty() && (o.k_given || !o.centre.empty()))
     throw UsageError("--mesh describes the lens: give it without --k / --centre");
   if (o.k_given) c.k = o.k;
-  if (!o.centre.empty()) std::tie(c.centre_x, c.centre_y) = parse_centre(o.centre);
+  if (!o.centre.empty())
+    std::tie(c.centre_x, c.centre_y) = parse_centre(o.centre, platform::Hd720::kWidth, platform::Hd720::kHeight);
   c.norm = core::normalisation_from_string(o.norm);
   if (o.clock_given) c.clock_mhz = o.clock_mhz;
   if (o.output_fifo >= 0) c.output_fifo = o.output_fifo;
@@ -134,7 +135,7 @@ int run_hd720(const RunOptions& o) {
 
   write_stats(o, j);
   if (!o.quiet) {
-    std::cout << std::fixed << std::setprecision(2) << "hd720: " << frames.size() << " output frames in "
+    std::cout << std::fixed << std::setprecision(2) << interrupted_line() << "hd720: " << frames.size() << " output frames in "
               << sim_s * 1e3 << " ms simulated (" << wall << " s wall, " << j["sim_frames_per_wall_s"].get<double>()
               << " frames/s, " << j["sim_mpix_per_s"].get<double>() << " Mpix/s)\n"
               << "  input  " << b.source.frames_written() << " frames (" << j["input_fps"].get<double>() << " fps), "
@@ -155,7 +156,7 @@ int run_hd720(const RunOptions& o) {
     if (!mesh_error.is_null()) std::cout << ", worst error " << std::setprecision(4) << mesh_error.get<double>() << " px";
     std::cout << "\n" << straightness_line(j["straightness"], "the last frame");
   }
-  return 0;
+  return run_interrupted() ? 128 + run_interrupted() : 0;
 }
 
 }  // namespace lensvp::cli

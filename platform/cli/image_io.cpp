@@ -34,8 +34,10 @@ void write_image(const std::string& path, const cv::Mat& img, bool overwrite) {
     ok = media::imwrite(path, img);
   } catch (const cv::Exception& e) {
     throw UsageError("cannot write '" + path + "': " + e.err);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
   }
-  if (!ok) throw UsageError("cannot write '" + path + "' (unknown extension or unwritable directory)");
+  if (!ok) throw UsageError("cannot write '" + path + "': OpenCV cannot write this extension (e.g. .png, .jpg, .tif, .pgm)");
 }
 
 }  // namespace lensvp::cli

@@ -1,11 +1,13 @@
 // lensvp: the virtual platform's command-line tool.  libsystemc supplies main() and calls
 // sc_main(), so this is the entry point of every sub-command.
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <systemc>
 #include <map>
 #include <string>
 
+#include "cli/checked_options.h"
 #include "cli/commands.h"
 
 // libsystemc prints its banner before sc_main runs unless this variable says DISABLE; a
@@ -23,6 +25,9 @@ void report_to_stderr(const sc_core::sc_report& rep, const sc_core::sc_actions& 
 
 int sc_main(int argc, char** argv) {
   (void)kQuietBanner;
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG, reported as any failed
+  // write, instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   if (argc > 1 && lensvp::cli::is_study_command(argv[1])) return lensvp::cli::exec_study_command(argc, argv);
   sc_core::sc_report_handler::set_handler(report_to_stderr);
   CLI::App app{"lensvp - virtual platform of FPGA lens-distortion correction hardware"};
@@ -35,6 +40,21 @@ int sc_main(int argc, char** argv) {
   runners["mesh"] = lensvp::cli::add_mesh_command(app);
   runners["energy"] = lensvp::cli::add_energy_command(app);
   lensvp::cli::add_study_commands(app);
+  lensvp::cli::harden_options(app);
+  const auto is_command = [&app](const char* name) {
+    try {
+      return app.get_subcommand(name) != nullptr;
+    } catch (const CLI::OptionNotFound&) {
+      return false;
+    }
+  };
+  if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
+    std::string names;
+    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    std::cerr << "lensvp: '" << argv[1] << "' is not a command; the commands are " << names << " (see lensvp --help)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -45,6 +65,9 @@ int sc_main(int argc, char** argv) {
   for (auto* sub : app.get_subcommands()) {
     try {
       return runners.at(sub->get_name())();
+    } catch (const sc_core::sc_report& e) {  // a model's error: its message, without SystemC's "In file:" lines
+      std::cerr << "lensvp " << sub->get_name() << ": " << e.get_msg() << "\n";
+      return 2;
     } catch (const std::exception& e) {
       std::cerr << "lensvp " << sub->get_name() << ": " << e.what() << "\n";
       return 2;

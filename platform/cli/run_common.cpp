@@ -1,6 +1,7 @@
 #include "cli/run_common.h"
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,8 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/outputs.h"
+#include "fileio/safe_file.h"
 
 namespace lensvp::cli {
 
@@ -37,20 +40,59 @@ void limit_warnings(const RunOptions& o) {
   });
 }
 
-std::string prepare_run_outputs(const RunOptions& o) {
-  if (!o.out.empty()) {
-    std::filesystem::create_directories(o.out);
-    if (!o.force && std::filesystem::exists(o.out + "/frame_00000.png"))
-      throw UsageError("'" + o.out + "' already holds frames; pass --force to overwrite them");
+void check_run_outputs(const RunOptions& o, const CLI::App& cmd) {
+  OutputPaths out(o.force);
+  const auto given = [&](const char* name) { return cmd.get_option(name)->count() > 0; };
+  if (given("--input")) out.input("--input", o.input);
+  if (given("--config")) out.input("--config", o.config);
+  if (given("--keys")) out.input("--keys", o.keys);
+  if (given("--mesh")) out.input("--mesh", o.mesh);
+  if (!o.firmware_image.empty() && o.firmware_image != "host") out.input("--firmware", o.firmware_image);
+  if (given("--stats")) out.file("--stats", o.stats);
+  if (given("--trace-bus") && o.trace_bus != "-") out.file("--trace-bus", o.trace_bus);
+  if (given("--out")) out.directory("--out", o.out, "frame_00000.png");
+}
+
+std::string prepare_run_outputs(const RunOptions& o) { return o.out; }
+
+namespace {
+// SIGINT / SIGTERM during a run: the first asks for a stop at the next frame boundary, a
+// second one exits at once (removing a half-written temporary file).
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  if (g_signal) {
+    fileio::remove_pending_temporary();
+    _exit(128 + sig);
   }
-  if (!o.stats.empty() && !o.force && std::filesystem::exists(o.stats))
-    throw UsageError("'" + o.stats + "' exists; pass --force to overwrite it");
-  return o.out;
+  g_signal = sig;
+}
+}  // namespace
+
+int run_interrupted() { return g_signal; }
+
+std::string interrupted_line() {
+  if (!g_signal) return "";
+  return std::string("interrupted by ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM") +
+         ": stopped at a frame boundary (the figures below are for the frames done)\n";
 }
 
 double simulate(const RunOptions& o, std::function<void(int)>& on_frame_done) {
+  // The --out directory, now that the board (and its input) is good.
+  if (!o.out.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec) throw UsageError("--out '" + o.out + "': cannot create the directory: " + ec.message());
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
   const bool progress = !o.quiet && o.frames >= 30 && isatty(STDERR_FILENO);
   on_frame_done = [&o, progress](int f) {
+    if (g_signal) sc_core::sc_stop();  // a frame boundary: stop here, the frames so far are whole
     if (!progress) return;
     const int done = f + 1, bar = 30 * done / o.frames;
     std::cerr << "\r[" << std::string(std::size_t(bar), '#') << std::string(std::size_t(30 - bar), '.') << "] " << done
@@ -134,11 +176,14 @@ double sustainable_fps(double frame_rate, double clock_mhz, double required_mhz,
   return fps;
 }
 
-void write_stats(const RunOptions& o, const nlohmann::json& j) {
+void write_stats(const RunOptions& o, nlohmann::json& j) {
+  if (g_signal) j["interrupted"] = true;
   if (o.stats.empty()) return;
-  std::ofstream f(o.stats);
-  if (!f) throw UsageError("cannot write '" + o.stats + "'");
-  f << j.dump(2) << "\n";
+  try {
+    fileio::write_file(o.stats, j.dump(2) + "\n");
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("--stats: ") + e.what());
+  }
 }
 
 }  // namespace lensvp::cli

@@ -2,6 +2,7 @@
 // simulation with a progress bar, and the stats both boards report the same way.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -15,13 +16,20 @@
 
 namespace lensvp::cli {
 
-// The --out directory (created; empty when not asked for), refusing to overwrite frames or
-// --stats without --force.
+// Every output of `lensvp run` checked before any work (cli/outputs.h): --stats,
+// --trace-bus, --out (and none of them naming an input).  A new output option: add it here.
+void check_run_outputs(const RunOptions& o, const CLI::App& cmd);
+// The --out directory (empty when not asked for; simulate() creates it).
 std::string prepare_run_outputs(const RunOptions& o);
 
-// Runs the elaborated board to its end, drawing a progress bar on a terminal from the
-// board's frame-done callback (which this sets); returns the wall-clock seconds.
+// Creates the --out directory, then runs the elaborated board to its end, drawing a progress
+// bar on a terminal from the board's frame-done callback (which this sets); returns the
+// wall-clock seconds.  SIGINT / SIGTERM stop it at the next frame boundary (a second one
+// exits at once); run_interrupted() then gives the signal.
 double simulate(const RunOptions& o, std::function<void(int)>& on_frame_done);
+int run_interrupted();
+// "interrupted by SIGINT: ..." (a summary's first line), or "" when not interrupted.
+std::string interrupted_line();
 
 // Keys from the displayed frames and the frame store, as README lists them: output_frames,
 // output_fps, torn_frames, output_checksums, output_sources, bank_utilisation, bank_conflicts,
@@ -49,7 +57,7 @@ double sustainable_fps(double frame_rate, double clock_mhz, double required_mhz,
 // 10, none with --quiet), and says how many it held back.
 void limit_warnings(const RunOptions& o);
 
-// --stats FILE, when asked for.
-void write_stats(const RunOptions& o, const nlohmann::json& j);
+// --stats FILE, when asked for (whole or not at all); adds "interrupted": true after a signal.
+void write_stats(const RunOptions& o, nlohmann::json& j);
 
 }  // namespace lensvp::cli
