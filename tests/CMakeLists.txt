@@ -26,6 +26,11 @@ function(lensvp_add_sc_test name)
   endif()
 endfunction()
 
+# Outputs written whole or not at all, bounded readers (models/fileio).
+add_executable(fileio_tests fileio/fileio_test.cpp)
+target_link_libraries(fileio_tests PRIVATE lensvp_fileio GTest::gtest GTest::gtest_main)
+gtest_discover_tests(fileio_tests DISCOVERY_TIMEOUT 60)
+
 # The command-line tool, driven as a user would.
 add_test(NAME cli.smoke COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.cmake)
@@ -155,3 +160,10 @@ endif()
 add_executable(gdb_stub_tests models/rv32_cpu/gdb_stub_test.cpp)
 target_link_libraries(gdb_stub_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
 gtest_discover_tests(gdb_stub_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# Issue #13: outputs never lost or half-written, bad input in one line, signals.
+foreach(part outputs input signal)
+  add_test(NAME cli.robustness_${part} COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp>
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_robustness_${part}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/robustness_${part}_test.cmake)
+endforeach()

@@ -46,7 +46,8 @@ int size_node(const cv::FileNode& n, const std::string& path, const char* name) 
   if (n.isString()) throw bad("'" + n.string() + "'");
   if (n.isReal()) {
     std::ostringstream s;
-    s << std::setprecision(17) << n.real();
+    if (std::isnan(n.real())) s << "nan";  // (printf gives -nan for YAML's .nan)
+    else s << std::setprecision(17) << n.real();
     throw bad(s.str());
   }
   if (!n.isInt()) throw bad("(not a number)");

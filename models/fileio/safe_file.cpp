@@ -84,6 +84,21 @@ OutputFile::~OutputFile() {
 }
 
 void OutputFile::commit() {
+  if (!finished_) finish();
+  if (!temp_.empty()) {
+    if (::rename(temp_.c_str(), path_.c_str()) != 0) {
+      const int err = errno;
+      ::unlink(temp_.c_str());
+      g_has_pending = 0;
+      done_ = true;
+      throw write_error(path_, err);
+    }
+    g_has_pending = 0;
+  }
+  done_ = true;
+}
+
+void OutputFile::finish() {
   errno = 0;
   out_.flush();
   int err = errno;
@@ -95,17 +110,7 @@ void OutputFile::commit() {
     done_ = true;
     throw write_error(path_, err);
   }
-  if (!temp_.empty()) {
-    if (::rename(temp_.c_str(), path_.c_str()) != 0) {
-      err = errno;
-      ::unlink(temp_.c_str());
-      g_has_pending = 0;
-      done_ = true;
-      throw write_error(path_, err);
-    }
-    g_has_pending = 0;
-  }
-  done_ = true;
+  finished_ = true;
 }
 
 void write_file(const std::string& path, const void* data, std::size_t size) {

@@ -28,13 +28,17 @@ class OutputFile {
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
   std::ostream& stream() { return out_; }
+  // Flushes and closes the temporary file, checking both (throws as write_file); then
+  // commit() only renames.  Several outputs of one command: finish() them all, then commit()
+  // them all, so that one that cannot be written leaves none written.
+  void finish();
   void commit();
   const std::string& path() const { return path_; }
 
  private:
   std::string path_, temp_;  // temp_ empty: written in place
   std::ofstream out_;
-  bool done_ = false;
+  bool done_ = false, finished_ = false;
 };
 
 // A file's contents for a text reader: refused (std::invalid_argument, one line naming

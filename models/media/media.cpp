@@ -1,6 +1,11 @@
 #include "media/media.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <climits>
+#include <cstdio>
+#include <cstring>
+#include <sys/stat.h>
 #include <cstdlib>
 #include <dlfcn.h>
 #include <mutex>
@@ -58,9 +63,86 @@ const PluginApi& api() {
   return *g_api;
 }
 
+// The codecs' own chatter (libpng, libjpeg, FFmpeg, GStreamer, OpenCV's log) on stderr is
+// caught while a plugin call runs — kept to be looked at (take()), or discarded — so that the
+// user sees lensvp's one line about what happened instead.
+class StderrCapture {
+ public:
+  explicit StderrCapture(bool keep) {
+    std::fflush(stderr);
+    saved_ = ::dup(STDERR_FILENO);
+    sink_ = keep ? std::tmpfile() : std::fopen("/dev/null", "w");
+    if (saved_ < 0 || !sink_ || ::dup2(::fileno(sink_), STDERR_FILENO) < 0) restore();
+  }
+  ~StderrCapture() { restore(); }
+  // What was written meanwhile (at most 4 KiB), restoring stderr.
+  std::string take() {
+    std::string text;
+    if (sink_ && saved_ >= 0) {
+      std::fflush(stderr);
+      char buf[4096];
+      const off_t n = ::lseek(::fileno(sink_), 0, SEEK_CUR);
+      if (n > 0 && ::pread(::fileno(sink_), buf, std::size_t(std::min<off_t>(n, sizeof buf)), 0) > 0)
+        text.assign(buf, std::size_t(std::min<off_t>(n, sizeof buf)));
+    }
+    restore();
+    return text;
+  }
+
+ private:
+  void restore() {
+    if (saved_ >= 0) {
+      std::fflush(stderr);
+      ::dup2(saved_, STDERR_FILENO);
+      ::close(saved_);
+      saved_ = -1;
+    }
+    if (sink_) std::fclose(sink_), sink_ = nullptr;
+  }
+  int saved_ = -1;
+  std::FILE* sink_ = nullptr;
+};
+
+class QuietVideoReader final : public VideoReader {
+ public:
+  explicit QuietVideoReader(VideoReader* r) : r_(r) {}
+  bool is_opened() const override { return r_->is_opened(); }
+  bool read(cv::Mat& frame) override {
+    StderrCapture quiet(false);
+    return r_->read(frame);
+  }
+  void rewind() override {
+    StderrCapture quiet(false);
+    r_->rewind();
+  }
+
+ private:
+  std::unique_ptr<VideoReader> r_;
+};
+
 }  // namespace
 
-cv::Mat imread(const std::string& path, int flags) { return api().imread(path, flags); }
+std::string input_file_problem(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return errno == ENOENT ? "no such file" : std::strerror(errno);
+  if (S_ISDIR(st.st_mode)) return "is a directory, not an image or video file";
+  if (!S_ISREG(st.st_mode)) return "is not a regular file (an image or video file is needed)";
+  if (st.st_size == 0) return "is empty";
+  if (::access(path.c_str(), R_OK) != 0) return "is not readable";
+  return "";
+}
+
+cv::Mat imread(const std::string& path, int flags) {
+  const PluginApi& a = api();
+  StderrCapture capture(true);
+  cv::Mat img = a.imread(path, flags);
+  const std::string said = capture.take();
+  // libjpeg decodes what it has of a truncated file and says so: refuse that picture.
+  if (!img.empty() && (said.find("Premature end") != std::string::npos || said.find("Corrupt JPEG") != std::string::npos))
+    throw std::invalid_argument("'" + path + "' is incomplete or corrupt (the JPEG decoder: " +
+                                said.substr(0, said.find_first_of("\r\n")) + ")");
+  return img;
+}
 
 bool imwrite(const std::string& path, const cv::Mat& image) {
   const auto dot = path.rfind('.'), slash = path.rfind('/');
@@ -72,7 +154,9 @@ bool imwrite(const std::string& path, const cv::Mat& image) {
 }
 
 std::unique_ptr<VideoReader> open_video(const std::string& path) {
-  return std::unique_ptr<VideoReader>(api().open_video(path));
+  const PluginApi& a = api();
+  StderrCapture quiet(false);
+  return std::make_unique<QuietVideoReader>(a.open_video(path));
 }
 
 bool plugin_loaded() { return g_api != nullptr; }

@@ -17,7 +17,12 @@ namespace lensvp::media {
 // cv::imread / cv::imwrite (cv::IMREAD_* flags); throw std::runtime_error when the plugin cannot be loaded.
 // imwrite encodes in memory (cv::imencode) and writes with fileio::write_file: false for an
 // extension OpenCV cannot write, std::runtime_error when a write fails (nothing is left then).
+// The codecs' messages on stderr are held back (the caller says what went wrong in one line);
+// a JPEG the decoder finds truncated or corrupt is refused (std::invalid_argument).
 cv::Mat imread(const std::string& path, int flags);
+// Why `path` cannot be an image or video file at all ("no such file", "is a directory", "is
+// empty", "is not a regular file"), or "" — checked before any decoder sees it.
+std::string input_file_problem(const std::string& path);
 bool imwrite(const std::string& path, const cv::Mat& image);
 
 // A video file (cv::VideoCapture).

@@ -277,6 +277,14 @@ std::pair<double, double> max_displacement(const DisplacementMesh& m) {
 // ---- mesh file -------------------------------------------------------------------------------
 
 void write_mesh(const std::string& path, const DisplacementMesh& m) {
+  try {
+    fileio::write_file(path, mesh_file_text(m));
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(std::string("mesh file: ") + e.what());
+  }
+}
+
+std::string mesh_file_text(const DisplacementMesh& m) {
   std::ostringstream out;
   out << "lensvp-mesh 1\n"
       << "# node displacements in px (input = output + d), nodes at (i*square, j*square), row-major\n"
@@ -285,11 +293,7 @@ void write_mesh(const std::string& path, const DisplacementMesh& m) {
       << std::setprecision(17);
   for (int j = 0; j <= m.rows; ++j)
     for (int i = 0; i <= m.cols; ++i) out << m.node_dx[m.node(i, j)] << " " << m.node_dy[m.node(i, j)] << "\n";
-  try {
-    fileio::write_file(path, out.str());
-  } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(std::string("mesh file: ") + e.what());
-  }
+  return out.str();
 }
 
 DisplacementMesh read_mesh(const std::string& path) {

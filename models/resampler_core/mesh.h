@@ -75,7 +75,8 @@ DisplacementMesh mesh_from_camera(const cv::Mat& camera_matrix, const cv::Mat& d
 // is a line longer than 4096 characters.
 constexpr std::size_t kMaxMeshFileBytes = std::size_t(256) << 20;
 DisplacementMesh read_mesh(const std::string& path);   // text file, format in README.md
-void write_mesh(const std::string& path, const DisplacementMesh& m);
+void write_mesh(const std::string& path, const DisplacementMesh& m);  // whole or not at all (fileio)
+std::string mesh_file_text(const DisplacementMesh& m);                // what write_mesh writes
 
 // Algorithm 1 for one output row: d[x] for x in [0, width), s5.16, one addition per pixel
 // (the row's DoR and DC are brought down the rectangle by additions too).

@@ -1,9 +1,11 @@
 #include "video_decoder/frame_source.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>  // IMREAD_COLOR only: the calls go through the media plugin
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <systemc>
 
 #include "core/correction.h"
 
@@ -21,7 +23,8 @@ FrameSource::FrameSource(const std::string& spec, cv::Size raster, double displa
     description_ = "built-in test pattern (moving marker)";
     return;
   }
-  if (!std::filesystem::exists(spec)) throw std::invalid_argument("input '" + spec + "': no such file");
+  if (const std::string problem = media::input_file_problem(spec); !problem.empty())
+    throw std::invalid_argument("input '" + spec + "': " + problem);
   cv::Mat img = media::imread(spec, cv::IMREAD_COLOR);
   if (!img.empty()) {
     still_ = fit_to_raster(img);
@@ -32,6 +35,14 @@ FrameSource::FrameSource(const std::string& spec, cv::Size raster, double displa
   cv::Mat first;
   if (!video_->is_opened() || !video_->read(first) || first.empty())
     throw std::invalid_argument("input '" + spec + "': neither an image nor a video OpenCV can decode");
+  // A one-frame clip is a still (its decoder may not seek back to frame 0).
+  cv::Mat second;
+  if (!video_->read(second) || second.empty()) {
+    still_ = fit_to_raster(first);
+    video_.reset();
+    description_ = "video " + spec + " (" + std::to_string(first.cols) + "x" + std::to_string(first.rows) + ", one frame)";
+    return;
+  }
   video_->rewind();
   description_ = "video " + spec + " (" + std::to_string(first.cols) + "x" + std::to_string(first.rows) + ")";
 }
@@ -44,8 +55,8 @@ cv::Mat FrameSource::fit_to_raster(const cv::Mat& picture) const {
   // The raster's display aspect fills it; square-pixel pictures keep their shape.
   const double raster_aspect = display_aspect_, aspect = double(bgr.cols) / bgr.rows;
   int w = raster_.width, h = raster_.height;
-  if (aspect > raster_aspect) h = int(std::lround(raster_.height * raster_aspect / aspect));
-  else w = int(std::lround(raster_.width * aspect / raster_aspect));
+  if (aspect > raster_aspect) h = std::max(1, int(std::lround(raster_.height * raster_aspect / aspect)));
+  else w = std::max(1, int(std::lround(raster_.width * aspect / raster_aspect)));
   cv::Mat scaled;
   cv::resize(bgr, scaled, {w, h}, 0, 0, w < bgr.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
   cv::Mat out(raster_, CV_8UC3, cv::Scalar::all(0));
@@ -64,7 +75,9 @@ cv::Mat FrameSource::frame(int n) {
   cv::Mat f;
   if (!video_->read(f) || f.empty()) {  // loop at the end
     video_->rewind();
-    if (!video_->read(f) || f.empty()) throw std::runtime_error("input '" + spec_ + "': video stopped decoding");
+    if (!video_->read(f) || f.empty())
+      SC_REPORT_ERROR("lensvp/video_decoder", ("input '" + spec_ + "': the video stopped decoding after " +
+                                               std::to_string(video_frames_read_) + " frames").c_str());
   }
   ++video_frames_read_;
   return fit_to_raster(f);

@@ -16,6 +16,7 @@
 #include "cli/checked_options.h"
 #include "cli/commands.h"
 #include "cli/outputs.h"
+#include "fileio/safe_file.h"
 #include "cli/image_io.h"
 #include "resampler_core/mesh.h"
 
@@ -83,11 +84,19 @@ void write_outputs(const CalibrateOptions& o, const core::CorrectionConfig& cfg,
   const std::string from = provenance.contains("images") ? "fitted to the chessboard images " + provenance["images"].dump()
                                                          : "from " + provenance.value("source", std::string());
   const std::string header = o.fw_header.empty() ? "" : calib::firmware_header(cfg, from);
+  // All written to temporary files and checked, then renamed: one that fails leaves none.
+  std::vector<std::unique_ptr<fileio::OutputFile>> files;
   try {
-    if (!o.mesh_out.empty()) resampler::write_mesh(o.mesh_out, mesh), j["mesh"] = mesh_j;
-    if (!o.config.empty()) calib::write_text_file(o.config, config, true), j["config"] = o.config;
-    if (!o.fw_header.empty()) calib::write_text_file(o.fw_header, header, true), j["fw_header"] = o.fw_header;
-  } catch (const std::invalid_argument& e) {
+    const auto put = [&files](const std::string& path, const std::string& text) {
+      files.push_back(std::make_unique<fileio::OutputFile>(path));
+      files.back()->stream() << text;
+    };
+    if (!o.mesh_out.empty()) put(o.mesh_out, resampler::mesh_file_text(mesh)), j["mesh"] = mesh_j;
+    if (!o.config.empty()) put(o.config, config), j["config"] = o.config;
+    if (!o.fw_header.empty()) put(o.fw_header, header), j["fw_header"] = o.fw_header;
+    for (auto& f : files) f->finish();
+    for (auto& f : files) f->commit();
+  } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
 }

@@ -12,8 +12,14 @@ namespace lensvp::cli {
 
 cv::Mat read_image(const std::string& path) {
   if (path == "@pattern") return core::test_pattern(640, 480, 3);
-  if (!std::filesystem::exists(path)) throw UsageError("cannot read '" + path + "': no such file");
-  cv::Mat img = media::imread(path, cv::IMREAD_UNCHANGED);
+  if (const std::string problem = media::input_file_problem(path); !problem.empty())
+    throw UsageError("cannot read '" + path + "': " + problem);
+  cv::Mat img;
+  try {
+    img = media::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   if (img.empty()) throw UsageError("cannot read '" + path + "': not an image format OpenCV can decode");
   if (img.depth() != CV_8U) {
     double lo, hi;

@@ -55,6 +55,20 @@ int sc_main(int argc, char** argv) {
     std::cerr << "lensvp: '" << argv[1] << "' is not a command; the commands are " << names << " (see lensvp --help)\n";
     return 2;
   }
+  // An empty value is not "unset" (CLI11 would call it missing, or take it as 0).
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.size() > 2 && a.rfind("--", 0) == 0 && a.back() == '=') {
+      std::cerr << "lensvp: " << a.substr(0, a.size() - 1) << ": empty value; give a value (see lensvp --help)\n";
+      return 2;
+    }
+    if (a.empty()) {
+      const std::string prev = i > 1 ? argv[i - 1] : "";
+      std::cerr << "lensvp: " << (prev.rfind("-", 0) == 0 ? prev + ": empty value" : std::string("an empty argument"))
+                << "; give a value (see lensvp --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -36,3 +36,13 @@ function(json_get var key)
   endif()
   set(${var} "${v}" PARENT_SCOPE)
 endfunction()
+# run(FALSE args... OPTION ""): an empty value (cmake drops "" from a list, so given apart).
+function(run_empty_value option)
+  execute_process(COMMAND ${LENSVP} ${ARGN} ${option} "" WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "lensvp ${ARGN} ${option} '' should have failed with exit 2, got ${rc}: ${out}${err}")
+  endif()
+  set(OUT "${out}" PARENT_SCOPE)
+  set(ERR "${err}" PARENT_SCOPE)
+endfunction()

@@ -184,6 +184,31 @@ TEST_F(FrameSourceFiles, VideoGivesOneFramePerPalFrameAndLoops) {
   EXPECT_NE(src.describe().find("video"), std::string::npos) << src.describe();
 }
 
+// A one-frame MJPG clip: its decoder cannot seek back to frame 0, so it is shown as a still
+// (it once stopped the run with "video stopped decoding" at the second frame).
+TEST_F(FrameSourceFiles, OneFrameVideoIsAStill) {
+  const std::string p = path("one.avi");
+  {
+    cv::VideoWriter w(p, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, {320, 240});
+    if (!w.isOpened()) GTEST_SKIP() << "OpenCV cannot write MJPG here";
+    w.write(cv::Mat(240, 320, CV_8UC3, cv::Scalar(40, 128, 200)));
+  }
+  FrameSource src(p);
+  const cv::Mat f0 = src.pal_frame(0), f1 = src.pal_frame(1), f5 = src.pal_frame(5);
+  ASSERT_EQ(f0.size(), cv::Size(720, 576));
+  EXPECT_EQ(cv::norm(f0, f1, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(f0, f5, cv::NORM_INF), 0.0);
+  EXPECT_NE(src.describe().find("one frame"), std::string::npos) << src.describe();
+}
+
+// A 20000x1 picture is letterboxed to one row, not an OpenCV assertion in cv::resize.
+TEST_F(FrameSourceFiles, ExtremeAspectFitsTheRaster) {
+  const std::string p = path("wide.png");
+  ASSERT_TRUE(cv::imwrite(p, cv::Mat(1, 20000, CV_8UC3, cv::Scalar(255, 255, 255))));
+  FrameSource src(p);
+  EXPECT_EQ(src.pal_frame(0).size(), cv::Size(720, 576));
+}
+
 TEST(FrameSource, CaptureWindowIsTheCentreOfTheActiveArea) {
   EXPECT_EQ(capture_window(640, 480), cv::Rect(40, 48, 640, 480));
   EXPECT_EQ(capture_window(720, 576), cv::Rect(0, 0, 720, 576));
