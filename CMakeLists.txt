@@ -12,10 +12,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(LENSVP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(LENSVP_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(LENSVP_FUZZ "Build the libFuzzer targets (clang; tests/fuzz, scripts/fuzz)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(LENSVP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(LENSVP_FUZZ)
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -37,3 +43,6 @@ add_subdirectory(sw)
 add_subdirectory(models)
 add_subdirectory(platform)
 add_subdirectory(tests)
+if(LENSVP_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

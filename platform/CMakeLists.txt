@@ -1,5 +1,5 @@
 # The boards: what is instantiated and how it is wired.
-add_library(lensvp_rc100 STATIC rc100/rc100.cpp rc100/boot_master.cpp rc100/fw_cpu.cpp rc100/keyboard.cpp)
+add_library(lensvp_rc100 STATIC rc100/rc100.cpp rc100/boot_master.cpp rc100/fw_cpu.cpp rc100/keyboard.cpp rc100/key_script.cpp)
 target_include_directories(lensvp_rc100 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp_rc100 PUBLIC lensvp_models lensvp_fw)
 

@@ -8,18 +8,9 @@
 #include <vector>
 
 #include "control_regs/control_regs.h"
+#include "rc100/key_script.h"
 
 namespace lensvp::platform {
-
-struct KeyEvent {
-  double time_ms;
-  char key;
-};
-
-// Parses a key script; throws std::invalid_argument naming the file and line on a bad line.
-// A key script larger than this (or with a line over 4096 characters) is refused.
-constexpr std::size_t kMaxKeyScriptBytes = 1 << 20;
-std::vector<KeyEvent> read_key_script(const std::string& path);
 
 class Keyboard : public sc_core::sc_module {
  public:
