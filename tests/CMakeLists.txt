@@ -167,3 +167,9 @@ foreach(part outputs input signal)
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_robustness_${part}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/robustness_${part}_test.cmake)
 endforeach()
+# The study-file reader's fuzz findings, replayed (scripts/fuzz also fuzzes it anew).
+add_test(NAME fuzz.study_regressions COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_study.py --seconds 0
+         ${CMAKE_SOURCE_DIR}/scripts/studies/papers.yaml ${CMAKE_SOURCE_DIR}/scripts/studies/clock_vs_k.yaml
+         ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/study/not_utf8.yaml
+         ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/study/control_character.yaml
+         ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/study/platform_mapping.yaml)

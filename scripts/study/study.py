@@ -92,7 +92,7 @@ def expand_range(spec, where):
 
 
 def check_option(platform, name, where):
-    if name not in OPTIONS[platform]:
+    if not isinstance(name, str) or name not in OPTIONS[platform]:
         raise StudyError(f"{where}: unknown run option '{name}' for platform {platform} "
                          f"(allowed: {', '.join(OPTIONS[platform])})")
 
@@ -106,10 +106,12 @@ def parse_search(spec, platform, axes, options, where):
     if not isinstance(spec, dict) or len(spec) != 1:
         raise StudyError(f"{where}: search names one option to search (allowed: {', '.join(sorted(SEARCHABLE))})")
     (name, body), = spec.items()
-    if name not in SEARCHABLE:
+    if not isinstance(name, str) or name not in SEARCHABLE:
         raise StudyError(f"{where}: cannot search '{name}' (allowed: {', '.join(sorted(SEARCHABLE))})")
     if name in axes or name in options:
         raise StudyError(f"{where}: '{name}' is searched, so it cannot also be an axis or a fixed option")
+    if body is not None and not isinstance(body, dict):
+        raise StudyError(f"{where}.{name}: expected a mapping of low, high, tolerance, grid")
     body = dict(body or {})
     allowed = {"low", "high", "tolerance", "grid"}
     unknown = set(body) - allowed
@@ -145,7 +147,7 @@ def parse_part(raw, where, default_name):
     if unknown:
         raise StudyError(f"{where}: unknown key '{sorted(unknown)[0]}' (allowed: {', '.join(sorted(PART_KEYS))})")
     platform = raw.get("platform")
-    if platform not in OPTIONS:
+    if not isinstance(platform, str) or platform not in OPTIONS:
         raise StudyError(f"{where}: platform must be one of {', '.join(OPTIONS)}, not {platform!r}")
     name = str(raw.get("name", default_name))
     options = raw.get("options") or {}
@@ -183,14 +185,25 @@ def parse_part(raw, where, default_name):
 def load(path):
     """The study in PATH: {'name', 'path', 'parts': [...]}."""
     try:
+        return _load(path)
+    except (TypeError, ValueError, AttributeError, KeyError, OverflowError, RecursionError) as e:
+        # (a value of a type no check above expected: still one line naming the file)
+        raise StudyError(f"{path}: malformed study file ({type(e).__name__}: {' '.join(str(e).split())})")
+
+
+def _load(path):
+    try:
         with open(path) as f:
             raw = yaml.safe_load(f)
     except FileNotFoundError:
         raise StudyError(f"{path}: no such study file")
+    except UnicodeDecodeError as e:
+        raise StudyError(f"{path}: not UTF-8 text (byte {e.start})")
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         at = f" line {mark.line + 1}" if mark else ""
-        raise StudyError(f"{path}{at}: not valid YAML ({getattr(e, 'problem', None) or e})")
+        what = " ".join(str(getattr(e, "problem", None) or e).split())  # one line
+        raise StudyError(f"{path}{at}: not valid YAML ({what})")
     if not isinstance(raw, dict):
         raise StudyError(f"{path}: expected a mapping (platform, options, axes, search, or parts)")
     stem = os.path.splitext(os.path.basename(path))[0]
