@@ -26,6 +26,11 @@ function(lensvp_add_sc_test name)
   endif()
 endfunction()
 
+# Outputs written whole or not at all, bounded readers (models/fileio).
+add_executable(fileio_tests fileio/fileio_test.cpp)
+target_link_libraries(fileio_tests PRIVATE lensvp_fileio GTest::gtest GTest::gtest_main)
+gtest_discover_tests(fileio_tests DISCOVERY_TIMEOUT 60)
+
 # The command-line tool, driven as a user would.
 add_test(NAME cli.smoke COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.cmake)
@@ -177,3 +182,15 @@ gtest_discover_tests(gdb_stub_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 # and every target of both boards keeping every rule (through a checker, hand-built payloads).
 lensvp_add_sc_test(tlm_check_tests SOURCES models/tlm_check/tlm_checker_test.cpp models/tlm_check/target_protocol_test.cpp
                    LIBS lensvp_models)
+# Issue #13: outputs never lost or half-written, bad input in one line, signals.
+foreach(part outputs input signal)
+  add_test(NAME cli.robustness_${part} COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp>
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_robustness_${part}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/robustness_${part}_test.cmake)
+endforeach()
+# The study-file reader's fuzz findings, replayed (scripts/fuzz also fuzzes it anew).
+add_test(NAME fuzz.study_regressions COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_study.py --seconds 0
+         ${CMAKE_SOURCE_DIR}/scripts/studies/papers.yaml ${CMAKE_SOURCE_DIR}/scripts/studies/clock_vs_k.yaml
+         ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/study/not_utf8.yaml
+         ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/study/control_character.yaml
+         ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/study/platform_mapping.yaml)
