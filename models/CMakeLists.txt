@@ -41,9 +41,12 @@ add_library(lensvp_models STATIC
   line_buffer/line_buffer.cpp
   rv32_cpu/rv32_cpu.cpp
   rv32_cpu/code_ram.cpp
-  rv32_cpu/clint.cpp)
+  rv32_cpu/clint.cpp
+  run_trace/series.cpp
+  run_trace/frame_quality.cpp
+  run_trace/trace_events.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
-target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC)
+target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC nlohmann_json::nlohmann_json)
 
 # The fine-resampling unit (wraps the resampler core; used by the hd720 board).
 add_library(lensvp_resampling_unit STATIC resampling_unit/resampling_unit.cpp resampling_unit/bram_budget.cpp

@@ -9,7 +9,8 @@ target_link_libraries(lensvp_hd720 PUBLIC lensvp_resampling_unit)
 
 # The simulator's entry point: the `lensvp` command.
 add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/cmd_run_hd720.cpp cli/run_common.cpp
-               cli/image_io.cpp cli/cmd_calibrate.cpp cli/calib_options.cpp cli/cmd_mesh.cpp cli/cmd_energy.cpp cli/cmd_study.cpp)
+               cli/image_io.cpp cli/cmd_calibrate.cpp cli/calib_options.cpp cli/cmd_mesh.cpp cli/cmd_energy.cpp cli/cmd_study.cpp
+               cli/inside_run.cpp)
 target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp PRIVATE lensvp_rc100 lensvp_hd720 lensvp_calib lensvp_resampler_core CLI11::CLI11
                       nlohmann_json::nlohmann_json)

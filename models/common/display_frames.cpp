@@ -44,6 +44,25 @@ void DisplayFrames::show_row(const ScanlineExt& ext, const std::uint8_t* data, c
   }
 }
 
+ShownLine DisplayFrames::shown_line(const ScanlineExt& ext, const LatePixels& late, const sc_core::sc_time& shown_0,
+                                    const sc_core::sc_time& shown_last, int width) {
+  ShownLine l;
+  l.frame = ext.frame;
+  l.row = ext.row;
+  l.bank = ext.bank;
+  l.source_frame = ext.source_frame;
+  l.late = late.count;
+  l.first_late = late.first;
+  l.worst_slack_ps = late.worst_slack(width);
+  l.last_slack_ps = late.slack(width - 1);
+  l.first_ready = ext.first_ready;
+  const double last_ps = ext.ready_ps ? ext.ready_ps[width - 1] : ext.pixel_interval_ps * (width - 1);
+  l.last_ready = ext.first_ready + sc_core::sc_time(last_ps, sc_core::SC_PS);
+  l.first_deadline = shown_0;
+  l.last_deadline = shown_last;
+  return l;
+}
+
 const DisplayedFrame& DisplayFrames::end_frame(int f) {
   current_.frame = f;
   for (int y = 0; y < image_.rows; ++y)
@@ -66,6 +85,7 @@ const DisplayedFrame& DisplayFrames::end_frame(int f) {
     if (!media::imwrite(name.str(), image_)) SC_REPORT_ERROR(id_.c_str(), ("cannot write " + name.str()).c_str());
   }
   frames_.push_back(current_);
+  if (on_frame_shown) on_frame_shown(frames_.back(), image_);
   current_ = DisplayedFrame{};
   sources_.clear();
   std::fill(row_seen_.begin(), row_seen_.end(), 0);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <tlm>
@@ -24,6 +25,16 @@ struct DisplayedFrame {
   bool torn = false;            // rows of more than one input frame
 };
 
+// One delivered line as the display saw it (run traces: --series, --timeline, --vcd).
+struct ShownLine {
+  int frame = 0, row = 0, bank = 0, source_frame = -1;
+  std::uint64_t late = 0;  // late pixels (underruns) of the line
+  int first_late = -1;
+  double worst_slack_ps = 0;  // smallest display time less ready time over the line's pixels
+  double last_slack_ps = 0;   // the same for its last pixel
+  sc_core::sc_time first_ready, last_ready, first_deadline, last_deadline;  // absolute
+};
+
 class DisplayFrames {
  public:
   static constexpr int kMaxReports = 10;
@@ -32,6 +43,8 @@ class DisplayFrames {
 
   // Row ext.row of frame ext.frame, `data` its width·channels bytes, `late` its late pixels.
   void show_row(const ScanlineExt& ext, const std::uint8_t* data, const LatePixels& late);
+  static ShownLine shown_line(const ScanlineExt& ext, const LatePixels& late, const sc_core::sc_time& shown_0,
+                              const sc_core::sc_time& shown_last, int width);
   // A scanline transaction on a raster (VgaTiming, Hd720Timing: pixel_time(f, y, x), pixel
   // clock, h_active, v_active): checked (one row of pixels with a ScanlineExt, else a generic
   // error), its late pixels found, shown.
@@ -47,11 +60,17 @@ class DisplayFrames {
     // Underruns: pixel x is ready at first_ready + x·interval, shown at pixel_time(f, y, x).
     const sc_core::sc_time shown_0 = t.pixel_time(ext->frame, ext->row, 0);
     const double pixel_ps = 1e6 / t.pixel_clock.mhz;
-    show_row(*ext, gp.get_data_ptr(),
-             ext->ready_ps ? late_pixels(ext->first_ready, ext->ready_ps, shown_0, pixel_ps, t.h_active)
-                           : late_pixels(ext->first_ready, ext->pixel_interval_ps, shown_0, pixel_ps, t.h_active));
+    const LatePixels late =
+        ext->ready_ps ? late_pixels(ext->first_ready, ext->ready_ps, shown_0, pixel_ps, t.h_active)
+                      : late_pixels(ext->first_ready, ext->pixel_interval_ps, shown_0, pixel_ps, t.h_active);
+    show_row(*ext, gp.get_data_ptr(), late);
+    if (on_line) on_line(shown_line(*ext, late, shown_0, t.pixel_time(ext->frame, ext->row, t.h_active - 1), t.h_active));
     gp.set_response_status(tlm::TLM_OK_RESPONSE);
   }
+  // Run traces: called with every line shown, when set.
+  std::function<void(const ShownLine&)> on_line;
+  // Run traces: called with every frame ended (before the display model's on_frame), when set.
+  std::function<void(const DisplayedFrame&, const cv::Mat& image)> on_frame_shown;
   // Ends frame f: rows that never arrived are underruns; checksum, source, PNG.  Returns it.
   const DisplayedFrame& end_frame(int f);
 

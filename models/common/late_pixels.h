@@ -24,6 +24,16 @@ struct LatePixels {
   double slack0 = 0, step = 0;  // ps: slack of pixel 0, slack change per pixel (pixel period
                                 // less the interval; with ready_ps: the pixel period)
   const double* ready_ps = nullptr;
+  // Slack of pixel x (display time less ready time), ps; negative: late (beyond the tolerance).
+  double slack(int x) const { return ready_ps ? slack0 + step * x - ready_ps[x] : slack0 + step * x; }
+  // The line's smallest slack over its `width` pixels (run traces only: a loop when the
+  // pixels are not evenly spaced).  Within the rounding tolerance it counts as 0.
+  double worst_slack(int width) const {
+    double s = std::min(slack(0), slack(width - 1));
+    if (ready_ps)
+      for (int x = 1; x < width - 1; ++x) s = std::min(s, slack(x));
+    return s < 0 && s >= -kTolerancePs ? 0.0 : s;
+  }
 };
 
 // Pixel x ready at first_ready + ready_ps[x] ps: checked pixel by pixel.

@@ -44,6 +44,9 @@ sc_time SramPort::reserve(int initiator, sc_time start, std::uint64_t cycles, sc
   // Prune: nothing that ended more than 64 bookings ago (a few lines) is looked at again.
   if (recent_.size() > 128) recent_.erase(recent_.begin(), recent_.begin() + 64);
   busy_cycles_ += cycles;
+  by_[initiator & 1].cycles += cycles;
+  ++by_[initiator & 1].bursts;
+  if (on_burst) on_burst(Burst{initiator, start, begin, begin + len, foreign_wait});
   return begin + len;
 }
 
@@ -132,6 +135,7 @@ void FrameStore::end_input_frame(int id, sc_time t) {
   Bank& done = banks_[std::size_t(write_bank_)];
   done.frame = id;
   done.completed = t;
+  if (on_input_frame) on_input_frame(write_bank_, id);
   if (policy_ == SwapPolicy::immediate) {
     std::swap(write_bank_, read_bank_);  // the display reads the new bank from its next line
     ++swaps_;
@@ -155,7 +159,19 @@ int FrameStore::bank_for_line(sc_time) { return read_bank_; }
 
 FrameStore::BankStats FrameStore::bank_stats(int bank) const {
   const Bank& b = banks_[std::size_t(bank)];
-  return {b.port.busy_cycles(), b.port.conflicts(), b.port.conflict_cycles(), b.pixels_written};
+  return {b.port.busy_cycles(),           b.port.conflicts(),
+          b.port.conflict_cycles(),       b.pixels_written,
+          b.port.cycles_of(kDecoder),     b.port.cycles_of(kDisplay),
+          b.port.bursts_of(kDecoder),     b.port.bursts_of(kDisplay)};
+}
+
+void FrameStore::set_burst_probe(std::function<void(int, const SramPort::Burst&)> probe) {
+  for (int b = 0; b < 2; ++b) {
+    if (probe)
+      banks_[std::size_t(b)].port.on_burst = [probe, b](const SramPort::Burst& x) { probe(b, x); };
+    else
+      banks_[std::size_t(b)].port.on_burst = nullptr;
+  }
 }
 
 }  // namespace lensvp::models

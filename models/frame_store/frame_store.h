@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <tlm>
 #include <tlm_utils/simple_target_socket.h>
@@ -42,6 +43,18 @@ class SramPort {
   std::uint64_t busy_cycles() const { return busy_cycles_; }
   std::uint64_t conflicts() const { return conflicts_; }
   std::uint64_t conflict_cycles() const { return conflict_cycles_; }
+  // Per initiator (0, 1): SRAM cycles booked and bursts.
+  std::uint64_t cycles_of(int initiator) const { return by_[initiator & 1].cycles; }
+  std::uint64_t bursts_of(int initiator) const { return by_[initiator & 1].bursts; }
+
+  // One booked burst, for run traces: who, when it was asked for, when it got the port, its
+  // length, and the wait behind the other initiator (a conflict when > 0).
+  struct Burst {
+    int initiator;
+    sc_core::sc_time asked, begin, end, foreign_wait;
+  };
+  // Called for every booking when set (tracing only; unset costs one test a burst).
+  std::function<void(const Burst&)> on_burst;
 
  private:
   struct Interval {
@@ -52,6 +65,9 @@ class SramPort {
   std::vector<Interval> recent_;  // sorted by begin, pruned behind the oldest start seen
   std::uint64_t busy_cycles_ = 0;
   std::uint64_t conflicts_ = 0, conflict_cycles_ = 0;  // bursts that waited for another initiator
+  struct PerInitiator {
+    std::uint64_t cycles = 0, bursts = 0;
+  } by_[2];
 };
 
 class FrameStore : public sc_core::sc_module {
@@ -100,8 +116,13 @@ class FrameStore : public sc_core::sc_module {
 
   struct BankStats {
     std::uint64_t busy_cycles, conflicts, conflict_cycles, pixels_written;
+    std::uint64_t write_cycles, read_cycles, write_bursts, read_bursts;  // by the decoder / the display side
   };
   BankStats bank_stats(int bank) const;
+  // Run traces: input frame `id` complete in `bank` (called before the roles swap), when set.
+  std::function<void(int bank, int id)> on_input_frame;
+  // Run traces: every booked burst on a bank's port (see SramPort::on_burst).
+  void set_burst_probe(std::function<void(int bank, const SramPort::Burst&)> probe);
   std::uint64_t swaps() const { return swaps_; }
 
  private:

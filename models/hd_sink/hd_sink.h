@@ -37,6 +37,8 @@ class HdSink : public sc_core::sc_module {
   const std::vector<DisplayedFrame>& frames() const { return display_.frames(); }
   const cv::Mat& last_image() const { return display_.last_image(); }
   std::uint64_t underruns() const { return display_.underruns(); }
+  // Run traces (--series, --timeline, --vcd): what the display saw, line by line and frame by frame.
+  DisplayFrames& display() { return display_; }
 
  private:
   void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);

@@ -19,6 +19,16 @@ FifoTiming::FifoTiming(int depth, double write_clock_ps, DisplayRaster raster)
 void FifoTiming::begin_frame() {
   first_ = -1;
   read_ = 0;
+  last_p_ = -1;
+}
+
+int FifoTiming::fill_after_last_line() const {
+  if (last_p_ < 0) return 0;
+  const std::int64_t mask = std::int64_t(read_at_.size()) - 1;
+  // Pixels before last_p_ + 1 - depth were read before it could go in; read_ lags once full.
+  std::int64_t rd = std::max({read_, last_p_ + 1 - depth_, first_});
+  while (rd < last_p_ && read_at_[std::size_t(rd & mask)] <= last_write_) ++rd;
+  return int(last_p_ + 1 - rd);
 }
 
 double FifoTiming::push_line(int row, const double* exit_ps, int n, double* ready_ps) {
@@ -54,6 +64,7 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
   }
   read_ = rd;
   max_fill_ = fill;
+  if (n > 0) last_p_ = p - 1, last_write_ = ready_ps[n - 1] - sync_read;
   backpressure_ps_ += hold;
   return hold;
 }

@@ -54,6 +54,9 @@ class FifoTiming {
 
   // Most pixels held at once, over all frames.
   int max_fill() const { return max_fill_; }
+  // Pixels held when the last pushed line's last pixel went in (run traces: a walk of up to
+  // `depth` read times, on demand).
+  int fill_after_last_line() const;
   // Producer time lost to a full FIFO, ps, over all frames.
   double backpressure_ps() const { return backpressure_ps_; }
 
@@ -64,6 +67,8 @@ class FifoTiming {
   std::vector<double> read_at_;  // ring (a power of two > depth): when pixel q is read or dropped
   std::int64_t first_ = -1;      // the frame's first pixel written (-1: none yet)
   std::int64_t read_ = 0;        // pixels read by the last write (occupancy tracking)
+  std::int64_t last_p_ = -1;     // the last pixel written, and when
+  double last_write_ = 0;
   int max_fill_ = 0;
   double backpressure_ps_ = 0;
 };

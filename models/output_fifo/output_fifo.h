@@ -43,6 +43,8 @@ class OutputFifo : public sc_core::sc_module {
 
   int depth() const { return timing_.depth(); }
   int max_fill() const { return timing_.max_fill(); }
+  // Pixels held when the last line's last pixel went in (run traces).
+  int line_fill() const { return timing_.fill_after_last_line(); }
   // Producer time lost to a full FIFO over the run, in write-clock cycles.
   double backpressure_cycles() const { return timing_.backpressure_ps() / write_ps_; }
   int bram_blocks() const { return footprint_.blocks; }

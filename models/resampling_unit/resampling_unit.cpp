@@ -100,6 +100,7 @@ sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {
   const Clock& clk = dp_.clock;
   const int w = core_->width();
   const int bank = store_.bank_for_line(earliest);  // the immediate policy swaps between rows
+  fill_bank_ = bank;
   // One row from the frame store: a read burst of w pixels on the bank's SRAM port.
   tlm::tlm_generic_payload gp;
   gp.set_command(tlm::TLM_READ_COMMAND);
@@ -197,6 +198,8 @@ void ResamplingUnit::scan() {
       ext.start = t.line_start(f, y);
       ext.first_ready = start + clk.cycles(std::uint64_t(lat));
       ext.pixel_interval_ps = 1e6 / clk.mhz * step;
+      ext.bank = fill_bank_;
+      buffered_rows_ = next_row - first;
       ext.source_frame = buffer_.row_frame(first);
       for (int r = first + 1; r <= last; ++r)
         if (buffer_.row_frame(r) != ext.source_frame) ext.mixed_source = true;

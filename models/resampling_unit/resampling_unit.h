@@ -123,6 +123,9 @@ class ResamplingUnit : public sc_core::sc_module {
   std::uint64_t max_frame_cycles() const { return std::max(max_frame_cycles_, frame_cycles_); }
   std::uint64_t fill_wait_cycles() const { return fill_wait_cycles_; }
   std::uint64_t rows_out() const { return rows_out_; }
+  // Run traces: input rows in the line buffer that the last row sent still needs or that were
+  // filled ahead of it (rows filled this frame less the rows below its first input row).
+  int line_buffer_rows() const { return buffered_rows_; }
 
  private:
   void scan();
@@ -147,6 +150,7 @@ class ResamplingUnit : public sc_core::sc_module {
   std::vector<std::uint8_t> out8_;
   std::vector<const std::uint16_t*> rows_;
   int lead_lines_ = 0, frames_run_ = 0;
+  int fill_bank_ = 0, buffered_rows_ = 0;  // the bank of the last fill; rows buffered for the last row
   mutable double required_mhz_ = -1;  // computed on first use
   std::uint64_t frame_cycles_ = 0, max_frame_cycles_ = 0, fill_wait_cycles_ = 0, rows_out_ = 0;
 };

@@ -9,6 +9,7 @@
 
 #include "cli/calib_options.h"
 #include "cli/commands.h"
+#include "cli/inside_run.h"
 #include "cli/options.h"
 #include "cli/run_common.h"
 #include "cli/run_options.h"
@@ -69,11 +70,13 @@ int run_rc100(const RunOptions& o) {
     }
   }
   cfg.out_dir = prepare_run_outputs(o);
+  InsideRun inside(o.inside, o.force);
 
   sc_core::sc_report_handler::set_actions("lensvp/video_decoder", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   std::unique_ptr<platform::Rc100> board;
   try {
     board = std::make_unique<platform::Rc100>("rc100", cfg);
+    inside.attach(*board);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -124,6 +127,7 @@ int run_rc100(const RunOptions& o) {
   j["k"] = o.k;  // at boot
   j["k_end"] = b.regs.peek(LENSVP_REG_K) / 65536.0;  // in the K register at the end (keys step it)
   j["straightness"] = frame_straightness_json(b.dac.last_image(), o.board);
+  inside.finish(j);
   const platform::FirmwareReport fw = b.firmware_report();
   if (b.has_firmware()) {
     j["firmware"] = {{"boot_us", fw.boot_done.to_seconds() * 1e6},
@@ -238,7 +242,8 @@ Runner add_run_command(CLI::App& app) {
                      ->capture_default_str();
   auto* window = cmd->add_option("--window", o->window, "hd720: FIR window: lanczos | hann | blackman")
                      ->check(CLI::IsMember({"lanczos", "hann", "blackman"}))->capture_default_str();
-  cmd->add_flag("--force", o->force, "overwrite existing --stats / --out files");
+  add_inside_run_options(*cmd, o->inside);
+  cmd->add_flag("--force", o->force, "overwrite existing --stats / --out / --series / --frame-series / --timeline files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar (and no model warnings unless --max-warnings)");
   cmd->add_option("--max-warnings", o->max_warnings, "print at most N model warnings such as underruns (default 10; 0 with --quiet)")
       ->check(CLI::Range(0, 1000000));

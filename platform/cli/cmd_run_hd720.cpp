@@ -6,6 +6,7 @@
 
 #include "cli/calib_options.h"
 #include "cli/commands.h"
+#include "cli/inside_run.h"
 #include "cli/options.h"
 #include "cli/run_common.h"
 #include "cli/run_options.h"
@@ -53,9 +54,11 @@ int run_hd720(const RunOptions& o) {
   const platform::Hd720Config cfg = hd720_config(o);
   sc_core::sc_report_handler::set_actions("lensvp/hd_source", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   sc_core::sc_report_handler::set_actions("lensvp/line_buffer", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  InsideRun inside(o.inside, o.force);
   std::unique_ptr<platform::Hd720> board;
   try {
     board = std::make_unique<platform::Hd720>("hd720", cfg);
+    inside.attach(*board, cfg.mesh_file.empty());
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -131,6 +134,7 @@ int run_hd720(const RunOptions& o) {
   j["swap"] = o.swap;
   j["k"] = cfg.mesh_file.empty() ? nlohmann::json(cfg.k) : nlohmann::json(nullptr);
   j["straightness"] = frame_straightness_json(b.sink.last_image(), o.board);
+  inside.finish(j);
 
   write_stats(o, j);
   if (!o.quiet) {

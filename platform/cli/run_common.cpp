@@ -76,14 +76,16 @@ int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>
   j["output_frames"] = frames.size();
   j["output_fps"] = good / sim_s;
   j["torn_frames"] = torn;
-  nlohmann::json util = nlohmann::json::array();
+  nlohmann::json util = nlohmann::json::array(), bursts = nlohmann::json::array();
   std::uint64_t conflict_total = 0;
   for (int bank = 0; bank < 2; ++bank) {
     const auto s = store.bank_stats(bank);
     util.push_back(elapsed_cycles ? double(s.busy_cycles) / double(elapsed_cycles) : 0.0);
+    bursts.push_back(s.read_bursts + s.write_bursts);
     conflict_total += s.conflicts;
   }
   j["bank_utilisation"] = util;
+  j["bank_bursts"] = bursts;
   j["bank_conflicts"] = conflict_total;
   j["sim_wall_s"] = wall_s;
   j["sim_mpix_per_s"] = double(frames.size()) * width * height / wall_s / 1e6;

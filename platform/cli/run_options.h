@@ -9,6 +9,12 @@
 
 namespace lensvp::cli {
 
+// Views inside a run (issue #11; cli/inside_run.h).
+struct InsideRunOptions {
+  std::string series, frame_series, series_frames, timeline, trace_window;
+  bool quality = false;
+};
+
 struct RunOptions {
   std::string platform = "rc100", input, centre, interp = "cache1", swap = "immediate", out, stats, norm = "corner";
   int frames = 60;
@@ -31,6 +37,7 @@ struct RunOptions {
   std::string window = "lanczos";
   int output_fifo = -1;  // pixels between the unit and the display (-1: the board's default)
   bool k_given = false, clock_given = false;  // (the boards' defaults differ)
+  InsideRunOptions inside;  // --series, --frame-series, --quality, --timeline and their bounds
 };
 
 int run_hd720(const RunOptions& o);

@@ -1,0 +1,46 @@
+// The Chrome / Perfetto trace-event format (`lensvp run --timeline FILE.json`), plain C++:
+// {"traceEvents": [...], "displayTimeUnit": "ns"} with complete events (ph "X": ts and dur),
+// instant events (ph "i") and thread_name metadata (ph "M"); ts in µs of simulated time.
+// One track (tid) per initiator and per target port.  Streamed: events are written as they
+// come (Perfetto and chrome://tracing sort them), only those inside the trace window, and
+// the count of each kind is kept for the run's stats.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "run_trace/series.h"
+
+namespace lensvp::trace {
+
+class TraceEvents {
+ public:
+  TraceEvents(const std::string& path, TraceWindow window, std::string process_name);
+  ~TraceEvents();  // closes the array and the object: a valid file however the run ended
+
+  // A track: its id and the name Perfetto shows (thread_name metadata).
+  int track(const std::string& name);
+  // A span [ts, ts + dur] (µs) on a track; `category` groups events (and counts them).
+  void complete(int tid, const std::string& name, const char* category, double ts_us, double dur_us,
+                nlohmann::json args = nullptr);
+  // A point in time; global: drawn across every track (vsync).
+  void instant(int tid, const std::string& name, const char* category, double ts_us, bool global = false);
+
+  // Events written, by category.
+  const std::map<std::string, std::uint64_t>& counts() const { return counts_; }
+  const TraceWindow& window() const { return window_; }
+  void close();
+
+ private:
+  void write(const nlohmann::json& e, const char* category);
+  std::ofstream out_;
+  TraceWindow window_;
+  bool first_ = true, closed_ = false;
+  int next_tid_ = 1;
+  std::map<std::string, std::uint64_t> counts_;
+};
+
+}  // namespace lensvp::trace

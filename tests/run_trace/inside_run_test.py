@@ -1,0 +1,218 @@
+#!/usr/bin/python3
+"""`lensvp run`'s views inside a run (README "Inside a run"): the per-line and per-frame series,
+the quality figures and the trace-event timeline, checked against the run's own stats and its
+PNG frames.  Usage: inside_run_test.py LENSVP WORKDIR TEST."""
+
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+from PIL import Image
+
+LENSVP, WORK, TEST = sys.argv[1], sys.argv[2], sys.argv[3]
+MAGENTA = (255, 0, 255)
+
+
+def run(*args, ok=True):
+    p = subprocess.run([LENSVP, *args], capture_output=True, text=True)
+    if ok and p.returncode != 0:
+        sys.exit(f"lensvp {' '.join(args)} failed ({p.returncode}): {p.stderr}")
+    return p
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def fresh(name):
+    d = os.path.join(WORK, name)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    return d
+
+
+def check(cond, what):
+    if not cond:
+        sys.exit("FAIL: " + what)
+
+
+def grey_input(d):
+    """A grey ramp: through the board it stays R=G=B, so a magenta pixel is an underrun."""
+    img = Image.new("L", (640, 480))
+    img.putdata([(x + y) % 256 for y in range(480) for x in range(640)])
+    path = os.path.join(d, "grey.png")
+    img.save(path)
+    return path
+
+
+def magenta_per_row(png):
+    img = Image.open(png).convert("RGB")
+    w, h = img.size
+    px = img.load()
+    return [sum(px[x, y] == MAGENTA for x in range(w)) for y in range(h)]
+
+
+def slack_matches_png(label, extra):
+    """Negative slack on exactly the rows the PNG shows late, with as many late pixels."""
+    d = fresh("slack_" + label)
+    grey = grey_input(d)
+    run("run", "--platform", "rc100", "--input", grey, "--frames", "4", "--quiet", "--out", d + "/frames",
+        "--series", d + "/lines.csv", "--frame-series", d + "/frames.csv", "--stats", d + "/stats.json", *extra)
+    stats = json.load(open(d + "/stats.json"))
+    check(stats["underruns"] > 0, f"{label}: the run below the required clock has no underruns")
+    lines = rows(d + "/lines.csv")
+    by = {(int(r["frame"]), int(r["line"])): r for r in lines}
+    late_rows = 0
+    for f in range(4):
+        counts = magenta_per_row(os.path.join(d, "frames", f"frame_{f:05d}.png"))
+        for y, n in enumerate(counts):
+            r = by.get((f, y))
+            if r is None:  # never delivered: the display paints the whole row
+                check(n == 640, f"{label}: frame {f} row {y} missing from the series but {n} magenta pixels")
+                continue
+            slack = float(r["slack_clocks"])
+            check((slack < 0) == (n > 0), f"{label}: frame {f} row {y}: slack {slack} but {n} magenta pixels")
+            check(int(r["late_pixels"]) == n, f"{label}: frame {f} row {y}: {r['late_pixels']} late, PNG {n}")
+            late_rows += n > 0
+    check(late_rows > 0, f"{label}: no late rows to compare")
+    # The frame table agrees with the line table and with the stats.
+    frames = rows(d + "/frames.csv")
+    check(len(frames) == 4, f"{label}: {len(frames)} frame rows")
+    check(sum(int(r["underruns"]) for r in frames) == stats["underruns"], f"{label}: underruns differ from the stats")
+    for r in frames:
+        f = int(r["frame"])
+        check(int(r["late_lines"]) == sum(1 for (g, _), x in by.items() if g == f and int(x["late_pixels"]) > 0),
+              f"{label}: frame {f} late_lines")
+    print(f"{label}: {late_rows} late rows, negative slack on exactly those; {stats['underruns']} underruns")
+
+
+def test_slack():
+    # Just below the clock a 64-pixel FIFO needs (cache1): the rows fall behind at their ends.
+    d = fresh("need")
+    run("run", "--platform", "rc100", "--frames", "2", "--quiet", "--output-fifo", "64", "--stats", d + "/s.json")
+    need = json.load(open(d + "/s.json"))["required_clock_mhz"]
+    slack_matches_png("fifo64", ["--output-fifo", "64", "--clock-mhz", f"{need * 0.995:.4f}"])
+    # Lock-step four reads a pixel at the pixel clock: every row late.
+    slack_matches_png("four", ["--interp", "four"])
+
+
+def test_counts():
+    d = fresh("counts")
+    run("run", "--platform", "rc100", "--frames", "5", "--quiet", "--swap", "vsync", "--timeline", d + "/t.json",
+        "--trace-window", "0:1000", "--series", d + "/lines.csv", "--frame-series", d + "/frames.csv",
+        "--stats", d + "/stats.json")
+    stats = json.load(open(d + "/stats.json"))
+    trace = json.load(open(d + "/t.json"))
+    ev = trace["traceEvents"]
+    names = {e["tid"]: e["args"]["name"] for e in ev if e["ph"] == "M" and e["name"] == "thread_name"}
+    for e in ev:
+        check(e["tid"] in names or e["ph"] == "M", f"event on a track without a name: {e}")
+        if e["ph"] == "X":
+            check(e["dur"] >= 0 and e["ts"] >= 0, f"bad span {e}")
+
+    def count(cat):
+        return sum(1 for e in ev if e.get("cat") == cat)
+    for b in range(2):
+        check(count(f"bank{b}_burst") == stats["bank_bursts"][b],
+              f"bank {b}: {count(f'bank{b}_burst')} burst events, stats {stats['bank_bursts'][b]}")
+    check(count("bank0_conflict") + count("bank1_conflict") == stats["bank_conflicts"], "conflict events vs stats")
+    check(count("read_burst") + count("write_burst") == sum(stats["bank_bursts"]), "initiator tracks vs bank tracks")
+    check(count("vsync") == stats["output_frames"], "one vsync a frame")
+    lines = rows(d + "/lines.csv")
+    check(count("line") == len(lines), "one line span a series row")
+    check(stats["traces"]["timeline"]["events"]["bank0_burst"] == stats["bank_bursts"][0], "stats count the events")
+    # Series sums against the stats.
+    check(len(lines) == 5 * 480, f"{len(lines)} line rows")
+    check(sum(int(r["late_pixels"]) for r in lines) == stats["underruns"], "late pixels vs underruns")
+    check(sum(int(r["three_point_pixels"]) for r in lines) == stats["three_point_pixels"], "three-point pixels")
+    reads = sum(int(r[f"bank{b}_reads"]) + int(r[f"bank{b}_writes"]) for r in lines for b in range(2))
+    check(0 < reads, "bank cycles in the series")
+    frames = rows(d + "/frames.csv")
+    check(sum(int(r["torn"]) for r in frames) == stats["torn_frames"], "torn frames")
+    check([int(r["source_frame"]) for r in frames] == stats["output_sources"], "source frames")
+    check(int(frames[-1]["dropped_input_frames"]) == stats["dropped_input_frames"], "dropped input frames")
+    # A window: fewer events, all inside it.
+    run("run", "--platform", "rc100", "--frames", "5", "--quiet", "--timeline", d + "/w.json", "--trace-window", "f2:2",
+        "--series", d + "/w.csv", "--series-frames", "1:2")
+    w = json.load(open(d + "/w.json"))["traceEvents"]
+    check(sum(1 for e in w if e.get("cat") == "vsync") == 1, "f2:2 holds one vsync")
+    check(all(e["ts"] + e.get("dur", 0) >= 2 * 1e6 / 59.94 - 1 and e["ts"] < 3 * 1e6 / 59.94 + 1
+              for e in w if e["ph"] != "M"), "events outside the window")
+    check({int(r["frame"]) for r in rows(d + "/w.csv")} == {1, 2}, "--series-frames 1:2")
+    print(f"counts: {len(ev)} events; bursts {stats['bank_bursts']}, conflicts {stats['bank_conflicts']} as the stats")
+
+
+def test_quality():
+    d = fresh("quality")
+    # k = 0: the mapping is the identity, so every frame that shows decoded video equals its
+    # reference exactly (a wrong input frame would not: the pattern's marker moves).
+    run("run", "--platform", "rc100", "--frames", "8", "--quiet", "--k", "0", "--frame-series", d + "/f.csv",
+        "--stats", d + "/s.json")
+    q = json.load(open(d + "/s.json"))["quality"]
+    frames = rows(d + "/f.csv")
+    shown = [r for r in frames if r["psnr_db"] != ""]
+    check(len(shown) == q["frames_measured"] and len(shown) >= 4, f"{len(shown)} frames measured")
+    check(all(int(r["source_frame"]) >= 0 for r in shown), "measured frames have a source")
+    whole = [r for r in shown if r["torn"] == "0"]
+    check(len(whole) >= 3 and all(int(r["max_abs_error"]) == 0 for r in whole),
+          "k = 0: frames of one input frame differ from their reference")
+    check(any(int(r["max_abs_error"]) > 0 for r in shown if r["torn"] == "1"), "a torn frame shows two input frames")
+    # The default lens: finite PSNR, the stats' mean and worst from the frames.
+    run("run", "--platform", "rc100", "--frames", "8", "--quiet", "--quality", "--frame-series", d + "/g.csv",
+        "--stats", d + "/t.json")
+    q = json.load(open(d + "/t.json"))["quality"]
+    ps = [float(r["psnr_db"]) for r in rows(d + "/g.csv") if r["psnr_db"] != ""]
+    check(abs(q["psnr_db_mean"] - sum(ps) / len(ps)) < 1e-6 and abs(q["psnr_db_worst"] - min(ps)) < 1e-6,
+          "stats mean/worst vs the frame series")
+    whole = sorted(float(r["psnr_db"]) for r in rows(d + "/g.csv") if r["psnr_db"] != "" and r["torn"] == "0")
+    check(whole and 40 < whole[0] < 80, f"cache1 k=0.3: PSNR of untorn frames {whole}")
+    print(f"quality: k=0 identical; k=0.3 mean {q['psnr_db_mean']:.2f} dB, worst {q['psnr_db_worst']:.2f} dB")
+
+
+def test_hd720():
+    d = fresh("hd720")
+    run("run", "--platform", "hd720", "--frames", "2", "--quiet", "--series", d + "/l.csv", "--frame-series",
+        d + "/f.csv", "--timeline", d + "/t.json", "--stats", d + "/s.json")
+    s = json.load(open(d + "/s.json"))
+    lines = rows(d + "/l.csv")
+    check(len(lines) == 2 * 720, f"{len(lines)} rows")
+    check(all(0 < int(r["line_buffer_rows"]) <= 31 and 0 <= int(r["fifo_fill"]) <= 512 for r in lines),
+          "line-buffer rows and FIFO fill in range")
+    check(max(int(r["fifo_fill"]) for r in lines) > 0, "the FIFO fills")
+    check(all(float(r["slack_clocks"]) >= 0 for r in lines) and s["underruns"] == 0, "720p50 at 105 MHz on time")
+    check(s["quality"]["frames_measured"] >= 1 and s["quality"]["psnr_db_worst"] > 20, "hd720 quality")
+    ev = json.load(open(d + "/t.json"))["traceEvents"]
+    check(sum(1 for e in ev if e.get("cat") == "line") == 1440, "hd720 line spans")
+    # 720p60 at 105 MHz: late rows, negative slack on exactly those.
+    run("run", "--platform", "hd720", "--frames", "1", "--quiet", "--fps", "60", "--series", d + "/l60.csv",
+        "--stats", d + "/s60.json")
+    l60 = rows(d + "/l60.csv")
+    s60 = json.load(open(d + "/s60.json"))
+    check(all((float(r["slack_clocks"]) < 0) == (int(r["late_pixels"]) > 0) for r in l60), "slack sign vs late")
+    check(sum(int(r["late_pixels"]) for r in l60) + (720 - len(l60)) * 1280 == s60["underruns"], "hd720 underruns")
+    print(f"hd720: 1440 rows, FIFO max {max(int(r['fifo_fill']) for r in lines)}, PSNR {s['quality']['psnr_db_mean']:.2f}")
+
+
+def test_errors():
+    d = fresh("errors")
+    for args, msg in [(["--series", d + "/a.csv", "--series-frames", "5:2"], "--series-frames '5:2' is not A:B"),
+                      (["--timeline", d + "/a.json", "--trace-window", "x"], "--trace-window 'x' is not"),
+                      (["--series-frames", "0:3"], "--series-frames bounds"),
+                      (["--trace-window", "0:3"], "--trace-window bounds")]:
+        p = run("run", "--platform", "rc100", "--frames", "1", *args, ok=False)
+        check(p.returncode == 2 and msg in p.stderr and len(p.stderr.strip().splitlines()) == 1,
+              f"{args}: exit {p.returncode}, {p.stderr!r}")
+    open(d + "/old.csv", "w").write("keep\n")
+    p = run("run", "--platform", "rc100", "--frames", "1", "--series", d + "/old.csv", ok=False)
+    check(p.returncode == 2 and "--force" in p.stderr and open(d + "/old.csv").read() == "keep\n", "overwrote a file")
+    run("run", "--platform", "rc100", "--frames", "1", "--quiet", "--series", d + "/old.csv", "--force")
+    check(len(rows(d + "/old.csv")) == 480, "--force rewrites it")
+    print("errors: one line, exit 2; no overwrite without --force")
+
+
+{"slack": test_slack, "counts": test_counts, "quality": test_quality, "hd720": test_hd720,
+ "errors": test_errors}[TEST]()
