@@ -18,6 +18,7 @@ struct BramDevice {
   int blocks;      // block RAMs on the device
   int block_bits;  // data bits per block (parity bits count on Virtex-II: 18 Kbit)
   std::vector<Aspect> aspects;  // in the vendor's order: deep/narrow first
+  int multipliers = 0;  // hard 18x18 multipliers beside the block RAMs (Virtex-II MULT18X18; Spartan-II none)
 };
 
 // RC100's FPGA: 14 blocks of 4 Kbit (Spartan-II has no x32 aspect).

@@ -1,5 +1,7 @@
 #include "resampling_unit/resampling_unit.h"
 
+#include "common/luma.h"
+
 #include <algorithm>
 #include <limits>
 #include <sstream>
@@ -45,7 +47,9 @@ ResamplingUnit::ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapa
   if (w != store.width() || h != store.height() || w != sink.timing().h_active || h != sink.timing().v_active ||
       store.channels() != kChannels)
     throw std::invalid_argument("resampling unit: mesh, frame store and sink rasters differ");
-  if (g.width != w || g.channels != kChannels || g.taps != core_->bank().taps || dp_.taps != core_->bank().taps)
+  if (dp_.channels != 1 && dp_.channels != kChannels)
+    throw std::invalid_argument("resampling unit: " + std::to_string(dp_.channels) + " channels (1 or 3)");
+  if (g.width != w || g.channels != dp_.channels || g.taps != core_->bank().taps || dp_.taps != core_->bank().taps)
     throw std::invalid_argument("resampling unit: the line buffer does not match the mesh width and filter taps");
   if (core_->lines_needed() > g.lines)
     throw std::invalid_argument("resampling unit: the mesh needs " + std::to_string(core_->lines_needed()) +
@@ -60,11 +64,12 @@ ResamplingUnit::ResamplingUnit(sc_core::sc_module_name name, UnitDatapath datapa
                                 " samples a pixel; the shift register takes 0.." + std::to_string(dp_.max_shift) +
                                 " (a smoother mesh, or a datapath with a larger max_shift)");
   for (int y = 0; y < h; ++y) lead_lines_ = std::max(lead_lines_, core_->input_rows(y).second - y);
-  const std::size_t n = std::size_t(w) * kChannels;
+  const std::size_t n = std::size_t(w) * kChannels, nu = std::size_t(w) * std::size_t(dp_.channels);
   line8_.resize(n);
-  line16_.resize(n);
-  vert_.resize(n);
-  out16_.resize(n);
+  grey8_.resize(std::size_t(w));
+  line16_.resize(nu);
+  vert_.resize(nu);
+  out16_.resize(nu);
   out8_.resize(n);
   SC_HAS_PROCESS(ResamplingUnit);
   SC_THREAD(scan);
@@ -115,7 +120,13 @@ sc_time ResamplingUnit::fill_row(int r, sc_time earliest) {
   const sc_time sram_end = sc_core::sc_time_stamp() + delay;
   // Into the 16-bit datapath as the core takes 8-bit samples, streamed into port B one clock
   // behind the SRAM.
-  resampler::widen_8_to_16(line8_.data(), line16_.data(), line8_.size());
+  if (dp_.channels == 1) {  // a grey unit: the camera's BGR to luma before the line buffer
+    for (int x = 0; x < w; ++x)
+      grey8_[std::size_t(x)] = bt601_luma(line8_[3 * std::size_t(x)], line8_[3 * std::size_t(x) + 1], line8_[3 * std::size_t(x) + 2]);
+    resampler::widen_8_to_16(grey8_.data(), line16_.data(), grey8_.size());
+  } else {
+    resampler::widen_8_to_16(line8_.data(), line16_.data(), line8_.size());
+  }
   buffer_.set_fill_frame(store_.row_frame(bank, r));
   gp.set_command(tlm::TLM_WRITE_COMMAND);
   gp.set_address(std::uint64_t(r) * buffer_.row_bytes());
@@ -186,11 +197,17 @@ void ResamplingUnit::scan() {
         if (!buffer_.holds(r)) SC_REPORT_FATAL(kId, "line buffer no longer holds a row the unit reads");
         rows_.push_back(lb_ + buffer_.geometry().row_offset(r));
       }
-      core_->vertical_row(y, rows_.data(), vert_.data(), kChannels);
-      core_->horizontal_row(y, vert_.data(), out16_.data(), kChannels);
-      // Out of the 16-bit datapath as the core gives 8-bit samples.
-      resampler::narrow_16_to_8(out16_.data(), out8_.data(), out16_.size());
-      buffer_.account_reads(std::uint64_t(w) * std::uint64_t(dp_.taps) * kChannels);
+      core_->vertical_row(y, rows_.data(), vert_.data(), dp_.channels);
+      core_->horizontal_row(y, vert_.data(), out16_.data(), dp_.channels);
+      // Out of the 16-bit datapath as the core gives 8-bit samples (grey: shown as R = G = B).
+      if (dp_.channels == 1) {
+        resampler::narrow_16_to_8(out16_.data(), grey8_.data(), out16_.size());
+        for (int x = 0; x < w; ++x)
+          for (int c = 0; c < kChannels; ++c) out8_[std::size_t(x) * kChannels + std::size_t(c)] = grey8_[std::size_t(x)];
+      } else {
+        resampler::narrow_16_to_8(out16_.data(), out8_.data(), out16_.size());
+      }
+      buffer_.account_reads(std::uint64_t(w) * std::uint64_t(dp_.taps) * std::uint64_t(dp_.channels));
 
       ScanlineExt ext;
       ext.frame = f;

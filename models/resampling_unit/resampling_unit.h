@@ -64,6 +64,7 @@ struct UnitDatapath {
   int read_ports = 1;     // line-buffer ports per memory the vertical unit reads on (port B fills)
   int v_multipliers = 7;  // multipliers of the vertical FIR, per channel
   int h_multipliers = 7;  // multipliers of the horizontal FIR, per channel
+  int channels = 3;       // samples a pixel through the unit: 3 (RGB) or 1 (grey: BT.601 luma of the camera's BGR)
 
   static constexpr int kDisplacementStages = 2;  // D += DC; split D into integer part and phase
   static constexpr int kLineBufferRead = 1;      // synchronous block-RAM read
@@ -147,7 +148,7 @@ class ResamplingUnit : public sc_core::sc_module {
   const std::uint16_t* lb_ = nullptr;  // line buffer storage (DMI)
   std::vector<std::uint8_t> line8_;
   std::vector<std::uint16_t> line16_, vert_, out16_;
-  std::vector<std::uint8_t> out8_;
+  std::vector<std::uint8_t> out8_, grey8_;
   std::vector<const std::uint16_t*> rows_;
   int lead_lines_ = 0, frames_run_ = 0;
   int fill_bank_ = 0, buffered_rows_ = 0;  // the bank of the last fill; rows buffered for the last row

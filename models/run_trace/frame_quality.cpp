@@ -2,12 +2,20 @@
 
 #include <algorithm>
 
+#include "common/luma.h"
+
 namespace lensvp::trace {
 
 void QualityMeter::keep_input(int id, const std::uint8_t* bank, int width, int height, int channels) {
   cv::Mat view(height, width, CV_8UC(channels), const_cast<std::uint8_t*>(bank));
   if (kept_.size() == kKept) kept_.pop_front();
-  kept_.push_back({id, view.clone()});
+  cv::Mat copy = view.clone();
+  if (grey_ && channels == 3)
+    for (int y = 0; y < height; ++y) {
+      auto* p = copy.ptr<std::uint8_t>(y);
+      for (int x = 0; x < width; ++x, p += 3) p[0] = p[1] = p[2] = models::bt601_luma(p[0], p[1], p[2]);
+    }
+  kept_.push_back({id, copy});
 }
 
 std::optional<FrameQuality> QualityMeter::measure(int frame, int source, const cv::Mat& shown) {

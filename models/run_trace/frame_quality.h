@@ -22,7 +22,9 @@ struct FrameQuality {
 class QualityMeter {
  public:
   // lens: the exact mapping's parameters (k, centre, norm) for the displayed raster.
-  explicit QualityMeter(core::CorrectionConfig lens) : lens_(lens) {}
+  // grey: the datapath takes the BT.601 luma of the input (common/luma.h) and shows it as
+  // R = G = B; the reference is made from the same grey input.
+  explicit QualityMeter(core::CorrectionConfig lens, bool grey = false) : lens_(lens), grey_(grey) {}
   // The lens of the frames from now on (a key press changed k).
   void set_k(double k) { lens_.k = k; }
   // Input frame `id` is complete: keep a copy (`bank` rows of row_bytes, width × height × C).
@@ -45,6 +47,7 @@ class QualityMeter {
   };
   static constexpr std::size_t kKept = 6;  // input frames an output frame may still show
   core::CorrectionConfig lens_;
+  bool grey_;
   std::deque<Kept> kept_;
   int ref_id_ = -1;       // the reference computed last (input frames are shown 2-3 times)
   double ref_k_ = -1;

@@ -9,6 +9,8 @@
 #include "calib/camera.h"
 #include "resampling_unit/bram_budget.h"
 #include "cli/commands.h"
+#include "cli/resources_json.h"
+#include "resampling_unit/resampling_unit.h"
 #include "resampler_core/fine_resampler.h"
 
 namespace lensvp::cli {
@@ -133,6 +135,25 @@ Runner add_mesh_command(CLI::App& app) {
       j["fir_bram_blocks"] = grey.fir_bank;
       j["unit_bram_blocks"] = grey.total();
       j["unit_bram_blocks_rgb"] = rgb.total();
+      // Memory by memory and the FIR multipliers, costed as `lensvp run --platform hd720` does
+      // (resources_json.h); the line buffer here is the depth this mesh needs, run's is its
+      // --line-buffer (31 by default).
+      models::LineBufferGeometry g1 = buffer, g3 = buffer;
+      g1.channels = 1;
+      j["bram_memories"] = {{"grey", memories_json(models::unit_memories(dev, g1, rects, bank.phases))},
+                            {"rgb", memories_json(models::unit_memories(dev, g3, rects, bank.phases))}};
+      models::MultiplierCost mg, mc;
+      mg.vertical = mg.horizontal = mc.vertical = mc.horizontal = bank.taps;
+      mg.channels = 1, mc.channels = 3;
+      mg.device = mc.device = dev.multipliers;
+      mg.device_name = mc.device_name = dev.name;
+      models::UnitDatapath dp;
+      dp.taps = dp.v_multipliers = dp.h_multipliers = bank.taps;
+      j["multipliers"] = {{"grey", multipliers_json(mg, dp.initiation_interval())},
+                          {"rgb", multipliers_json(mc, dp.initiation_interval())}};
+      j["line_buffer_costed_lines"] = lines;
+      j["line_buffer_note"] = "costed at the lines this mesh needs; lensvp run costs its --line-buffer depth (default " +
+                              std::to_string(paper_lines) + ")";
       if (!o->out.empty()) j["out"] = o->out;
       std::cout << j.dump(2) << "\n";
       return 0;

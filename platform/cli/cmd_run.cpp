@@ -10,6 +10,7 @@
 #include "cli/calib_options.h"
 #include "cli/commands.h"
 #include "cli/inside_run.h"
+#include "cli/resources_json.h"
 #include "cli/options.h"
 #include "cli/run_common.h"
 #include "cli/run_options.h"
@@ -117,6 +118,29 @@ int run_rc100(const RunOptions& o) {
                       {"fits_device", total_blocks + 5 <= b.fpga.blocks},
                       {"device", b.fpga.blocks},
                       {"paper_table1", {{"correction", 1}, {"interpolation", 3}, {"video_decoder_vga", 4}, {"keyboard", 1}, {"total", 9}}}};
+  {
+    nlohmann::json mem = nlohmann::json::object();
+    mem["magnification_lut"] = memory_json(1, b.lut_ram.depth(), b.lut_ram.width(), b.lut_ram.footprint());
+    const auto& rams = b.interp.cache_rams();
+    if (!rams.empty())
+      mem["row_cache"] = memory_json(int(rams.size()), rams[0]->depth(), rams[0]->width(), rams[0]->footprint());
+    if (b.fifo) mem["output_fifo"] = memory_json(1, b.fifo->depth(), b.fifo->width_bits(), b.fifo->footprint());
+    j["bram_memories"] = mem;
+  }
+  // Spartan-II has no hard multipliers: the paper reports its arithmetic as logic (CLBs).
+  j["multipliers"] = {{"device", b.fpga.multipliers},
+                      {"total", 0},
+                      {"fits_device", true},
+                      {"note", "Spartan-II has no hard multipliers: the correction's and the interpolator's "
+                               "multipliers are CLB logic (2003 Table 1)"},
+                      {"paper_clbs", {{"correction", 270}, {"interpolation", 329}, {"video_decoder_vga", 235},
+                                      {"keyboard", 129}, {"total", 971}, {"device", 1172}}}};
+  j["fits_device"] = j["bram_blocks"]["fits_device"].get<bool>();
+  j["fits_reason"] = j["fits_device"].get<bool>()
+                         ? nlohmann::json(nullptr)
+                         : nlohmann::json(std::to_string(total_blocks + 5) + " block RAMs needed (with the decoder/VGA "
+                                          "and keyboard's 5), the " + b.fpga.name + " has " +
+                                          std::to_string(b.fpga.blocks));
   j["latency_clocks"] = models::DistortionUnit::kLatencyClocks + models::InterpolationUnit::kLatencyClocks;
   j["clock_mhz"] = o.clock_mhz;
   j["pixel_clock_mhz"] = b.vga.pixel_clock.mhz;
@@ -240,6 +264,11 @@ Runner add_run_command(CLI::App& app) {
                    ->capture_default_str();
   auto* phases = cmd->add_option("--phases", o->phases, "hd720: FIR sub-pixel phases")->check(CLI::Range(2, 256))
                      ->capture_default_str();
+  auto* mults = cmd->add_option("--multipliers", o->multipliers,
+                                "hd720: FIR multipliers per channel, N (both units) or V,H (default: one a tap; fewer "
+                                "take more clocks a pixel)");
+  auto* channels = cmd->add_option("--channels", o->channels, "hd720: the unit's channels, 3 (RGB) or 1 (grey)")
+                      ->check(CLI::IsMember({1, 3}))->capture_default_str();
   auto* window = cmd->add_option("--window", o->window, "hd720: FIR window: lanczos | hann | blackman")
                      ->check(CLI::IsMember({"lanczos", "hann", "blackman"}))->capture_default_str();
   add_inside_run_options(*cmd, o->inside);
@@ -249,7 +278,7 @@ Runner add_run_command(CLI::App& app) {
       ->check(CLI::Range(0, 1000000));
   auto* k = cmd->get_option("--k");
   auto* clock = cmd->get_option("--clock-mhz");
-  return [o, cmd, k, clock, fps, mesh, lines, taps, phases, window, firmware] {
+  return [o, cmd, k, clock, fps, mesh, lines, taps, phases, window, firmware, mults, channels] {
     o->firmware = firmware->count() > 0;
     for (const char* lens : {"--k", "--centre", "--norm", "--config", "--interp", "--swap", "--k-step"})
       if (cmd->get_option(lens)->count()) o->fw_config_given = true;
@@ -278,8 +307,10 @@ Runner add_run_command(CLI::App& app) {
         throw UsageError("--mesh describes the lens: give it without --norm");
       return run_hd720(*o);
     }
-    if (fps->count() || mesh->count() || lines->count() || taps->count() || phases->count() || window->count())
-      throw UsageError("--fps, --mesh, --line-buffer, --taps, --phases and --window are options of --platform hd720");
+    if (fps->count() || mesh->count() || lines->count() || taps->count() || phases->count() || window->count() ||
+        mults->count() || channels->count())
+      throw UsageError("--fps, --mesh, --line-buffer, --taps, --phases, --window, --multipliers and --channels are "
+                       "options of --platform hd720");
     return run_rc100(*o);
   };
 }

@@ -2,6 +2,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli/calib_options.h"
@@ -9,6 +10,7 @@
 #include "cli/inside_run.h"
 #include "cli/options.h"
 #include "cli/run_common.h"
+#include "cli/resources_json.h"
 #include "cli/run_options.h"
 #include "hd720/hd720.h"
 #include "line_buffer/line_buffer.h"
@@ -36,6 +38,23 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
   c.taps = o.taps;
   c.phases = o.phases;
   c.window = resampler::window_from_string(o.window);
+  c.channels = o.channels;
+  if (!o.multipliers.empty()) {
+    // N (both units) or V,H; each unit needs at least one, and more than its products a pixel
+    // (vertical: 2 samples x taps, horizontal: taps) would stand idle.
+    int v = 0, h = 0;
+    char sep = 0, junk = 0;
+    std::istringstream in(o.multipliers);
+    const bool pair = o.multipliers.find(',') != std::string::npos;
+    bool ok = pair ? bool(in >> v >> sep >> h) && sep == ',' : bool(in >> v);
+    if (!pair) h = v;
+    ok = ok && !(in >> junk) && v >= 1 && v <= 2 * c.taps && h >= 1 && h <= c.taps;
+    if (!ok)
+      throw UsageError("--multipliers '" + o.multipliers + "' is not N or V,H with 1 <= V <= " +
+                       std::to_string(2 * c.taps) + " (vertical, per channel) and 1 <= H <= " + std::to_string(c.taps) +
+                       " (horizontal) for " + std::to_string(c.taps) + " taps");
+    c.v_multipliers = v, c.h_multipliers = h;
+  }
   c.swap = models::swap_policy_from_string(o.swap);
   c.out_dir = prepare_run_outputs(o);
   return c;
@@ -115,6 +134,21 @@ int run_hd720(const RunOptions& o) {
                       {"device", b.fpga.blocks},
                       {"fits_device", total_blocks <= b.fpga.blocks},
                       {"paper_configuration", paper_configuration(b.fpga)}};
+  j["bram_memories"] = memories_json(b.memories());
+  if (b.fifo)
+    j["bram_memories"]["output_fifo"] =
+        memory_json(1, b.fifo->depth(), b.fifo->width_bits(), b.fifo->footprint());
+  j["multipliers"] = multipliers_json(b.multipliers(), dp.initiation_interval());
+  j["fits_device"] = total_blocks <= b.fpga.blocks && b.multipliers().fits();
+  {
+    std::string why;
+    if (total_blocks > b.fpga.blocks)
+      why = std::to_string(total_blocks) + " block RAMs needed, the " + b.fpga.name + " has " +
+            std::to_string(b.fpga.blocks);
+    if (!b.multipliers().fits()) why += (why.empty() ? "" : "; ") + b.multipliers().reason();
+    j["fits_reason"] = why.empty() ? nlohmann::json(nullptr) : nlohmann::json(why);
+  }
+  j["channels"] = cfg.channels;
   j["fir"] = {{"taps", b.core->bank().taps}, {"phases", b.core->bank().phases}, {"window", o.window}};
   j["line_buffer_lines"] = cfg.line_buffer_lines;
   j["lines_needed"] = b.core->lines_needed();
@@ -157,6 +191,8 @@ int run_hd720(const RunOptions& o) {
               << "  mesh " << mesh.cols << "x" << mesh.rows << " squares of " << mesh.square << " px, "
               << mesh.memory_bits() << " bits";
     if (!mesh_error.is_null()) std::cout << ", worst error " << std::setprecision(4) << mesh_error.get<double>() << " px";
+    std::cout << "\n  FIR multipliers: " << b.multipliers().total() << " of the device's " << b.fpga.multipliers << " ("
+              << (b.multipliers().fits() ? "fits" : "does NOT fit: " + b.multipliers().reason()) << ")";
     std::cout << "\n" << straightness_line(j["straightness"], "the last frame");
   }
   return 0;

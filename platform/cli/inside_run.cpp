@@ -195,7 +195,8 @@ void InsideRun::attach(platform::Hd720& b, bool exact_mapping) {
   if (!o_.series.empty()) lines_ = std::make_unique<trace::CsvTable>(o_.series, line_columns(false, bool(b.fifo)));
   if (!o_.frame_series.empty()) frames_ = std::make_unique<trace::CsvTable>(o_.frame_series, frame_columns(false));
   if (o_.quality) {
-    if (exact_mapping) quality_ = std::make_unique<trace::QualityMeter>(platform::hd720_lens(b.cfg));
+    if (exact_mapping)
+      quality_ = std::make_unique<trace::QualityMeter>(platform::hd720_lens(b.cfg), b.cfg.channels == 1);
     else quality_note_ = "no exact mapping with --mesh: nothing to compare against";
   }
   if (!o_.timeline.empty()) {

@@ -34,6 +34,8 @@ struct RunOptions {
   std::string mesh;      // mesh file instead of the barrel model
   int line_buffer = 31;  // line-buffer depth, lines
   int taps = 7, phases = 16;  // FIR bank
+  std::string multipliers;    // V,H or N: FIR multipliers per channel (empty: one a tap)
+  int channels = 3;           // the unit: 3 (RGB) or 1 (grey)
   std::string window = "lanczos";
   int output_fifo = -1;  // pixels between the unit and the display (-1: the board's default)
   bool k_given = false, clock_given = false;  // (the boards' defaults differ)

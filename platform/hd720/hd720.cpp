@@ -38,13 +38,16 @@ models::LineBufferGeometry buffer_geometry(const Hd720Config& c, const resampler
   g.width = Hd720::kWidth;
   g.lines = c.line_buffer_lines;
   g.taps = core.bank().taps;
-  g.channels = models::ResamplingUnit::kChannels;
+  g.channels = c.channels;
   return g;
 }
 models::UnitDatapath datapath(const Hd720Config& c, const resampler::FineResampler& core) {
   models::UnitDatapath d;
   d.clock = {"fpga", c.clock_mhz};
   d.taps = d.v_multipliers = d.h_multipliers = core.bank().taps;
+  if (c.v_multipliers > 0) d.v_multipliers = c.v_multipliers;
+  if (c.h_multipliers > 0) d.h_multipliers = c.h_multipliers;
+  d.channels = c.channels;
   return d;
 }
 }  // namespace
@@ -82,6 +85,21 @@ Hd720::Hd720(sc_core::sc_module_name name, const Hd720Config& c)
 models::BramBudget Hd720::bram() const {
   const auto& m = core->mesh();
   return models::bram_budget(fpga, line_buffer.geometry(), m.cols * m.rows, core->bank().phases);
+}
+
+std::vector<models::MemoryCost> Hd720::memories() const {
+  const auto& m = core->mesh();
+  return models::unit_memories(fpga, line_buffer.geometry(), m.cols * m.rows, core->bank().phases);
+}
+
+models::MultiplierCost Hd720::multipliers() const {
+  models::MultiplierCost c;
+  c.vertical = unit.datapath().v_multipliers;
+  c.horizontal = unit.datapath().h_multipliers;
+  c.channels = unit.datapath().channels;
+  c.device = fpga.multipliers;
+  c.device_name = fpga.name;
+  return c;
 }
 
 }  // namespace lensvp::platform

@@ -44,6 +44,10 @@ struct Hd720Config {
   // The FIR bank (both units): the paper's 7-tap Lanczos, 16 phases, unless changed.
   int taps = 7, phases = 16;
   resampler::Window window = resampler::Window::lanczos;
+  // Multipliers of the vertical and horizontal FIR units, per channel (0: one a tap, the
+  // paper's); fewer take more clocks a pixel (UnitDatapath::initiation_interval).
+  int v_multipliers = 0, h_multipliers = 0;
+  int channels = 3;  // the unit: 3 (RGB) or 1 (grey: luma of the camera's BGR, shown as R = G = B)
   double clock_mhz = 105.0;
   // Pixels of output FIFO between the unit and the sink (0: none, lock-step).  The default
   // holds the paper's 720p50 at 105 MHz: one 512 x 36 block.
@@ -82,6 +86,9 @@ class Hd720 : public sc_core::sc_module {
   std::unique_ptr<models::OutputFifo> fifo;  // unless --output-fifo 0
 
   models::BramBudget bram() const;
+  // The same, memory by memory, and the FIR units' multipliers against the device.
+  std::vector<models::MemoryCost> memories() const;
+  models::MultiplierCost multipliers() const;
   int mesh_blocks() const { return bram().mesh; }
   int fir_blocks() const { return bram().fir_bank; }
   int fifo_blocks() const { return fifo ? fifo->bram_blocks() : 0; }

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "common/checksum.h"
+#include "common/luma.h"
 #include "hd720/hd720.h"
 #include "resampling_unit/row_schedule.h"
 #include <cstdio>
@@ -239,4 +240,60 @@ TEST(Hd720, RefusesALineBufferTheMeshDoesNotFit) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("needs a line buffer of 27 lines"), std::string::npos) << e.what();
   }
+}
+
+// A grey unit (--channels 1): the camera's BGR to BT.601 luma before the line buffer, the core's
+// one-channel rows, shown as R = G = B — the core's grey output bit for bit; a third of the
+// line buffer and of the multipliers.
+TEST(Hd720, GreyUnitIsTheCoresGreyOutputBitExactly) {
+  platform::Hd720Config c = config(4, 50);
+  c.channels = 1;
+  const auto b = run(c);
+  EXPECT_EQ(b->sink.underruns(), 0u);
+  EXPECT_EQ(b->line_buffer.blocks(), 7 * 7);
+  EXPECT_EQ(b->multipliers().total(), 14);
+  EXPECT_TRUE(b->multipliers().fits());
+  models::FrameSource source("@pattern", {1280, 720}, 16.0 / 9.0);
+  const cv::Mat bgr = source.frame(b->sink.frames().back().source_frame);
+  cv::Mat grey(bgr.rows, bgr.cols, CV_8UC1);
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const auto& p = bgr.at<cv::Vec3b>(y, x);
+      grey.at<std::uint8_t>(y, x) = models::bt601_luma(p[0], p[1], p[2]);
+    }
+  cv::Mat want;
+  cv::Mat planes[] = {b->core->process(grey), b->core->process(grey), b->core->process(grey)};
+  cv::merge(planes, 3, want);
+  EXPECT_EQ(cv::norm(b->sink.last_image(), want, cv::NORM_INF), 0.0);
+}
+
+// The paper's RGB unit, one multiplier a tap in both FIR units and channels: 42 MULT18X18 of the
+// XC2V1000's 40 — it does not fit, and says why.
+TEST(Hd720, MultipliersOfTheRgbUnitDoNotFitTheDevice) {
+  const platform::Hd720 b("hd720", config(1, 50));
+  const models::MultiplierCost m = b.multipliers();
+  EXPECT_EQ(m.total(), 42);
+  EXPECT_EQ(m.device, 40);
+  EXPECT_FALSE(m.fits());
+  EXPECT_NE(m.reason().find("42 multipliers needed (3 channel(s) x (7 vertical + 7 horizontal))"), std::string::npos)
+      << m.reason();
+  // Memory by memory, the same blocks as the budget.
+  int sum = 0;
+  for (const auto& mem : b.memories()) sum += mem.blocks();
+  EXPECT_EQ(sum, b.bram().total());
+}
+
+// Fewer multipliers, more clocks a pixel: 4 vertical and 4 horizontal a channel take
+// ceil(2 x 7 / 4) = 4 clocks, which halves the unit's rate; the pixels are the same.
+TEST(Hd720, FewerMultipliersTakeMoreClocksAPixel) {
+  platform::Hd720Config c = config(3, 50, 210.0);
+  c.v_multipliers = c.h_multipliers = 4;
+  const auto b = run(c);
+  EXPECT_EQ(b->unit.datapath().initiation_interval(), 4);
+  EXPECT_EQ(b->multipliers().total(), 24);
+  EXPECT_EQ(b->sink.underruns(), 0u) << "twice the clock holds 720p50 at four clocks a pixel";
+  models::FrameSource source("@pattern", {1280, 720}, 16.0 / 9.0);
+  EXPECT_EQ(cv::norm(b->sink.last_image(), b->core->process(source.frame(b->sink.frames().back().source_frame)),
+                     cv::NORM_INF),
+            0.0);
 }
