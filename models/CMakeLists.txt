@@ -44,7 +44,8 @@ add_library(lensvp_models STATIC
   rv32_cpu/clint.cpp
   run_trace/series.cpp
   run_trace/frame_quality.cpp
-  run_trace/trace_events.cpp)
+  run_trace/trace_events.cpp
+  run_trace/signal_trace.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
 target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC nlohmann_json::nlohmann_json)
 

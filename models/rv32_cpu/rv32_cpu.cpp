@@ -92,6 +92,7 @@ void Rv32Cpu::sleep() {
     slept_ = true;
     if (on_first_wfi) on_first_wfi();
   }
+  if (on_sleep_state) on_sleep_state(true, p_.clock.cycles(core_.cycles()));
   sample_lines();
   while (!core_.interrupt_pending()) {
     sc_core::wait(meip.value_changed_event() | mtip.value_changed_event() | msip.value_changed_event());
@@ -100,6 +101,7 @@ void Rv32Cpu::sleep() {
   const std::uint64_t wake = std::max(core_.cycles(), cycle_at(sc_core::sc_time_stamp()));
   sleep_cycles_ += wake - core_.cycles();
   core_.set_cycles(wake);
+  if (on_sleep_state) on_sleep_state(false, p_.clock.cycles(wake));
 }
 
 void Rv32Cpu::meip_rose() {
@@ -152,7 +154,7 @@ bool Rv32Cpu::access(tlm::tlm_command cmd, std::uint32_t addr, unsigned size, st
     for (unsigned i = 0; i < size; ++i) value |= std::uint32_t(data[i]) << (8 * i);
   }
   const bool ok = gp.is_response_ok();
-  if (on_device_access) on_device_access(Access{at, cmd == tlm::TLM_WRITE_COMMAND, addr, value, size, ok});
+  if (on_device_access) on_device_access(Access{at, cmd == tlm::TLM_WRITE_COMMAND, addr, value, size, ok, now + delay});
   // The access is over at now + delay: synchronise there, and one delta more, so that the
   // interrupt lines the access changed (an acknowledge, a new mtimecmp: their processes run at
   // that time) are seen before the next instruction.

@@ -37,6 +37,7 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
     std::uint32_t addr, value;
     unsigned size;
     bool ok;
+    sc_core::sc_time done;  // when the target's response was back
   };
 
   tlm_utils::simple_initiator_socket<Rv32Cpu> bus;
@@ -46,6 +47,8 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
 
   std::function<void(const Access&)> on_device_access;
   std::function<void()> on_first_wfi;  // the core went to sleep for the first time
+  // Run traces: the core enters wfi (asleep) or wakes from it, at that simulated time.
+  std::function<void(bool asleep, sc_core::sc_time at)> on_sleep_state;
 
   SC_HAS_PROCESS(Rv32Cpu);
   Rv32Cpu(sc_core::sc_module_name name, const Params& p);

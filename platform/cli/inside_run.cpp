@@ -1,11 +1,13 @@
 #include "cli/inside_run.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <limits>
 
 #include "cli/commands.h"
+#include "lensvp_regs.h"
 #include "hd720/hd720.h"
 #include "rc100/rc100.h"
 
@@ -52,8 +54,11 @@ void add_inside_run_options(CLI::App& cmd, InsideRunOptions& o) {
   cmd.add_option("--timeline", o.timeline,
                  "Chrome/Perfetto trace-event JSON: frame-store bursts per initiator and bank port, conflicts, output "
                  "lines, vsync (bounded by --trace-window)");
+  cmd.add_option("--vcd", o.vcd,
+                 "VCD waveforms (GTKWave): hsync, vsync, read/write bank, line ready, underrun, the unit's line, FIFO "
+                 "fill, irq, IRQ status, CPU running (bounded by --trace-window)");
   cmd.add_option("--trace-window", o.trace_window,
-                 "what --timeline covers: T0:T1 simulated ms, or fA:B output frames (default f0:3)");
+                 "what --timeline and --vcd cover: T0:T1 simulated ms, or fA:B output frames (default f0:3)");
 }
 
 // The board's view: where the line and frame figures come from, and the state between lines.
@@ -73,7 +78,17 @@ struct InsideRun::Line {
   std::uint64_t frame_three_point = 0, frame_reads0 = 0, frame_pixels0 = 0, late_lines = 0;
   double worst_slack = std::numeric_limits<double>::infinity();
   // Timeline tracks.
-  int t_source = 0, t_bank[2] = {0, 0}, t_conflict[2] = {0, 0}, t_unit = 0, t_display = 0;
+  int t_source = 0, t_bank[2] = {0, 0}, t_conflict[2] = {0, 0}, t_unit = 0, t_display = 0, t_cpu = 0, t_bus = 0;
+  // The raster, for the VCD's sync pulses: lines a frame, vsync lines, line period, hsync.
+  int lines_per_frame = 0, vsync_lines = 0;
+  sc_core::sc_time line_period, hsync_begin, hsync_len;
+  std::function<std::int64_t()> irq_status;  // rc100
+  // VCD values (-1: not traced) and what was posted last.
+  int s_hsync = -1, s_vsync = -1, s_read_bank = -1, s_write_bank = -1, s_ready = -1, s_underrun = -1, s_line = -1,
+      s_fifo = -1, s_irq_status = -1, s_cpu = -1, s_irq = -1;
+  std::function<std::int64_t()> irq_line;  // rc100: the interrupt line's level
+  std::int64_t last_write_bank = -2, last_irq_status = -1;
+  sc_core::sc_time handler_from;  // the firmware's wake (or the boot's start)
 };
 
 InsideRun::InsideRun(const InsideRunOptions& o, bool force) : o_(o) {
@@ -98,10 +113,13 @@ InsideRun::InsideRun(const InsideRunOptions& o, bool force) : o_(o) {
     else w.t0_us = a * 1e3, w.t1_us = b * 1e3;
     trace_window_ = w;
   }
-  for (const std::string* f : {&o_.series, &o_.frame_series, &o_.timeline}) check_new(*f, force);
+  if (!o_.vcd.empty())
+    vcd_path_ = o_.vcd.size() > 4 && o_.vcd.compare(o_.vcd.size() - 4, 4, ".vcd") == 0 ? o_.vcd : o_.vcd + ".vcd";
+  for (const std::string* f : {&o_.series, &o_.frame_series, &o_.timeline, &vcd_path_}) check_new(*f, force);
   if (!o_.series_frames.empty() && o_.series.empty() && o_.frame_series.empty())
     throw UsageError("--series-frames bounds --series / --frame-series: give one of them");
-  if (!o_.trace_window.empty() && o_.timeline.empty()) throw UsageError("--trace-window bounds --timeline: give it");
+  if (!o_.trace_window.empty() && o_.timeline.empty() && o_.vcd.empty())
+    throw UsageError("--trace-window bounds --timeline / --vcd: give one of them");
 }
 
 InsideRun::~InsideRun() = default;
@@ -156,12 +174,26 @@ void InsideRun::attach(platform::Rc100& b) {
       q->set_k(r.k_q16 / 65536.0);  // the k this frame runs with (keys step it)
     };
   }
+  v.lines_per_frame = vga.v_total(), v.vsync_lines = vga.v_sync;
+  v.line_period = vga.line_period();
+  v.hsync_begin = vga.pixel_clock.cycles(std::uint64_t(vga.h_front));
+  v.hsync_len = vga.pixel_clock.cycles(std::uint64_t(vga.h_sync));
+  v.irq_status = [board] { return std::int64_t(board->regs.peek(LENSVP_REG_IRQ_STATUS)); };
+  v.irq_line = [board] {
+    return std::int64_t((board->regs.peek(LENSVP_REG_IRQ_STATUS) & board->regs.peek(LENSVP_REG_IRQ_MASK)) != 0);
+  };
+  if (!o_.vcd.empty()) {
+    vcd_ = std::make_unique<trace::SignalTrace>("vcd", vcd_path_, trace_window());
+    add_common_signals(bool(b.fifo));
+    v.s_irq_status = vcd_->add("irq_status", 4);
+    if (b.has_firmware()) {
+      v.s_cpu = vcd_->add("cpu_running", 1, 1);
+      v.s_irq = vcd_->add("irq", 1);
+      vcd_->post_rises(b.irq, v.s_irq);
+    }
+  }
   if (!o_.timeline.empty()) {
-    trace::TraceWindow w = trace_window_ ? *trace_window_ : trace::TraceWindow{};
-    if (!trace_window_) w.last_frame = kDefaultTraceFrames - 1;
-    if (w.first_frame > 0 || w.last_frame < std::numeric_limits<int>::max())  // frames: to times
-      w.t0_us = us(vga.frame_start(w.first_frame)), w.t1_us = us(vga.frame_start(w.last_frame + 1));
-    timeline_ = std::make_unique<trace::TraceEvents>(o_.timeline, w, "rc100");
+    timeline_ = std::make_unique<trace::TraceEvents>(o_.timeline, trace_window(), "rc100");
     v.t_source = timeline_->track("PAL decoder (frame-store write port)");
     v.t_unit = timeline_->track("interpolation unit (frame-store read port)");
     for (int k = 0; k < 2; ++k) {
@@ -169,8 +201,13 @@ void InsideRun::attach(platform::Rc100& b) {
       v.t_conflict[k] = timeline_->track("frame store bank " + std::to_string(k) + " conflicts");
     }
     v.t_display = timeline_->track(b.fifo ? "VGA DAC (through the output FIFO)" : "VGA DAC");
+    if (b.has_firmware()) {
+      v.t_cpu = timeline_->track(b.rv32 ? "firmware CPU (RV32 core)" : "firmware CPU (host-compiled)");
+      v.t_bus = timeline_->track("router (control bus)");
+    }
   }
   hook(b.frame_store, b.dac.display());
+  if (b.has_firmware()) hook_firmware(b);
 }
 
 void InsideRun::attach(platform::Hd720& b, bool exact_mapping) {
@@ -199,12 +236,16 @@ void InsideRun::attach(platform::Hd720& b, bool exact_mapping) {
       quality_ = std::make_unique<trace::QualityMeter>(platform::hd720_lens(b.cfg), b.cfg.channels == 1);
     else quality_note_ = "no exact mapping with --mesh: nothing to compare against";
   }
+  v.lines_per_frame = video.v_total(), v.vsync_lines = video.v_sync;
+  v.line_period = video.line_period();
+  v.hsync_begin = video.pixel_clock.cycles(std::uint64_t(video.h_front));
+  v.hsync_len = video.pixel_clock.cycles(std::uint64_t(video.h_sync));
+  if (!o_.vcd.empty()) {
+    vcd_ = std::make_unique<trace::SignalTrace>("vcd", vcd_path_, trace_window());
+    add_common_signals(bool(b.fifo));
+  }
   if (!o_.timeline.empty()) {
-    trace::TraceWindow w = trace_window_ ? *trace_window_ : trace::TraceWindow{};
-    if (!trace_window_) w.last_frame = kDefaultTraceFrames - 1;
-    if (w.first_frame > 0 || w.last_frame < std::numeric_limits<int>::max())
-      w.t0_us = us(video.frame_start(w.first_frame)), w.t1_us = us(video.frame_start(w.last_frame + 1));
-    timeline_ = std::make_unique<trace::TraceEvents>(o_.timeline, w, "hd720");
+    timeline_ = std::make_unique<trace::TraceEvents>(o_.timeline, trace_window(), "hd720");
     v.t_source = timeline_->track("720p source (frame-store write port)");
     v.t_unit = timeline_->track("resampling unit (frame-store read port: line-buffer fills)");
     for (int k = 0; k < 2; ++k) {
@@ -214,6 +255,88 @@ void InsideRun::attach(platform::Hd720& b, bool exact_mapping) {
     v.t_display = timeline_->track(b.fifo ? "720p sink (through the output FIFO)" : "720p sink");
   }
   hook(b.frame_store, b.sink.display());
+}
+
+trace::TraceWindow InsideRun::trace_window() const {
+  trace::TraceWindow w = trace_window_ ? *trace_window_ : trace::TraceWindow{};
+  if (!trace_window_) w.last_frame = kDefaultTraceFrames - 1;
+  if (w.first_frame > 0 || w.last_frame < std::numeric_limits<int>::max())  // frames: to times
+    w.t0_us = us(view_->frame_start(w.first_frame)), w.t1_us = us(view_->frame_start(w.last_frame + 1));
+  return w;
+}
+
+// A frame's sync pulses, from its raster (active high): vsync over its first vsync_lines lines,
+// hsync in each line's blanking after the front porch.
+void InsideRun::post_sync(int frame) {
+  Line& v = *view_;
+  const sc_core::sc_time f0 = v.frame_start(frame);
+  vcd_->post(v.s_vsync, f0, 1);
+  vcd_->post(v.s_vsync, f0 + v.line_period * double(v.vsync_lines), 0);
+  for (int y = 0; y < v.lines_per_frame; ++y) {
+    const sc_core::sc_time h = f0 + v.line_period * double(y) + v.hsync_begin;
+    vcd_->post(v.s_hsync, h, 1);
+    vcd_->post(v.s_hsync, h + v.hsync_len, 0);
+  }
+}
+
+void InsideRun::add_common_signals(bool fifo) {
+  Line& v = *view_;
+  trace::SignalTrace& t = *vcd_;
+  v.s_hsync = t.add("hsync", 1);
+  v.s_vsync = t.add("vsync", 1);
+  v.s_read_bank = t.add("read_bank", 1);
+  v.s_write_bank = t.add("write_bank", 2);  // 2: none (vsync swap: both banks held)
+  v.s_ready = t.add("line_ready", 1);
+  v.s_underrun = t.add("underrun", 1);
+  v.s_line = t.add("unit_line", 11);
+  if (fifo) v.s_fifo = t.add("fifo_fill", 21);
+  post_sync(0);
+}
+
+void InsideRun::hook_firmware(platform::Rc100& b) {
+  Line& v = *view_;
+  trace::TraceEvents* t = timeline_.get();
+  trace::SignalTrace* s = vcd_.get();
+  // The handler: from the interrupt to the end of the firmware's service (the host firmware's
+  // ISR; the rv32 core from its wake to its next wfi); the boot until the first.
+  auto state = [t, s, &v](bool running, sc_core::sc_time at) {
+    if (s) {
+      s->post(v.s_cpu, at, running);
+      // The handler's view of the interrupts: pending bits at entry and after it cleared them;
+      // the line falls when the handler has cleared the last pending source.
+      s->post(v.s_irq_status, at, v.irq_status());
+      if (!running && !v.irq_line()) s->post(v.s_irq, at, 0);
+    }
+    if (running) {
+      v.handler_from = at;
+    } else if (t) {
+      const bool boot = v.handler_from == sc_core::SC_ZERO_TIME;
+      t->complete(v.t_cpu, boot ? "boot" : "interrupt handler", boot ? "boot" : "handler", us(v.handler_from),
+                  us(at) - us(v.handler_from));
+    }
+  };
+  auto access = [t, &v](sc_core::sc_time at, sc_core::sc_time done, bool write, std::uint32_t addr,
+                        std::uint32_t value) {
+    if (!t) return;
+    char name[32];
+    std::snprintf(name, sizeof name, "%c 0x%08x", write ? 'W' : 'R', unsigned(addr));
+    char val[16];
+    std::snprintf(val, sizeof val, "0x%08x", unsigned(value));
+    const double a = us(at), d = us(done) - a;
+    t->complete(v.t_cpu, name, "cpu_access", a, d, {{"value", val}});
+    t->complete(v.t_bus, name, "bus_transaction", a, d, {{"value", val}});
+  };
+  if (b.rv32) {
+    auto prev = b.rv32->on_device_access;
+    b.rv32->on_device_access = [prev, access](const models::Rv32Cpu::Access& a) {
+      if (prev) prev(a);
+      access(a.at, a.done, a.write, a.addr, a.value);
+    };
+    b.rv32->on_sleep_state = [state](bool asleep, sc_core::sc_time at) { state(!asleep, at); };
+  } else if (b.cpu) {
+    b.cpu->on_access = access;
+    b.cpu->on_handler = state;  // (its first exit: the end of the boot)
+  }
 }
 
 void InsideRun::hook(models::FrameStore& store, models::DisplayFrames& display) {
@@ -247,6 +370,26 @@ void InsideRun::hook(models::FrameStore& store, models::DisplayFrames& display) 
       v.frame_three_point = 0, v.late_lines = 0;
       v.worst_slack = std::numeric_limits<double>::infinity();
       if (timeline_) timeline_->instant(v.t_display, "vsync", "vsync", us(v.frame_start(l.frame)), true);
+      if (vcd_) post_sync(l.frame + 1);  // ahead of time: the kernel is past this frame's vsync by now
+    }
+    if (vcd_) {
+      trace::SignalTrace& s = *vcd_;
+      const sc_core::sc_time pixel(v.pixel_us, sc_core::SC_US), end = l.last_deadline + pixel;
+      s.post(v.s_line, l.first_ready, l.row);
+      s.post(v.s_read_bank, l.first_ready, l.bank);
+      const std::int64_t wb = v.store->write_bank() < 0 ? 2 : v.store->write_bank();
+      if (wb != v.last_write_bank) s.post(v.s_write_bank, l.first_ready, wb), v.last_write_bank = wb;
+      s.post(v.s_ready, l.last_ready, 1);
+      s.post(v.s_ready, std::max(end, l.last_ready + pixel), 0);  // (a late line: one pixel wide)
+      if (l.late) {
+        s.post(v.s_underrun, l.first_deadline + sc_core::sc_time(l.first_late * v.pixel_us, sc_core::SC_US), 1);
+        s.post(v.s_underrun, end, 0);
+      }
+      if (v.s_fifo >= 0) s.post(v.s_fifo, l.first_ready, v.fifo_fill());
+      if (v.irq_status && v.s_cpu < 0) {  // no firmware: nobody clears them; sampled a line
+        const std::int64_t st = v.irq_status();
+        if (st != v.last_irq_status) s.post(v.s_irq_status, l.first_deadline, st), v.last_irq_status = st;
+      }
     }
     models::FrameStore::BankStats now[2] = {v.store->bank_stats(0), v.store->bank_stats(1)};
     const std::uint64_t tp = v.three_point ? v.three_point() : 0;
@@ -325,6 +468,7 @@ void InsideRun::finish(nlohmann::json& j) {
     t["series"] = {{"file", lines_->path()}, {"rows", lines_->rows()},
                    {"first_frame", series_window_.first_frame}, {"last_frame", series_window_.last_frame}};
   if (frames_) t["frame_series"] = {{"file", frames_->path()}, {"rows", frames_->rows()}};
+  if (vcd_) t["vcd"] = {{"file", vcd_path_}, {"changes", vcd_->changes()}};
   if (timeline_) {
     const trace::TraceWindow& w = timeline_->window();
     t["timeline"] = {{"file", o_.timeline}, {"t0_us", w.t0_us}, {"t1_us", std::isfinite(w.t1_us) ? nlohmann::json(w.t1_us) : nlohmann::json(nullptr)},

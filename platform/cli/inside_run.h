@@ -16,6 +16,7 @@
 #include "cli/run_options.h"
 #include "run_trace/frame_quality.h"
 #include "run_trace/series.h"
+#include "run_trace/signal_trace.h"
 #include "run_trace/trace_events.h"
 
 namespace lensvp::models {
@@ -40,7 +41,9 @@ class InsideRun {
   // Checks the options (bad values, existing files without --force: UsageError).
   InsideRun(const InsideRunOptions& o, bool force);
   ~InsideRun();
-  bool any() const { return !o_.series.empty() || !o_.frame_series.empty() || !o_.timeline.empty() || o_.quality; }
+  bool any() const {
+    return !o_.series.empty() || !o_.frame_series.empty() || !o_.timeline.empty() || !o_.vcd.empty() || o_.quality;
+  }
 
   void attach(platform::Rc100& b);
   void attach(platform::Hd720& b, bool exact_mapping);
@@ -51,11 +54,19 @@ class InsideRun {
   struct Line;  // the board's view, set by attach
   // The probes on the frame store (bursts, complete input frames) and the display (lines, frames).
   void hook(models::FrameStore& store, models::DisplayFrames& display);
+  // The timeline's and the VCD's window in simulated time (frames converted with frame_start).
+  trace::TraceWindow trace_window() const;
+  // The VCD's traced values common to both boards, and the firmware's tracks and signals.
+  void add_common_signals(bool fifo);
+  void post_sync(int frame);
+  void hook_firmware(platform::Rc100& b);
   InsideRunOptions o_;
   trace::TraceWindow series_window_;
   std::optional<trace::TraceWindow> trace_window_;  // with --trace-window; else frames 0..kDefaultTraceFrames-1
   std::unique_ptr<trace::CsvTable> lines_, frames_;
   std::unique_ptr<trace::TraceEvents> timeline_;
+  std::unique_ptr<trace::SignalTrace> vcd_;
+  std::string vcd_path_;
   std::unique_ptr<trace::QualityMeter> quality_;
   std::string quality_note_;
   std::unique_ptr<Line> view_;

@@ -11,7 +11,7 @@ namespace lensvp::cli {
 
 // Views inside a run (issue #11; cli/inside_run.h).
 struct InsideRunOptions {
-  std::string series, frame_series, series_frames, timeline, trace_window;
+  std::string series, frame_series, series_frames, timeline, vcd, trace_window;
   bool quality = false;
 };
 

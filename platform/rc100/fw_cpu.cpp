@@ -29,10 +29,13 @@ void FirmwareCpu::run() {
   booted_ = true;
   boot_accesses_ = accesses_;
   boot_done_ = qk_.get_current_time();
+  if (on_handler) on_handler(false, boot_done_);  // the boot is over: from now on, interrupts
   for (;;) {
     wait_for_interrupt();
     ++interrupts_;
+    if (on_handler) on_handler(true, qk_.get_current_time());
     lensvp_fw_isr();
+    if (on_handler) on_handler(false, qk_.get_current_time());
   }
 }
 
@@ -56,6 +59,7 @@ void FirmwareCpu::access(tlm::tlm_command cmd, std::uint32_t addr, std::uint32_t
     value = std::uint32_t(data[0]) | std::uint32_t(data[1]) << 8 | std::uint32_t(data[2]) << 16 |
             std::uint32_t(data[3]) << 24;
   if (trace_) write_bus_trace(*trace_, at, cmd == tlm::TLM_WRITE_COMMAND, addr, value, gp.is_response_ok());
+  if (on_access) on_access(at, sc_core::sc_time_stamp() + delay, cmd == tlm::TLM_WRITE_COMMAND, addr, value);
   if (!gp.is_response_ok()) {
     std::ostringstream m;
     m << "firmware " << (cmd == tlm::TLM_READ_COMMAND ? "read" : "write") << " at 0x" << std::hex << addr

@@ -6,6 +6,8 @@
 // C: it reaches the CPU through a process-wide pointer).
 #pragma once
 
+#include <functional>
+
 #include <cstdint>
 #include <ostream>
 #include <systemc>
@@ -36,6 +38,12 @@ class FirmwareCpu : public sc_core::sc_module {
   int boot_result() const { return boot_result_; }
   bool booted() const { return booted_; }
   sc_core::sc_time boot_done_time() const { return boot_done_; }  // simulated time the boot finished
+
+  // Run traces: each bus access (issued at `at`, response back at `done`) and the interrupt
+  // handler's entries and exits (and the end of the boot, as a first exit), in simulated time.
+  std::function<void(sc_core::sc_time at, sc_core::sc_time done, bool write, std::uint32_t addr, std::uint32_t value)>
+      on_access;
+  std::function<void(bool entered, sc_core::sc_time at)> on_handler;
 
   // The HAL, as the firmware calls it.
   void write32(std::uint32_t addr, std::uint32_t value);

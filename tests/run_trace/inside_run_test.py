@@ -214,5 +214,77 @@ def test_errors():
     print("errors: one line, exit 2; no overwrite without --force")
 
 
+
+
+def read_vcd(path):
+    """{name: [(time_ps, value)]} of a VCD file (scalars and vectors)."""
+    ids, changes, t, unit = {}, {}, 0, 1
+    with open(path) as f:
+        text = f.read()
+    head, _, body = text.partition("$enddefinitions")
+    tokens = head.split()
+    for i, tok in enumerate(tokens):
+        if tok == "$var":
+            ids[tokens[i + 3]] = tokens[i + 4]
+        if tok == "$timescale":
+            scale = tokens[i + 1]
+            unit = {"1ps": 1, "1ns": 1000}.get(scale if scale.endswith("s") else scale + tokens[i + 2], 1)
+    for name in ids.values():
+        changes[name] = []
+    toks = body.split()
+    i = 0
+    while i < len(toks):
+        tok = toks[i]
+        if tok == "$comment":
+            while toks[i] != "$end":
+                i += 1
+        elif tok.startswith("$"):
+            pass
+        elif tok.startswith("#"):
+            t = int(tok[1:]) * unit
+        elif tok[0] in "01xz" and tok[1:] in ids:
+            changes[ids[tok[1:]]].append((t, int(tok[0]) if tok[0] in "01" else 0))
+        elif tok[0] == "b":
+            changes[ids[toks[i + 1]]].append((t, int(tok[1:], 2)))
+            i += 1
+        i += 1
+    return changes
+
+
+def rises(ch):
+    return sum(1 for (a, b) in zip(ch, ch[1:]) if a[1] == 0 and b[1] == 1) + (1 if ch and ch[0][1] == 1 else 0)
+
+
+def test_vcd():
+    d = fresh("vcd")
+    run("run", "--platform", "rc100", "--frames", "3", "--quiet", "--interp", "four", "--firmware", "host",
+        "--vcd", d + "/w.vcd", "--trace-window", "f0:2", "--series", d + "/l.csv", "--timeline", d + "/t.json",
+        "--stats", d + "/s.json")
+    s = json.load(open(d + "/s.json"))
+    v = read_vcd(d + "/w.vcd")
+    for name in ["hsync", "vsync", "read_bank", "write_bank", "line_ready", "underrun", "unit_line", "irq",
+                 "irq_status", "cpu_running"]:
+        check(name in v, f"VCD lacks {name}")
+    check(rises(v["vsync"]) == 3, f"{rises(v['vsync'])} vsync pulses for 3 frames")
+    check(rises(v["hsync"]) == 3 * 525, f"{rises(v['hsync'])} hsync pulses")
+    lines = rows(d + "/l.csv")
+    late = sum(1 for r in lines if int(r["late_pixels"]) > 0)
+    check(late > 0 and rises(v["underrun"]) == late, f"underrun pulses {rises(v['underrun'])}, late lines {late}")
+    t1 = 3 * 1e6 / (25.175e6 / (800 * 525))  # the window's end, µs: late lines ready after it have no pulse
+    ready = sum(1 for r in lines if float(r["last_ready_us"]) < t1 - 1e-3)
+    check(rises(v["line_ready"]) == ready, f"{rises(v['line_ready'])} line-ready pulses, {ready} lines ready in the window")
+    check(max(x for _, x in v["unit_line"]) == 479, "the unit's line reaches 479")
+    check(rises(v["irq"]) >= 3, "the interrupt line rises (vsync interrupts)")
+    # Changes only at line granularity: no two hsync edges closer than the sync pulse.
+    times = [t for t, _ in v["hsync"]][1:]  # (after the initial value)
+    check(all(b - a >= 3_800_000 - 1 for a, b in zip(times, times[1:])), "hsync edges closer than its pulse")
+    # The firmware on the timeline: every bus access a transaction, handler spans.
+    ev = json.load(open(d + "/t.json"))["traceEvents"]
+    bus = sum(1 for e in ev if e.get("cat") == "bus_transaction")
+    check(bus == s["firmware"]["bus_accesses"], f"{bus} bus transactions, stats {s['firmware']['bus_accesses']}")
+    check(sum(1 for e in ev if e.get("cat") == "handler") >= 3, "interrupt handler spans")
+    print(f"vcd: 3 vsync, 1575 hsync, {late} underrun pulses as the series; {bus} firmware transactions")
+
+
 {"slack": test_slack, "counts": test_counts, "quality": test_quality, "hd720": test_hd720,
- "errors": test_errors}[TEST]()
+ "errors": test_errors, "vcd": test_vcd}[TEST]()

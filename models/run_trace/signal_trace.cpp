@@ -1,0 +1,74 @@
+#include "run_trace/signal_trace.h"
+
+#include <stdexcept>
+
+#define SC_INCLUDE_DYNAMIC_PROCESSES
+#include <systemc>
+
+namespace lensvp::trace {
+
+SignalTrace::SignalTrace(sc_core::sc_module_name name, const std::string& path, TraceWindow window)
+    : sc_module(name), window_(window) {
+  // SystemC adds ".vcd" to the name it is given.
+  const std::string base = path.size() > 4 && path.compare(path.size() - 4, 4, ".vcd") == 0 ? path.substr(0, path.size() - 4)
+                                                                                            : path;
+  file_ = sc_core::sc_create_vcd_trace_file(base.c_str());
+  if (!file_) throw std::invalid_argument("cannot write '" + path + "'");
+  SC_HAS_PROCESS(SignalTrace);
+  SC_METHOD(apply);
+  sensitive << wake_;
+  dont_initialize();
+}
+
+SignalTrace::~SignalTrace() { sc_core::sc_close_vcd_trace_file(file_); }
+
+int SignalTrace::add(const std::string& name, int bits, std::int64_t initial) {
+  const int id = int(slot_.size());
+  if (bits == 1) {
+    wires_.push_back(std::make_unique<bool>(initial != 0));
+    sc_core::sc_trace(file_, *wires_.back(), name);
+    slot_.push_back(-1 - int(wires_.size() - 1));
+  } else {
+    values_.push_back(std::make_unique<sc_dt::int64>(initial));
+    sc_core::sc_trace(file_, *values_.back(), name, bits);
+    slot_.push_back(int(values_.size() - 1));
+  }
+  return id;
+}
+
+void SignalTrace::post_rises(const sc_core::sc_signal_in_if<bool>& s, int id) {
+  sc_core::sc_spawn_options opts;
+  opts.spawn_method();
+  opts.dont_initialize();
+  opts.set_sensitivity(&s.value_changed_event());
+  const sc_core::sc_signal_in_if<bool>* sig = &s;
+  sc_core::sc_spawn(
+      [this, sig, id] {
+        if (sig->read()) post(id, sc_core::sc_time_stamp(), 1);
+      },
+      sc_core::sc_gen_unique_name("rises"), &opts);
+}
+
+void SignalTrace::post(int id, sc_core::sc_time at, std::int64_t v) {
+  const double us = at.to_seconds() * 1e6;
+  if (!window_.has_time(us)) return;
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  if (at < now) at = now;
+  queue_.push({at, seq_++, id, v});
+  wake_.notify(at - now);  // an earlier notification replaces a later one
+}
+
+void SignalTrace::apply() {
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  while (!queue_.empty() && queue_.top().at <= now) {
+    const Change c = queue_.top();
+    queue_.pop();
+    const int s = slot_[std::size_t(c.id)];
+    if (s >= 0) *values_[std::size_t(s)] = c.v;
+    else *wires_[std::size_t(-1 - s)] = c.v != 0;
+    ++changes_;
+  }
+  if (!queue_.empty()) wake_.notify(queue_.top().at - now);
+}
+
+}  // namespace lensvp::trace
