@@ -1,5 +1,7 @@
 #include "resampler_core/spectral.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -92,9 +94,11 @@ void remap_maps(const ExactMap& e, int width, int height, cv::Mat& mx, cv::Mat& 
 }
 
 EnergyComparison compare(const char* name, const cv::Mat& source, const ExactMap& exact, int square,
-                         double paper_fir, double paper_bilinear) {
+                         double paper_fir, double paper_bilinear, const FirBank& bank) {
   const int w = source.cols, h = source.rows;
-  const FineResampler fir(mesh_from_map(exact, w, h, square), make_fir_bank());
+  // A line buffer for any bank (the measure is the filter's; 7 taps fit the paper's 31 lines).
+  const FineResampler fir(mesh_from_map(exact, w, h, square), bank,
+                          ResamplerConfig{std::max(ResamplerConfig{}.line_buffer_lines, 2 * 12 + bank.taps)});
   cv::Mat mx, my, bil;
   remap_maps(exact, w, h, mx, my);
   cv::remap(source, bil, mx, my, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
@@ -104,7 +108,7 @@ EnergyComparison compare(const char* name, const cv::Mat& source, const ExactMap
 
 }  // namespace
 
-EnergyComparison lines_comparison() {
+EnergyComparison lines_comparison(const FirBank& bank) {
   // Scale 1.05 about the centre: input = c + (output - c) / 1.05.  On 256 x 256 the
   // displacement stays below 6.1 px (inside the 31-line buffer).
   const int w = 256, h = 256, sq = 64;
@@ -117,10 +121,10 @@ EnergyComparison lines_comparison() {
       e.dx.push_back((x - cx) / s + cx - x);
       e.dy.push_back((y - cy) / s + cy - y);
     }
-  return compare("lines at scale 1.05", lines_image(w, h), e, sq, 0.9177, 0.8896);
+  return compare("lines at scale 1.05", lines_image(w, h), e, sq, 0.9177, 0.8896, bank);
 }
 
-EnergyComparison barrel_comparison() {
+EnergyComparison barrel_comparison(const FirBank& bank) {
   // The pattern is what a barrel lens (k = 0.1, 320 x 240: at most 10 px vertical
   // displacement) shows: sampled directly at the distorted positions, so the source has no
   // interpolation of its own.  Then corrected.
@@ -141,7 +145,7 @@ EnergyComparison barrel_comparison() {
       sy.at<float>(y, x) = float(cy + yd * g);
     }
   return compare("photographic pattern, barrel correction", photo_image(cfg.width, cfg.height, 2010, sx, sy), e, sq,
-                 0.9845, 0.9032);
+                 0.9845, 0.9032, bank);
 }
 
 }  // namespace lensvp::resampler

@@ -1,6 +1,8 @@
 // The paper's quality measure and its two test images (Přibyl & Zemčík 2010, §5).
 #pragma once
 
+#include "resampler_core/fir_bank.h"
+
 #include <cstdint>
 
 #include <opencv2/core.hpp>
@@ -28,8 +30,8 @@ struct EnergyComparison {
 };
 // Lines resampled at scale 1.05 about the centre; the photographic pattern captured through a
 // barrel lens and corrected.  FIR: FineResampler on the mesh; bilinear: cv::remap INTER_LINEAR
-// on the exact mapping.
-EnergyComparison lines_comparison();
-EnergyComparison barrel_comparison();
+// on the exact mapping.  bank: the FIR bank (default: the paper's 7-tap Lanczos, 16 phases).
+EnergyComparison lines_comparison(const FirBank& bank = make_fir_bank());
+EnergyComparison barrel_comparison(const FirBank& bank = make_fir_bank());
 
 }  // namespace lensvp::resampler

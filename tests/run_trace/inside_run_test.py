@@ -286,5 +286,22 @@ def test_vcd():
     print(f"vcd: 3 vsync, 1575 hsync, {late} underrun pulses as the series; {bus} firmware transactions")
 
 
+def test_energy():
+    def energy(*args):
+        return json.loads(run("energy", "--json", *args).stdout)
+    paper = energy()
+    check(paper["fir"] == {"taps": 7, "phases": 16, "window": "lanczos"}, f"defaults {paper['fir']}")
+    small = energy("--taps", "3", "--phases", "4", "--window", "hann")
+    big = energy("--taps", "16", "--phases", "64")
+    for k in ("lines", "barrel"):
+        check(small[k]["bilinear_percent"] == paper[k]["bilinear_percent"], "bilinear does not depend on the bank")
+    check(small["barrel"]["fir_percent"] < paper["barrel"]["fir_percent"], "3 taps, 4 phases keep less energy")
+    check(big["barrel"]["fir_percent"] > small["barrel"]["fir_percent"], "16 taps keep more than 3")
+    p = run("energy", "--taps", "1", ok=False)
+    check(p.returncode == 2 and "--taps" in p.stderr, f"--taps 1: {p.returncode} {p.stderr!r}")
+    print(f"energy: barrel FIR {small['barrel']['fir_percent']:.2f} % (3-tap hann, 4 phases), "
+          f"{paper['barrel']['fir_percent']:.2f} % (paper's), {big['barrel']['fir_percent']:.2f} % (16 taps)")
+
+
 {"slack": test_slack, "counts": test_counts, "quality": test_quality, "hd720": test_hd720,
- "errors": test_errors, "vcd": test_vcd}[TEST]()
+ "errors": test_errors, "vcd": test_vcd, "energy": test_energy}[TEST]()
