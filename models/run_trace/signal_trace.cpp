@@ -1,5 +1,6 @@
 #include "run_trace/signal_trace.h"
 
+#include <fstream>
 #include <stdexcept>
 
 #define SC_INCLUDE_DYNAMIC_PROCESSES
@@ -12,6 +13,11 @@ SignalTrace::SignalTrace(sc_core::sc_module_name name, const std::string& path, 
   // SystemC adds ".vcd" to the name it is given.
   const std::string base = path.size() > 4 && path.compare(path.size() - 4, 4, ".vcd") == 0 ? path.substr(0, path.size() - 4)
                                                                                             : path;
+  // SystemC's VCD writer fails late (and hard) on a file it cannot open: check first.
+  if (!std::ofstream(base + ".vcd")) throw std::invalid_argument("cannot write '" + base + ".vcd'");
+  // (SystemC's note about the default timescale, 1 ps, says nothing the README does not)
+  sc_core::sc_report_handler::set_actions("default timescale unit used for tracing", sc_core::SC_INFO,
+                                          sc_core::SC_DO_NOTHING);
   file_ = sc_core::sc_create_vcd_trace_file(base.c_str());
   if (!file_) throw std::invalid_argument("cannot write '" + path + "'");
   SC_HAS_PROCESS(SignalTrace);

@@ -206,6 +206,10 @@ def test_errors():
         p = run("run", "--platform", "rc100", "--frames", "1", *args, ok=False)
         check(p.returncode == 2 and msg in p.stderr and len(p.stderr.strip().splitlines()) == 1,
               f"{args}: exit {p.returncode}, {p.stderr!r}")
+    for opt, f in [("--vcd", "/nonexistent/dir/w.vcd"), ("--timeline", "/nonexistent/dir/t.json"),
+                   ("--series", "/nonexistent/dir/l.csv")]:
+        p = run("run", "--platform", "rc100", "--frames", "1", opt, f, ok=False)
+        check(p.returncode == 2 and "cannot write" in p.stderr, f"{opt} {f}: exit {p.returncode}, {p.stderr!r}")
     open(d + "/old.csv", "w").write("keep\n")
     p = run("run", "--platform", "rc100", "--frames", "1", "--series", d + "/old.csv", ok=False)
     check(p.returncode == 2 and "--force" in p.stderr and open(d + "/old.csv").read() == "keep\n", "overwrote a file")
