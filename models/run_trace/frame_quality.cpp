@@ -3,6 +3,9 @@
 #include <algorithm>
 
 #include "common/luma.h"
+#include "core/mapping.h"
+
+#include <opencv2/imgproc.hpp>
 
 namespace lensvp::trace {
 
@@ -22,10 +25,17 @@ std::optional<FrameQuality> QualityMeter::measure(int frame, int source, const c
   auto it = std::find_if(kept_.begin(), kept_.end(), [source](const Kept& k) { return k.id == source; });
   if (source < 0 || it == kept_.end()) return std::nullopt;
   if (ref_id_ != source || ref_k_ != lens_.k) {
-    core::CorrectionConfig c = lens_;
-    c.width = it->image.cols;
-    c.height = it->image.rows;
-    ref_ = core::reference_remap(it->image, c);
+    // core::reference_remap, with its mapping built once per k.
+    const cv::Mat& in = it->image;
+    if (map_k_ != lens_.k) {
+      core::CorrectionConfig c = lens_;
+      c.width = in.cols;
+      c.height = in.rows;
+      core::float_mapping(c, map_x_, map_y_);
+      map_k_ = lens_.k;
+    }
+    const cv::Mat mx(in.rows, in.cols, CV_32F, map_x_.data()), my(in.rows, in.cols, CV_32F, map_y_.data());
+    cv::remap(in, ref_, mx, my, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     ref_id_ = source;
     ref_k_ = lens_.k;
   }

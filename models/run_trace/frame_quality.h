@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <deque>
 #include <optional>
+#include <vector>
 #include <opencv2/core.hpp>
 
 #include "core/correction.h"
@@ -52,6 +53,9 @@ class QualityMeter {
   int ref_id_ = -1;       // the reference computed last (input frames are shown 2-3 times)
   double ref_k_ = -1;
   cv::Mat ref_;
+  // The exact mapping (core::float_mapping, as core::reference_remap builds it), kept per k.
+  double map_k_ = -1;
+  std::vector<float> map_x_, map_y_;
   std::uint64_t n_ = 0;
   double psnr_sum_ = 0, worst_psnr_ = 0;
   int worst_err_ = 0, worst_frame_ = -1;

@@ -1,5 +1,6 @@
 #include "run_trace/trace_events.h"
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace lensvp::trace {
@@ -39,20 +40,32 @@ int TraceEvents::track(const std::string& name) {
   return tid;
 }
 
+void TraceEvents::write_raw(const char* text, std::size_t n, const char* category) {
+  if (!first_) out_.write(",\n", 2);
+  out_.write(text, std::streamsize(n));
+  first_ = false;
+  ++counts_[category];
+}
+
 void TraceEvents::complete(int tid, const std::string& name, const char* category, double ts_us, double dur_us,
-                           nlohmann::json args) {
+                           const std::string& args) {
   if (closed_ || !window_.overlaps(ts_us, ts_us + dur_us)) return;
-  nlohmann::json e = {{"ph", "X"}, {"pid", kPid}, {"tid", tid}, {"name", name}, {"cat", category},
-                      {"ts", ts_us},  {"dur", dur_us}};
-  if (!args.is_null()) e["args"] = std::move(args);
-  write(e, category);
+  char buf[512];
+  int n = std::snprintf(buf, sizeof buf,
+                        "{\"ph\":\"X\",\"pid\":%d,\"tid\":%d,\"name\":\"%s\",\"cat\":\"%s\",\"ts\":%.6f,\"dur\":%.6f%s%s}",
+                        kPid, tid, name.c_str(), category, ts_us, dur_us, args.empty() ? "" : ",\"args\":", args.c_str());
+  if (n < 0 || n >= int(sizeof buf)) throw std::logic_error("trace event too long: " + name);
+  write_raw(buf, std::size_t(n), category);
 }
 
 void TraceEvents::instant(int tid, const std::string& name, const char* category, double ts_us, bool global) {
   if (closed_ || !window_.has_time(ts_us)) return;
-  write({{"ph", "i"}, {"pid", kPid}, {"tid", tid}, {"name", name}, {"cat", category}, {"ts", ts_us},
-         {"s", global ? "g" : "t"}},
-        category);
+  char buf[256];
+  int n = std::snprintf(buf, sizeof buf,
+                        "{\"ph\":\"i\",\"pid\":%d,\"tid\":%d,\"name\":\"%s\",\"cat\":\"%s\",\"ts\":%.6f,\"s\":\"%s\"}",
+                        kPid, tid, name.c_str(), category, ts_us, global ? "g" : "t");
+  if (n < 0 || n >= int(sizeof buf)) throw std::logic_error("trace event too long: " + name);
+  write_raw(buf, std::size_t(n), category);
 }
 
 }  // namespace lensvp::trace

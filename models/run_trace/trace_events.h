@@ -23,9 +23,11 @@ class TraceEvents {
 
   // A track: its id and the name Perfetto shows (thread_name metadata).
   int track(const std::string& name);
-  // A span [ts, ts + dur] (µs) on a track; `category` groups events (and counts them).
+  // A span [ts, ts + dur] (µs) on a track; `category` groups events (and counts them).  args:
+  // a JSON object's text, or empty.  (Events are formatted directly: a run writes hundreds of
+  // thousands; names and categories are the glue's own, with nothing to escape.)
   void complete(int tid, const std::string& name, const char* category, double ts_us, double dur_us,
-                nlohmann::json args = nullptr);
+                const std::string& args = std::string());
   // A point in time; global: drawn across every track (vsync).
   void instant(int tid, const std::string& name, const char* category, double ts_us, bool global = false);
 
@@ -36,6 +38,7 @@ class TraceEvents {
 
  private:
   void write(const nlohmann::json& e, const char* category);
+  void write_raw(const char* text, std::size_t n, const char* category);
   std::ofstream out_;
   TraceWindow window_;
   bool first_ = true, closed_ = false;

@@ -320,11 +320,11 @@ void InsideRun::hook_firmware(platform::Rc100& b) {
     if (!t) return;
     char name[32];
     std::snprintf(name, sizeof name, "%c 0x%08x", write ? 'W' : 'R', unsigned(addr));
-    char val[16];
-    std::snprintf(val, sizeof val, "0x%08x", unsigned(value));
+    char val[32];
+    std::snprintf(val, sizeof val, "{\"value\":\"0x%08x\"}", unsigned(value));
     const double a = us(at), d = us(done) - a;
-    t->complete(v.t_cpu, name, "cpu_access", a, d, {{"value", val}});
-    t->complete(v.t_bus, name, "bus_transaction", a, d, {{"value", val}});
+    t->complete(v.t_cpu, name, "cpu_access", a, d, val);
+    t->complete(v.t_bus, name, "bus_transaction", a, d, val);
   };
   if (b.rv32) {
     auto prev = b.rv32->on_device_access;
@@ -353,14 +353,16 @@ void InsideRun::hook(models::FrameStore& store, models::DisplayFrames& display) 
     store.set_burst_probe([t, &v, cycle_us](int bank, const models::SramPort::Burst& b) {
       const double begin = us(b.begin), dur = us(b.end) - begin;
       const bool write = b.initiator == models::FrameStore::kDecoder;
-      const nlohmann::json args = {{"cycles", std::llround(dur / cycle_us)}, {"bank", bank}};
+      char args[64];
+      std::snprintf(args, sizeof args, "{\"cycles\":%lld,\"bank\":%d}", std::llround(dur / cycle_us), bank);
       t->complete(v.t_bank[bank], write ? "write" : "read", bank ? "bank1_burst" : "bank0_burst", begin, dur, args);
       t->complete(write ? v.t_source : v.t_unit, write ? "write" : "read", write ? "write_burst" : "read_burst", begin,
                   dur, args);
       if (b.foreign_wait > sc_core::SC_ZERO_TIME)
         t->complete(v.t_conflict[bank], write ? "write waits for the read side" : "read waits for the writer",
                     bank ? "bank1_conflict" : "bank0_conflict", us(b.begin - b.foreign_wait), us(b.foreign_wait),
-                    {{"cycles", std::llround(us(b.foreign_wait) / cycle_us)}, {"asked_us", us(b.asked)}});
+                    "{\"cycles\":" + std::to_string(std::llround(us(b.foreign_wait) / cycle_us)) +
+                        ",\"asked_us\":" + std::to_string(us(b.asked)) + "}");
     });
   }
   display.on_line = [this](const models::ShownLine& l) {
@@ -417,8 +419,10 @@ void InsideRun::hook(models::FrameStore& store, models::DisplayFrames& display) 
     v.prev[0] = now[0], v.prev[1] = now[1];
     if (timeline_) {
       const double begin = us(l.first_deadline), dur = us(l.last_deadline) + v.pixel_us - begin;
-      timeline_->complete(v.t_display, "line " + std::to_string(l.row), "line", begin, dur,
-                          {{"frame", l.frame}, {"late_pixels", l.late}, {"slack_clocks", slack}});
+      char args[128];
+      std::snprintf(args, sizeof args, "{\"frame\":%d,\"late_pixels\":%llu,\"slack_clocks\":%.6g}", l.frame,
+                    (unsigned long long)l.late, slack);
+      timeline_->complete(v.t_display, "line " + std::to_string(l.row), "line", begin, dur, args);
       if (l.late) timeline_->instant(v.t_display, "underrun", "underrun", begin + l.first_late * v.pixel_us);
     }
   };
