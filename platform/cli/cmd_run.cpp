@@ -272,7 +272,7 @@ Runner add_run_command(CLI::App& app) {
   auto* window = cmd->add_option("--window", o->window, "hd720: FIR window: lanczos | hann | blackman")
                      ->check(CLI::IsMember({"lanczos", "hann", "blackman"}))->capture_default_str();
   add_inside_run_options(*cmd, o->inside);
-  cmd->add_flag("--force", o->force, "overwrite existing --stats / --out / --series / --frame-series / --timeline files");
+  cmd->add_flag("--force", o->force, "overwrite existing --stats / --out / --series / --frame-series / --timeline / --vcd files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar (and no model warnings unless --max-warnings)");
   cmd->add_option("--max-warnings", o->max_warnings, "print at most N model warnings such as underruns (default 10; 0 with --quiet)")
       ->check(CLI::Range(0, 1000000));
