@@ -158,7 +158,7 @@ gtest_discover_tests(gdb_stub_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
 # Views inside a run (README "Inside a run"): the series against the PNGs and the stats, the
 # timeline's event counts, quality against the float reference, the bounds and bad options.
-foreach(t slack counts quality hd720 errors vcd energy)
+foreach(t slack counts quality hd720 errors vcd energy sweep)
   add_test(NAME inside_run.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_trace/inside_run_test.py
            $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/inside_run_${t} ${t})
 endforeach()

@@ -219,6 +219,12 @@ class Report:
                       transform=three_point, extra_cols=["interpolator.output_pixels"],
                       note="Pixels the one-row cache estimates from three neighbours (planar).")
 
+    def quality(self):
+        self.bars("Quality of the displayed frames", "quality.psnr_db_mean", "mean PSNR against the float reference, dB",
+                  extra_cols=["quality.psnr_db_worst", "quality.max_abs_error_worst", "quality.frames_measured"],
+                  note="Each displayed frame against cv::remap on the exact mapping of the input frame it shows "
+                       "(lensvp run --quality: quality: true in the study's options); torn frames lower the worst.")
+
     def banks(self):
         rows = [r for r in self.ok if num(r.get("bank_utilisation.0")) is not None]
         if not rows:
@@ -295,6 +301,7 @@ class Report:
         self.fps_vs_clock()
         self.fps()
         self.reads_and_three_point()
+        self.quality()
         self.banks()
         self.bram()
         self.images(lensvp)

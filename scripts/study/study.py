@@ -22,12 +22,12 @@ class StudyError(Exception):
 # The run options a study may set (as `lensvp run --NAME`, underscores for dashes), per board.
 # --out/--stats/--force/--quiet belong to the sweep; --trace-bus writes a file of its own.
 COMMON = ["input", "frames", "k", "centre", "norm", "clock_mhz", "swap", "config", "board",
-          "output_fifo", "max_warnings"]
+          "output_fifo", "max_warnings", "quality"]
 OPTIONS = {
     "rc100": COMMON + ["interp", "firmware", "keys", "k_step"],
-    "hd720": COMMON + ["fps", "mesh", "line_buffer", "taps", "phases", "window"],
+    "hd720": COMMON + ["fps", "mesh", "line_buffer", "taps", "phases", "window", "multipliers", "channels"],
 }
-FLAGS = {"firmware"}  # options without a value: true gives the flag, false leaves it out
+FLAGS = {"firmware", "quality"}  # options without a value: true gives the flag, false leaves it out
 PART_KEYS = {"name", "platform", "options", "axes", "search", "description"}
 SEARCHABLE = {"clock_mhz"}
 

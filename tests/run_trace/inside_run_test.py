@@ -307,5 +307,21 @@ def test_energy():
           f"{paper['barrel']['fir_percent']:.2f} % (paper's), {big['barrel']['fir_percent']:.2f} % (16 taps)")
 
 
+def test_sweep():
+    """quality: true in a study: the quality.* columns of the CSV and the report's section."""
+    d = fresh("sweep")
+    with open(d + "/q.yaml", "w") as f:
+        f.write("name: quality\nplatform: rc100\noptions: {frames: 6, quality: true}\naxes:\n  interp: [cache1, four]\n")
+    run("sweep", d + "/q.yaml", "-j", "2", "--out", d + "/out")
+    res = {r["interp"]: r for r in rows(d + "/out/results.csv")}
+    check(float(res["cache1"]["quality.psnr_db_mean"]) > 30, "cache1 keeps up: a good PSNR")
+    check(float(res["four"]["quality.psnr_db_mean"]) < 10, "four at the pixel clock: magenta frames")
+    check(res["four"]["multipliers.total"] == "0" and res["cache1"]["fits_device"] == "true", "resources flattened")
+    run("report", d + "/out")
+    check("Quality of the displayed frames" in open(d + "/out/report.html").read(), "the report's quality section")
+    print("sweep: quality.* columns, the report's section")
+
+
 {"slack": test_slack, "counts": test_counts, "quality": test_quality, "hd720": test_hd720,
- "errors": test_errors, "vcd": test_vcd, "energy": test_energy}[TEST]()
+ "errors": test_errors, "vcd": test_vcd, "energy": test_energy,
+ "sweep": test_sweep}[TEST]()
