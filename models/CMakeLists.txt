@@ -46,9 +46,13 @@ add_library(lensvp_models STATIC
   rv32_cpu/rv32_cpu.cpp
   rv32_cpu/code_ram.cpp
   rv32_cpu/clint.cpp
-  tlm_check/tlm_checker.cpp)
+  tlm_check/tlm_checker.cpp
+  run_trace/series.cpp
+  run_trace/frame_quality.cpp
+  run_trace/trace_events.cpp
+  run_trace/signal_trace.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
-target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC)
+target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC nlohmann_json::nlohmann_json)
 # Checked build: the boards bind every socket through a TlmChecker (tlm_check/bind_checked.h).
 target_compile_definitions(lensvp_models PUBLIC $<$<BOOL:${LENSVP_TLM_CHECK}>:LENSVP_TLM_CHECK=1>)
 

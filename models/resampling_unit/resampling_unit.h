@@ -64,6 +64,7 @@ struct UnitDatapath {
   int read_ports = 1;     // line-buffer ports per memory the vertical unit reads on (port B fills)
   int v_multipliers = 7;  // multipliers of the vertical FIR, per channel
   int h_multipliers = 7;  // multipliers of the horizontal FIR, per channel
+  int channels = 3;       // samples a pixel through the unit: 3 (RGB) or 1 (grey: BT.601 luma of the camera's BGR)
 
   static constexpr int kDisplacementStages = 2;  // D += DC; split D into integer part and phase
   static constexpr int kLineBufferRead = 1;      // synchronous block-RAM read
@@ -123,6 +124,9 @@ class ResamplingUnit : public sc_core::sc_module {
   std::uint64_t max_frame_cycles() const { return std::max(max_frame_cycles_, frame_cycles_); }
   std::uint64_t fill_wait_cycles() const { return fill_wait_cycles_; }
   std::uint64_t rows_out() const { return rows_out_; }
+  // Run traces: input rows in the line buffer that the last row sent still needs or that were
+  // filled ahead of it (rows filled this frame less the rows below its first input row).
+  int line_buffer_rows() const { return buffered_rows_; }
 
  private:
   void scan();
@@ -146,9 +150,10 @@ class ResamplingUnit : public sc_core::sc_module {
   const std::uint16_t* lb_ = nullptr;  // line buffer storage (DMI)
   std::vector<std::uint8_t> line8_;
   std::vector<std::uint16_t> line16_, vert_, out16_;
-  std::vector<std::uint8_t> out8_;
+  std::vector<std::uint8_t> out8_, grey8_;
   std::vector<const std::uint16_t*> rows_;
   int lead_lines_ = 0, frames_run_ = 0;
+  int fill_bank_ = 0, buffered_rows_ = 0;  // the bank of the last fill; rows buffered for the last row
   mutable double required_mhz_ = -1;  // computed on first use
   std::uint64_t frame_cycles_ = 0, max_frame_cycles_ = 0, fill_wait_cycles_ = 0, rows_out_ = 0;
 };

@@ -53,6 +53,10 @@ void check_run_outputs(const RunOptions& o, const CLI::App& cmd) {
   if (given("--stats")) out.file("--stats", o.stats);
   if (given("--trace-bus") && o.trace_bus != "-") out.file("--trace-bus", o.trace_bus);
   if (given("--diagram")) out.file("--diagram", o.diagram);
+  if (given("--series")) out.file("--series", o.inside.series);
+  if (given("--frame-series")) out.file("--frame-series", o.inside.frame_series);
+  if (given("--timeline")) out.file("--timeline", o.inside.timeline);
+  if (given("--vcd")) out.file("--vcd", o.inside.vcd);
   if (given("--out")) out.directory("--out", o.out, "frame_00000.png");
 }
 
@@ -139,14 +143,16 @@ int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>
   j["output_frames"] = frames.size();
   j["output_fps"] = good / sim_s;
   j["torn_frames"] = torn;
-  nlohmann::json util = nlohmann::json::array();
+  nlohmann::json util = nlohmann::json::array(), bursts = nlohmann::json::array();
   std::uint64_t conflict_total = 0;
   for (int bank = 0; bank < 2; ++bank) {
     const auto s = store.bank_stats(bank);
     util.push_back(elapsed_cycles ? double(s.busy_cycles) / double(elapsed_cycles) : 0.0);
+    bursts.push_back(s.read_bursts + s.write_bursts);
     conflict_total += s.conflicts;
   }
   j["bank_utilisation"] = util;
+  j["bank_bursts"] = bursts;
   j["bank_conflicts"] = conflict_total;
   j["sim_wall_s"] = wall_s;
   j["sim_mpix_per_s"] = double(frames.size()) * width * height / wall_s / 1e6;

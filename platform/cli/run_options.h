@@ -9,6 +9,12 @@
 
 namespace lensvp::cli {
 
+// Views inside a run (issue #11; cli/inside_run.h).
+struct InsideRunOptions {
+  std::string series, frame_series, series_frames, timeline, vcd, trace_window;
+  bool quality = false;
+};
+
 struct RunOptions {
   std::string platform = "rc100", input, centre, interp = "cache1", swap = "immediate", out, stats, norm = "corner";
   int frames = 60;
@@ -28,10 +34,13 @@ struct RunOptions {
   std::string mesh;      // mesh file instead of the barrel model
   int line_buffer = 31;  // line-buffer depth, lines
   int taps = 7, phases = 16;  // FIR bank
+  std::string multipliers;    // V,H or N: FIR multipliers per channel (empty: one a tap)
+  int channels = 3;           // the unit: 3 (RGB) or 1 (grey)
   std::string window = "lanczos";
   int output_fifo = -1;  // pixels between the unit and the display (-1: the board's default)
   std::string diagram;   // --diagram FILE.dot|FILE.svg: draw the elaborated board instead of simulating
   bool k_given = false, clock_given = false;  // (the boards' defaults differ)
+  InsideRunOptions inside;  // --series, --frame-series, --quality, --timeline and their bounds
 };
 
 int run_hd720(const RunOptions& o);
