@@ -80,10 +80,21 @@ CameraModel read_camera(const std::string& path, bool need_size) {
     if (n.empty()) throw std::invalid_argument("'" + path + "' has no node '" + node + "'");
     return n;
   };
+  // OpenCV allocates rows x cols before it reads the data: check a matrix node's shape first
+  // (a mangled file could otherwise ask for gigabytes).
+  const auto matrix = [&](const char* node) {
+    const cv::FileNode n = need(node);
+    const cv::FileNode rows = n["rows"], cols = n["cols"], data = n["data"];
+    const auto small = [](const cv::FileNode& v) { return v.isInt() && int(v) >= 1 && int(v) <= 16; };
+    if (!n.isMap() || !small(rows) || !small(cols) || !data.isSeq() || data.size() != std::size_t(int(rows) * int(cols)))
+      throw std::invalid_argument("'" + path + "': " + node +
+                                  " is not a matrix of 1..16 rows and columns (rows, cols, dt, data: rows x cols values)");
+    return n;
+  };
   CameraModel cam;
   try {
-    need("camera_matrix") >> cam.camera_matrix;
-    need("distortion_coefficients") >> cam.dist_coeffs;
+    matrix("camera_matrix") >> cam.camera_matrix;
+    matrix("distortion_coefficients") >> cam.dist_coeffs;
     if (need_size || !fs["image_width"].empty() || !fs["image_height"].empty())
       cam.size = {size_node(need("image_width"), path, "image_width"), size_node(need("image_height"), path, "image_height")};
   } catch (const cv::Exception&) {

@@ -94,6 +94,10 @@ camera(e308.yaml 1e308)
 refused("image_width 1e\\+308 is not an image size" calibrate --opencv e308.yaml)
 file(WRITE ${WORK}/nanmat.yaml "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., .nan, 0., 500., 239.5, 0., 0., 1. ]\ndistortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.05, 0.01, 0., 0., 0. ]\n")
 refused("NaN or infinite" calibrate --opencv nanmat.yaml)
+# A matrix whose shape would make OpenCV allocate gigabytes before reading it (found by the
+# camera fuzzer): refused from its rows and cols.
+file(WRITE ${WORK}/hugemat.yaml "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., 319.5, 0., 500., 239.5, 0., 0., 1. ]\ndistortion_coefficients: !!opencv-matrix\n   rows: 100000\n   cols: 100000\n   dt: d\n   data: [ -0.05, 0.01, 0., 0., 0. ]\n")
+refused("distortion_coefficients is not a matrix of 1..16 rows and columns" mesh --camera hugemat.yaml)
 string(REPEAT "[" 50000 deep)
 file(WRITE ${WORK}/deep.yaml "%YAML:1.0\n---\nimage_width: ${deep}\n")
 refused("nests more than 64 levels deep" calibrate --opencv deep.yaml)
