@@ -145,3 +145,13 @@ string(REPEAT "7 " 20000 row)
 file(WRITE ${WORK}/wide.pgm "P2\n20000 1\n255\n${row}\n")
 refused("20000x1 is not supported" correct wide.pgm o.png --force --k 0.1)
 run(TRUE run --input wide.pgm --frames 1 --quiet)  # letterboxed to one row: no OpenCV assertion
+
+# calibrate bounds the image it decodes: 8192 px a side and 25 Mpixel (a 6000x4200 blank PNG,
+# 25.2 Mpixel, each side within 8192, is refused with the limits in the message).
+execute_process(COMMAND /usr/bin/python3 -c
+                "import numpy, matplotlib; matplotlib.use('Agg'); import matplotlib.image as m; m.imsave('${WORK}/big.png', numpy.zeros((4200, 6000), numpy.uint8), cmap='gray')"
+                RESULT_VARIABLE made)
+if(NOT made EQUAL 0)
+  message(FATAL_ERROR "could not make big.png")
+endif()
+refused("'big.png' is 6000x4200: calibrate takes images up to 8192 px a side and 25 Mpixel" calibrate big.png)
