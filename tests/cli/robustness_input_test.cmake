@@ -3,13 +3,6 @@
 # outside the image), configuration and camera files (integers in range, quoted as written),
 # unbounded text files, and image files the codecs would chatter about.
 include(${CMAKE_CURRENT_LIST_DIR}/lensvp_cli.cmake)
-function(expect_one_line what)
-  string(REGEX MATCHALL "\n" nl "${ERR}")
-  list(LENGTH nl n)
-  if(NOT n EQUAL 1)
-    message(FATAL_ERROR "${what}: expected one line on stderr, got ${n}: ${ERR}")
-  endif()
-endfunction()
 # run(FALSE ...) that must print one line saying `needle`.
 function(refused needle)
   run(FALSE ${ARGN})

@@ -2,14 +2,6 @@
 # file-size limit as a full disk), every output is checked before any work, two names for
 # one file are refused, nothing partial is left behind.
 include(${CMAKE_CURRENT_LIST_DIR}/lensvp_cli.cmake)
-# The last command printed exactly one line on stderr.
-function(expect_one_line what)
-  string(REGEX MATCHALL "\n" nl "${ERR}")
-  list(LENGTH nl n)
-  if(NOT n EQUAL 1)
-    message(FATAL_ERROR "${what}: expected one line on stderr, got ${n}: ${ERR}")
-  endif()
-endfunction()
 # No file in DIR matches the temporary-file pattern, and none is empty.
 function(expect_no_partial dir)
   file(GLOB_RECURSE left LIST_DIRECTORIES false ${dir}/.*tmp* ${dir}/*tmp*)
