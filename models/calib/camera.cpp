@@ -72,7 +72,7 @@ CameraModel read_camera(const std::string& path, bool need_size) {
   try {
     // (read from memory: the format is told by its first characters, XML, JSON or YAML)
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-  } catch (const cv::Exception&) {
+  } catch (const std::exception&) {  // cv::Exception, or the std::length_error a mangled name gives
   }
   if (!fs.isOpened()) throw std::invalid_argument("'" + path + "' is not a cv::FileStorage file (YAML, XML or JSON)");
   const auto need = [&](const char* node) {
@@ -97,7 +97,9 @@ CameraModel read_camera(const std::string& path, bool need_size) {
     matrix("distortion_coefficients") >> cam.dist_coeffs;
     if (need_size || !fs["image_width"].empty() || !fs["image_height"].empty())
       cam.size = {size_node(need("image_width"), path, "image_width"), size_node(need("image_height"), path, "image_height")};
-  } catch (const cv::Exception&) {
+  } catch (const std::invalid_argument&) {
+    throw;  // ours, saying what is wrong
+  } catch (const std::exception&) {  // cv::Exception, or a std:: one from a mangled node
     throw std::invalid_argument("'" + path + "': camera_matrix / distortion_coefficients are not matrices");
   }
   if (cam.camera_matrix.rows != 3 || cam.camera_matrix.cols != 3)
