@@ -68,6 +68,11 @@ CameraModel read_camera(const std::string& path, bool need_size) {
   if (nesting_depth(text) > kMaxCameraNesting)
     throw std::invalid_argument("'" + path + "' nests more than " + std::to_string(kMaxCameraNesting) +
                                 " levels deep: not an OpenCV calibration file");
+  // YAML, XML and JSON are text: a NUL byte means a binary or damaged file, and OpenCV 4.6's
+  // XML parser reads past one (a segfault the camera fuzzer found).
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw std::invalid_argument("'" + path + "' has a NUL byte at offset " + std::to_string(nul) +
+                                ": not a text (YAML, XML or JSON) calibration file");
   cv::FileStorage fs;
   try {
     // (read from memory: the format is told by its first characters, XML, JSON or YAML)
