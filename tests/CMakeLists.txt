@@ -182,8 +182,20 @@ gtest_discover_tests(gdb_stub_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 # and every target of both boards keeping every rule (through a checker, hand-built payloads).
 lensvp_add_sc_test(tlm_check_tests SOURCES models/tlm_check/tlm_checker_test.cpp models/tlm_check/target_protocol_test.cpp
                    LIBS lensvp_models)
+if(LENSVP_SANITIZE)
+  target_compile_definitions(tlm_check_tests PRIVATE LENSVP_SANITIZED=1)  # a test UBSan cannot run
+endif()
 # Issue #13: outputs never lost or half-written, bad input in one line, signals.
-foreach(part outputs input signal)
+# Not cli.robustness_outputs in the sanitized build: its write errors are raised after the
+# simulation, and an exception thrown on the main stack once SystemC's coroutines have run
+# makes ASan misread the stack (google/sanitizers#189: "ASan is ignoring requested
+# __asan_handle_no_return", then a false stack-buffer-overflow); the release and checked
+# builds run it.
+set(robustness_parts input signal)
+if(NOT LENSVP_SANITIZE)
+  list(APPEND robustness_parts outputs)
+endif()
+foreach(part ${robustness_parts})
   add_test(NAME cli.robustness_${part} COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp>
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_robustness_${part}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/robustness_${part}_test.cmake)

@@ -100,7 +100,7 @@ void TlmChecker::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& del
   } else if (delay < delay_in) {
     violation(Rule::delay_decreased, &gp, "delay " + delay_in.to_string() + " came back as " + delay.to_string());
   }
-  if (ignore && std::memcmp(ignore_copy_.data(), gp.get_data_ptr(), ignore_copy_.size()) != 0)
+  if (ignore && !ignore_copy_.empty() && std::memcmp(ignore_copy_.data(), gp.get_data_ptr(), ignore_copy_.size()) != 0)
     violation(Rule::ignore_touched_data, &gp, "an ignore command changed the data array");
 }
 
@@ -150,7 +150,7 @@ unsigned int TlmChecker::transport_dbg(tlm::tlm_generic_payload& gp) {
   if (!(Request(gp) == before)) violation(Rule::attributes_changed, &gp, "the target changed a debug request attribute");
   if (n > before.length)
     violation(Rule::debug_count, &gp, "transport_dbg returned " + std::to_string(n) + " bytes");
-  if (ignore && std::memcmp(ignore_copy_.data(), gp.get_data_ptr(), ignore_copy_.size()) != 0)
+  if (ignore && !ignore_copy_.empty() && std::memcmp(ignore_copy_.data(), gp.get_data_ptr(), ignore_copy_.size()) != 0)
     violation(Rule::ignore_touched_data, &gp, "a debug ignore command changed the data array");
   return n;
 }

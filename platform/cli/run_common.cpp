@@ -52,7 +52,14 @@ void check_run_outputs(const RunOptions& o, const CLI::App& cmd) {
   if (!o.firmware_image.empty() && o.firmware_image != "host") out.input("--firmware", o.firmware_image);
   if (given("--stats")) out.file("--stats", o.stats);
   if (given("--trace-bus") && o.trace_bus != "-") out.file("--trace-bus", o.trace_bus);
-  if (given("--diagram")) out.file("--diagram", o.diagram);
+  if (given("--diagram")) {
+    try {
+      platform::check_diagram_path(o.diagram);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+    out.file("--diagram", o.diagram);
+  }
   if (given("--series")) out.file("--series", o.inside.series);
   if (given("--frame-series")) out.file("--frame-series", o.inside.frame_series);
   if (given("--timeline")) out.file("--timeline", o.inside.timeline);

@@ -212,14 +212,20 @@ BoardDiagram draw_board(const sc_core::sc_module& board, const std::vector<Clock
   return d;
 }
 
-void write_diagram(const std::string& path, const std::string& dot) {
-  auto ends_with = [&](const char* ext) {
-    const std::string e = ext;
-    return path.size() > e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
-  };
-  const bool svg = ends_with(".svg");
-  if (!svg && !ends_with(".dot"))
+namespace {
+bool ends_with(const std::string& path, const std::string& ext) {
+  return path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
+}
+}  // namespace
+
+void check_diagram_path(const std::string& path) {
+  if (!ends_with(path, ".dot") && !ends_with(path, ".svg"))
     throw std::runtime_error("--diagram '" + path + "': give a file ending .dot (Graphviz source) or .svg (rendered)");
+}
+
+void write_diagram(const std::string& path, const std::string& dot) {
+  check_diagram_path(path);
+  const bool svg = ends_with(path, ".svg");
   const std::string tmp = path + ".tmp";
   const std::string src = svg ? path + ".dot.tmp" : tmp;
   {

@@ -38,6 +38,9 @@ struct BoardDiagram {
 // Walks `board` after elaboration (call it once sc_start has begun: bindings are complete).
 BoardDiagram draw_board(const sc_core::sc_module& board, const std::vector<ClockDomain>& clocks);
 
+// Throws std::runtime_error unless path ends .dot or .svg (checked before anything is built).
+void check_diagram_path(const std::string& path);
+
 // Writes FILE.dot as is, or FILE.svg rendered by Graphviz's `dot` (written beside as a
 // temporary file and renamed when complete).  Throws std::runtime_error saying what failed.
 void write_diagram(const std::string& path, const std::string& dot);

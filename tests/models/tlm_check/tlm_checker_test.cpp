@@ -101,6 +101,11 @@ TEST(TlmChecker, WellBehavedTrafficIsNotReported) {
 }
 
 TEST(TlmChecker, ReportsACommandThatIsNoCommand) {
+#ifdef LENSVP_SANITIZED
+  // Reading a tlm_command that is none of its values is undefined behaviour, which UBSan stops
+  // at before the checker can report it; the release and checked builds run this.
+  GTEST_SKIP() << "an out-of-range enum is undefined behaviour under UBSan";
+#endif
   Bench b;
   EXPECT_EQ(b.run(Rule::command, [](test::TestInitiator& i) {
     send(i, [](tlm::tlm_generic_payload& gp) { gp.set_command(tlm::tlm_command(7)); });
