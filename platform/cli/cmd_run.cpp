@@ -76,7 +76,7 @@ int run_rc100(const RunOptions& o) {
     }
   }
   cfg.out_dir = prepare_run_outputs(o);
-  InsideRun inside(o.inside, o.force);
+  InsideRun inside(o.inside);
 
   sc_core::sc_report_handler::set_actions("lensvp/video_decoder", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   std::unique_ptr<platform::Rc100> board;

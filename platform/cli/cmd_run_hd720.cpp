@@ -74,7 +74,7 @@ int run_hd720(const RunOptions& o) {
   const platform::Hd720Config cfg = hd720_config(o);
   sc_core::sc_report_handler::set_actions("lensvp/hd_source", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   sc_core::sc_report_handler::set_actions("lensvp/line_buffer", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
-  InsideRun inside(o.inside, o.force);
+  InsideRun inside(o.inside);
   std::unique_ptr<platform::Hd720> board;
   try {
     board = std::make_unique<platform::Hd720>("hd720", cfg);

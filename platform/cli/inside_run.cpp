@@ -34,12 +34,11 @@ bool parse_range(const std::string& s, double& a, double& b) {
   return std::isfinite(a) && std::isfinite(b) && a >= 0 && a <= b;
 }
 
-void check_new(const std::string& path, bool force) {
-  if (!path.empty() && !force && std::filesystem::exists(path))
-    throw UsageError("'" + path + "' exists; pass --force to overwrite it");
-}
-
 }  // namespace
+
+std::string vcd_file(const std::string& path) {
+  return path.size() > 4 && path.compare(path.size() - 4, 4, ".vcd") == 0 ? path : path + ".vcd";
+}
 
 void add_inside_run_options(CLI::App& cmd, InsideRunOptions& o) {
   cmd.add_option("--series", o.series,
@@ -91,7 +90,7 @@ struct InsideRun::Line {
   sc_core::sc_time handler_from;  // the firmware's wake (or the boot's start)
 };
 
-InsideRun::InsideRun(const InsideRunOptions& o, bool force) : o_(o) {
+InsideRun::InsideRun(const InsideRunOptions& o) : o_(o) {
   if (!o_.frame_series.empty()) o_.quality = true;
   series_window_.last_frame = kDefaultSeriesFrames - 1;
   if (!o_.series_frames.empty()) {
@@ -113,9 +112,7 @@ InsideRun::InsideRun(const InsideRunOptions& o, bool force) : o_(o) {
     else w.t0_us = a * 1e3, w.t1_us = b * 1e3;
     trace_window_ = w;
   }
-  if (!o_.vcd.empty())
-    vcd_path_ = o_.vcd.size() > 4 && o_.vcd.compare(o_.vcd.size() - 4, 4, ".vcd") == 0 ? o_.vcd : o_.vcd + ".vcd";
-  for (const std::string* f : {&o_.series, &o_.frame_series, &o_.timeline, &vcd_path_}) check_new(*f, force);
+  if (!o_.vcd.empty()) vcd_path_ = vcd_file(o_.vcd);  // (checked with the run's other outputs: check_run_outputs)
   if (!o_.series_frames.empty() && o_.series.empty() && o_.frame_series.empty())
     throw UsageError("--series-frames bounds --series / --frame-series: give one of them");
   if (!o_.trace_window.empty() && o_.timeline.empty() && o_.vcd.empty())

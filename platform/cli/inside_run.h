@@ -32,6 +32,8 @@ class Hd720;
 namespace lensvp::cli {
 
 void add_inside_run_options(CLI::App& cmd, InsideRunOptions& o);
+// The file --vcd FILE writes: FILE, with ".vcd" added unless it ends so (sc_trace's rule).
+std::string vcd_file(const std::string& path);
 
 class InsideRun {
  public:
@@ -39,7 +41,7 @@ class InsideRun {
   static constexpr int kDefaultSeriesFrames = 600, kDefaultTraceFrames = 4;
 
   // Checks the options (bad values, existing files without --force: UsageError).
-  InsideRun(const InsideRunOptions& o, bool force);
+  explicit InsideRun(const InsideRunOptions& o);
   ~InsideRun();
   bool any() const {
     return !o_.series.empty() || !o_.frame_series.empty() || !o_.timeline.empty() || !o_.vcd.empty() || o_.quality;

@@ -14,6 +14,7 @@
 
 #include "cli/commands.h"
 #include "cli/version.h"
+#include "cli/inside_run.h"
 #include "cli/outputs.h"
 #include "fileio/safe_file.h"
 
@@ -63,7 +64,7 @@ void check_run_outputs(const RunOptions& o, const CLI::App& cmd) {
   if (given("--series")) out.file("--series", o.inside.series);
   if (given("--frame-series")) out.file("--frame-series", o.inside.frame_series);
   if (given("--timeline")) out.file("--timeline", o.inside.timeline);
-  if (given("--vcd")) out.file("--vcd", o.inside.vcd);
+  if (given("--vcd")) out.file("--vcd", vcd_file(o.inside.vcd));
   if (given("--out")) out.directory("--out", o.out, "frame_00000.png");
 }
 
