@@ -212,3 +212,13 @@ foreach(t slack counts quality hd720 errors vcd energy sweep)
   add_test(NAME inside_run.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_trace/inside_run_test.py
            $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/inside_run_${t} ${t})
 endforeach()
+
+# Displayed frames bit for bit as recorded (tests/golden/checksums.json): one entry a run.
+execute_process(COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_test.py - --list
+                OUTPUT_VARIABLE golden_cases OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" golden_cases "${golden_cases}")
+foreach(c IN LISTS golden_cases)
+  add_test(NAME golden.${c} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_test.py
+           $<TARGET_FILE:lensvp> ${c})
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_test.py)
