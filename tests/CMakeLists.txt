@@ -51,6 +51,8 @@ lensvp_add_sc_test(checked_board_tests SOURCES platform/checked_board_test.cpp L
 # The display path (lock-step or output FIFO) of both boards against whole-board runs, each
 # point simulated in a child process.
 lensvp_add_sc_test(display_path_tests SOURCES platform/display_path_test.cpp LIBS lensvp_rc100 lensvp_hd720)
+# Temporal decoupling: the same displayed frames at every global quantum (child processes).
+lensvp_add_sc_test(quantum_tests SOURCES platform/quantum_test.cpp LIBS lensvp_rc100 lensvp_hd720)
 # --diagram's walk of the elaborated boards.
 lensvp_add_sc_test(diagram_tests SOURCES platform/diagram_test.cpp LIBS lensvp_rc100 lensvp_hd720)
 target_compile_definitions(diagram_tests PRIVATE LENSVP_FW_ELF="${LENSVP_FW_ELF}")

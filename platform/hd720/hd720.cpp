@@ -1,4 +1,5 @@
 #include "hd720/hd720.h"
+#include "common/quantum.h"
 
 #include "resampler_core/fir_bank.h"
 
@@ -103,5 +104,7 @@ models::MultiplierCost Hd720::multipliers() const {
   c.device_name = fpga.name;
   return c;
 }
+
+void Hd720::start_of_simulation() { models::warn_if_quantum_exceeds(video.line_period(), name()); }
 
 }  // namespace lensvp::platform

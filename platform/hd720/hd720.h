@@ -102,6 +102,9 @@ class Hd720 : public sc_core::sc_module {
     return {{fpga_clock.name, fpga_clock.mhz, {&frame_store, &line_buffer, &unit}},
             {video.pixel_clock.name, video.pixel_clock.mhz, {&source, &sink}}};
   }
+
+ protected:
+  void start_of_simulation() override;
 };
 
 }  // namespace lensvp::platform

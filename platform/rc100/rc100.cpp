@@ -1,4 +1,5 @@
 #include "rc100/rc100.h"
+#include "common/quantum.h"
 
 #include "lensvp_boot.h"
 #include "lensvp_regs.h"
@@ -239,5 +240,7 @@ FirmwareReport Rc100::firmware_report() const {
   }
   return r;
 }
+
+void Rc100::start_of_simulation() { models::warn_if_quantum_exceeds(vga.line_period(), name()); }
 
 }  // namespace lensvp::platform

@@ -132,6 +132,9 @@ class Rc100 : public sc_core::sc_module {
     if (trace_file) trace_file->commit();
   }
 
+ protected:
+  void start_of_simulation() override;
+
  private:
   void load_image(const Rc100Config& c, std::ostream* trace);
   bool image_booted_ = false;

@@ -266,5 +266,34 @@ TEST(DistortionUnit, EnablingMidFrameStartsWithTheNextFrame) {
   EXPECT_EQ(tb.lut.reads(BlockRam::kPortA), kPixels);
 }
 
+// Temporal decoupling: the unit runs up to a quantum ahead of simulated time, yet takes each
+// line's bank synchronised to the line's latch — the previous
+// line's start — so a swap at T shows from the first line latched at or after T, even with a
+// quantum of a whole frame (without the sync the swap would show up to a quantum late).
+TEST(DistortionUnit, ASwapShowsFromTheFirstLineLatchedAfterItWhateverTheQuantum) {
+  Bench tb(2);
+  tlm::tlm_global_quantum::instance().set(tb.vga.frame_period());
+  const sc_time swap_at = tb.vga.line_start(1, 200) + tb.vga.line_period() / 2.0;
+  tb.cpu.body = [&](Initiator& c) {
+    Bench::configure(c, 0.3, core::InterpVariant::cache1);
+    sc_core::wait(swap_at - sc_core::sc_time_stamp());  // a decoder finishing its frame at swap_at
+    tb.store.end_input_frame(7, swap_at);
+  };
+  std::vector<ShownLine> lines;
+  tb.dac.display().on_line = [&](const ShownLine& l) { lines.push_back(l); };
+  sc_core::sc_start();
+  ASSERT_EQ(lines.size(), 2u * kH);
+  int first_new = -1;
+  for (int y = 0; y < kH; ++y)
+    if (lines[std::size_t(kH + y)].bank != lines[0].bank) {
+      first_new = y;
+      break;
+    }
+  // Line y is latched when line y - 1 starts: the swap is inside line 200, so line 201 (latched
+  // at line 200's start) still has the old bank and line 202 is the first with the new one.
+  EXPECT_EQ(first_new, 202);
+  for (int y = first_new; y < kH; ++y) EXPECT_NE(lines[std::size_t(kH + y)].bank, lines[0].bank) << "row " << y;
+}
+
 }  // namespace
 }  // namespace lensvp::models

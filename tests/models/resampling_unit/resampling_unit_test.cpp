@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "common/checksum.h"
 #include "hd_source/hd_source.h"
 #include "resampler_core/fir_bank.h"
 #include "output_fifo/output_fifo.h"
@@ -218,6 +219,81 @@ TEST(ResamplingUnit, AReusedScanlinePayloadStartsEveryLineWithTheDmiHintCleared)
   EXPECT_EQ(tap.lines, 720);
   EXPECT_EQ(check.violations(TlmChecker::Rule::dmi_allowed_on_entry), 0u);
   EXPECT_EQ(check.violations(), 0u);
+}
+
+// Between the unit and the line buffer: counts the unit's DMI requests and, at the times it is
+// given, invalidates DMI towards the unit as the buffer would (the whole storage, or a range past it).
+struct DmiRevoker : sc_core::sc_module {
+  tlm_utils::simple_target_socket<DmiRevoker> in;
+  tlm_utils::simple_initiator_socket<DmiRevoker> out;
+  int requests = 0;
+  std::vector<std::pair<sc_time, std::pair<sc_dt::uint64, sc_dt::uint64>>> revoke;
+  SC_HAS_PROCESS(DmiRevoker);
+  explicit DmiRevoker(sc_core::sc_module_name n) : sc_module(n), in("in"), out("out") {
+    in.register_b_transport(this, &DmiRevoker::b_transport);
+    in.register_get_direct_mem_ptr(this, &DmiRevoker::get_dmi);
+    out.register_invalidate_direct_mem_ptr(this, &DmiRevoker::invalidate);
+    SC_THREAD(run);
+  }
+  void b_transport(tlm::tlm_generic_payload& gp, sc_time& d) { out->b_transport(gp, d); }
+  bool get_dmi(tlm::tlm_generic_payload& gp, tlm::tlm_dmi& dmi) {
+    ++requests;
+    return out->get_direct_mem_ptr(gp, dmi);
+  }
+  void invalidate(sc_dt::uint64 a, sc_dt::uint64 b) { in->invalidate_direct_mem_ptr(a, b); }
+  void run() {
+    for (const auto& [t, range] : revoke) {
+      sc_core::wait(t - sc_core::sc_time_stamp());
+      in->invalidate_direct_mem_ptr(range.first, range.second);
+    }
+  }
+};
+
+// The unit reads the line buffer through a DMI pointer; when the buffer invalidates it the unit
+// drops it and asks again before its next read, and an invalidation of addresses past the
+// storage leaves its pointer alone.  The frames are the core's either way.
+TEST(ResamplingUnit, TakesTheLineBuffersDmiAgainAfterAnInvalidationAndOnlyThen) {
+  Clock clk{"unit", 105.0};
+  const Hd720Timing timing = hd720_timing(50);
+  auto core = std::make_shared<const resampler::FineResampler>(resampler::mesh_from_barrel(resampler::default_lens()),
+                                                               resampler::make_fir_bank());
+  auto camera = std::make_shared<FrameSource>("@pattern", cv::Size(1280, 720), 16.0 / 9.0);
+  FrameStore store("store", 1280, 720, 3, clk, SwapPolicy::immediate, 0x400000);
+  HdSource source("source", camera, store, timing);
+  LineBuffer buffer("buffer", LineBufferGeometry{}, virtex2_xc2v1000(), clk);
+  HdSink sink("sink", timing);
+  UnitDatapath dp;
+  dp.clock = clk;
+  ResamplingUnit unit("unit", dp, core, store, buffer, sink, 3, display_path(105.0, 74.25, 512, "resampling unit"));
+  OutputFifo fifo("fifo", 512, 3, clk, display_raster(timing), timing.frame_period(), virtex2_xc2v1000());
+  DmiRevoker revoker("revoker");
+  const LineBufferGeometry& g = buffer.geometry();
+  const sc_dt::uint64 storage_end = sc_dt::uint64(g.capacity()) * g.channels * g.width * 2 - 1;
+  revoker.revoke = {{timing.frame_period() * 1.3, {storage_end + 1, storage_end + 4096}},  // past it: kept
+                    {timing.frame_period() * 1.5, {0, storage_end}},                       // all of it
+                    {timing.frame_period() * 2.5, {64, 127}}};                              // a part of it
+  source.out.bind(store.write_port);
+  unit.frame_read.bind(store.read_port);
+  unit.fill.bind(buffer.fill);
+  unit.buffer_read.bind(revoker.in);
+  revoker.out.bind(buffer.read);
+  unit.pixels_out.bind(fifo.in);
+  fifo.out.bind(sink.in);
+  tlm::tlm_global_quantum::instance().set(timing.line_period());
+  sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+  sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  sc_core::sc_start();
+  EXPECT_EQ(revoker.requests, 3) << "the first read, then once after each invalidation inside the storage";
+  ASSERT_EQ(sink.frames().size(), 3u);
+  int compared = 0;
+  for (const auto& f : sink.frames()) {
+    if (f.source_frame < 0 || f.torn) continue;
+    const cv::Mat want = core->process(camera->frame(f.source_frame));
+    EXPECT_EQ(f.checksum, fnv1a64(want.data, want.total() * want.elemSize())) << "output frame " << f.frame;
+    ++compared;
+  }
+  EXPECT_GE(compared, 2);
+  EXPECT_EQ(sink.underruns(), 0u);
 }
 
 }  // namespace
