@@ -4,14 +4,12 @@
 // elaborates once per process; this process never elaborates), so one test can run several.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <functional>
 
 #include "hd720/hd720.h"
 #include "rc100/rc100.h"
+#include "support/in_child.h"
 
 using namespace lensvp;
 
@@ -24,31 +22,17 @@ struct Outcome {
   bool refused = false;
 };
 
-// Runs `simulate` in a child process; its Outcome comes back through a pipe.
+// A point in a child process; a refused configuration comes back as `refused`.
 Outcome in_child(const std::function<Outcome()>& simulate) {
-  int fd[2];
-  if (pipe(fd) != 0) ADD_FAILURE() << "pipe";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fd[0]);
-    Outcome o;
+  return test::in_child<Outcome>([&] {
     try {
-      o = simulate();
+      return simulate();
     } catch (const std::invalid_argument&) {
+      Outcome o;
       o.refused = true;
+      return o;
     }
-    const ssize_t n = write(fd[1], &o, sizeof o);
-    _exit(n == ssize_t(sizeof o) ? 0 : 1);
-  }
-  close(fd[1]);
-  Outcome o;
-  const ssize_t n = read(fd[0], &o, sizeof o);
-  close(fd[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  EXPECT_EQ(n, ssize_t(sizeof o)) << "child simulation died";
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-  return o;
+  });
 }
 
 Outcome rc100(core::InterpVariant v, double mhz, int fifo, int frames = 3) {

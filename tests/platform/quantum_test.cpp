@@ -8,9 +8,6 @@
 // Each run is a board in a child process of its own (SystemC elaborates once per process).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <functional>
@@ -18,6 +15,7 @@
 #include "common/quantum.h"
 #include "hd720/hd720.h"
 #include "rc100/rc100.h"
+#include "support/in_child.h"
 
 using namespace lensvp;
 using sc_core::sc_time;
@@ -31,27 +29,7 @@ struct Shown {
   std::array<models::DisplayedFrame, kMaxFrames> frame{};
 };
 
-// Runs `simulate` in a child process; what it displayed comes back through a pipe.
-Shown in_child(const std::function<Shown()>& simulate) {
-  int fd[2];
-  if (pipe(fd) != 0) ADD_FAILURE() << "pipe";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fd[0]);
-    const Shown s = simulate();
-    const ssize_t n = write(fd[1], &s, sizeof s);
-    _exit(n == ssize_t(sizeof s) ? 0 : 1);
-  }
-  close(fd[1]);
-  Shown s;
-  const ssize_t n = read(fd[0], &s, sizeof s);
-  close(fd[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  EXPECT_EQ(n, ssize_t(sizeof s)) << "child simulation died";
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-  return s;
-}
+Shown in_child(const std::function<Shown()>& simulate) { return test::in_child<Shown>(simulate); }
 
 Shown shown(const std::vector<models::DisplayedFrame>& frames) {
   Shown s;
@@ -187,51 +165,37 @@ TEST(TemporalDecoupling, Hd720FillsEachRowFromTheBankInForceAtItsTimeEvenAFrameA
   struct Count {
     int bursts = 0, wrong = 0, swaps = 0;
   };
-  const Count n = [] {
-    int fd[2];
-    if (pipe(fd) != 0) ADD_FAILURE() << "pipe";
-    const pid_t pid = fork();
-    if (pid == 0) {
-      close(fd[0]);
-      sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
-      sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
-      platform::Hd720Config c;
-      c.frames = 4;
-      c.fps = 60;
-      platform::Hd720 b("hd720", c);
-      tlm::tlm_global_quantum::instance().set(b.video.frame_period());
-      std::vector<std::pair<sc_time, int>> read_bank{{sc_core::SC_ZERO_TIME, b.frame_store.read_bank()}};
-      // Called as the decoder's frame completes into `bank`, which the immediate policy makes
-      // the read bank from then on.
-      b.frame_store.on_input_frame = [&](int bank, int) { read_bank.emplace_back(sc_core::sc_time_stamp(), bank); };
-      std::vector<std::pair<sc_time, int>> fills;
-      b.frame_store.set_burst_probe([&](int bank, const models::SramPort::Burst& burst) {
-        if (burst.initiator == models::FrameStore::kDisplay) fills.emplace_back(burst.asked, bank);
-      });
-      sc_core::sc_start();
-      Count n;
-      n.swaps = int(read_bank.size()) - 1;
-      for (const auto& [asked, bank] : fills) {
-        ++n.bursts;
-        // The bank in force at `asked` (a swap at exactly `asked` may go either way).
-        auto after = std::upper_bound(read_bank.begin(), read_bank.end(), asked,
-                                      [](const sc_time& t, const std::pair<sc_time, int>& s) { return t < s.first; });
-        const int in_force = std::prev(after)->second;
-        const bool tie = std::prev(after)->first == asked && after - read_bank.begin() >= 2 &&
-                         std::prev(after, 2)->second == bank;
-        n.wrong += bank != in_force && !tie;
-      }
-      const ssize_t w = write(fd[1], &n, sizeof n);
-      _exit(w == ssize_t(sizeof n) ? 0 : 1);
-    }
-    close(fd[1]);
+  const Count n = test::in_child<Count>([] {
+    sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+    sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+    platform::Hd720Config c;
+    c.frames = 4;
+    c.fps = 60;
+    platform::Hd720 b("hd720", c);
+    tlm::tlm_global_quantum::instance().set(b.video.frame_period());
+    std::vector<std::pair<sc_time, int>> read_bank{{sc_core::SC_ZERO_TIME, b.frame_store.read_bank()}};
+    // Called as the decoder's frame completes into `bank`, which the immediate policy makes
+    // the read bank from then on.
+    b.frame_store.on_input_frame = [&](int bank, int) { read_bank.emplace_back(sc_core::sc_time_stamp(), bank); };
+    std::vector<std::pair<sc_time, int>> fills;
+    b.frame_store.set_burst_probe([&](int bank, const models::SramPort::Burst& burst) {
+      if (burst.initiator == models::FrameStore::kDisplay) fills.emplace_back(burst.asked, bank);
+    });
+    sc_core::sc_start();
     Count n;
-    EXPECT_EQ(read(fd[0], &n, sizeof n), ssize_t(sizeof n)) << "child simulation died";
-    close(fd[0]);
-    int status = 0;
-    waitpid(pid, &status, 0);
+    n.swaps = int(read_bank.size()) - 1;
+    for (const auto& [asked, bank] : fills) {
+      ++n.bursts;
+      // The bank in force at `asked` (a swap at exactly `asked` may go either way).
+      auto after = std::upper_bound(read_bank.begin(), read_bank.end(), asked,
+                                    [](const sc_time& t, const std::pair<sc_time, int>& s) { return t < s.first; });
+      const int in_force = std::prev(after)->second;
+      const bool tie = std::prev(after)->first == asked && after - read_bank.begin() >= 2 &&
+                       std::prev(after, 2)->second == bank;
+      n.wrong += bank != in_force && !tie;
+    }
     return n;
-  }();
+  });
   EXPECT_GT(n.swaps, 2);
   EXPECT_GT(n.bursts, 4 * 600);  // at 60 fps the unit lags: about 660 rows a frame
   EXPECT_EQ(n.wrong, 0) << "of " << n.bursts << " row fills";
