@@ -12,15 +12,15 @@ add_library(lensvp_hd720 STATIC hd720/hd720.cpp)
 target_include_directories(lensvp_hd720 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp_hd720 PUBLIC lensvp_resampling_unit lensvp_diagram)
 
-# The simulator's entry point: the `lensvp` command.
-add_executable(lensvp cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/cmd_run_hd720.cpp cli/run_common.cpp
+# The simulator's entry point: every command, as lensvp-main (run through the `lensvp` launcher below).
+add_executable(lensvp_main cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/cmd_run_hd720.cpp cli/run_common.cpp
                cli/image_io.cpp cli/cmd_calibrate.cpp cli/calib_options.cpp cli/cmd_mesh.cpp cli/cmd_energy.cpp cli/cmd_study.cpp
                cli/version.cpp cli/checked_options.cpp cli/outputs.cpp cli/inside_run.cpp)
-target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lensvp PRIVATE lensvp_rc100 lensvp_hd720 lensvp_calib lensvp_resampler_core CLI11::CLI11
+target_include_directories(lensvp_main PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lensvp_main PRIVATE lensvp_rc100 lensvp_hd720 lensvp_calib lensvp_resampler_core CLI11::CLI11
                       nlohmann_json::nlohmann_json)
-target_compile_definitions(lensvp PRIVATE LENSVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_target_properties(lensvp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(lensvp_main PRIVATE LENSVP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(lensvp_main PROPERTIES OUTPUT_NAME lensvp-main RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # lensvp --version: the project's version and the git revision, looked up at every build.
 set(LENSVP_GIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/lensvp_git_revision.h)
@@ -28,13 +28,28 @@ add_custom_target(lensvp_git_revision
                   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${LENSVP_GIT_HEADER}
                           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/version.cmake
                   BYPRODUCTS ${LENSVP_GIT_HEADER} COMMENT "" VERBATIM)
-add_dependencies(lensvp lensvp_git_revision)
-target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_definitions(lensvp PRIVATE LENSVP_VERSION="${PROJECT_VERSION}")
-target_link_libraries(lensvp PRIVATE Eigen3::Eigen)
+add_dependencies(lensvp_main lensvp_git_revision)
+target_include_directories(lensvp_main PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(lensvp_main PRIVATE LENSVP_VERSION="${PROJECT_VERSION}")
+target_link_libraries(lensvp_main PRIVATE Eigen3::Eigen)
 
 # `--firmware` without a file boots the rv32 image this build makes.
-target_compile_definitions(lensvp PRIVATE LENSVP_DEFAULT_FW_ELF="${LENSVP_FW_ELF}")
+target_compile_definitions(lensvp_main PRIVATE LENSVP_DEFAULT_FW_ELF="${LENSVP_FW_ELF}")
 if(TARGET firmware_rv32)
-  add_dependencies(lensvp firmware_rv32)
+  add_dependencies(lensvp_main firmware_rv32)
 endif()
+
+# `lensvp`: answers --help, CMD --help and --version from texts recorded from lensvp-main at
+# build time, and runs lensvp-main for everything else (cli/launcher.cpp says why).
+set(LENSVP_HELP_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/lensvp_help_texts.h)
+add_custom_command(OUTPUT ${LENSVP_HELP_HEADER}
+                   COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+                           ${CMAKE_COMMAND} -DMAIN=$<TARGET_FILE:lensvp_main> -DOUT=${LENSVP_HELP_HEADER}
+                           -DCOMMANDS=lut,correct,run,calibrate,mesh,energy
+                           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_texts.cmake
+                   DEPENDS lensvp_main ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_texts.cmake
+                   COMMENT "Recording lensvp-main's help texts" VERBATIM)
+add_executable(lensvp cli/launcher.cpp ${LENSVP_HELP_HEADER})
+target_include_directories(lensvp PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set_target_properties(lensvp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(lensvp lensvp_main)

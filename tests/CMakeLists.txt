@@ -32,6 +32,8 @@ target_link_libraries(fileio_tests PRIVATE lensvp_fileio GTest::gtest GTest::gte
 gtest_discover_tests(fileio_tests DISCOVERY_TIMEOUT 60)
 
 # The command-line tool, driven as a user would.
+# The launcher answers help and version as lensvp-main would, and passes the rest through.
+add_test(NAME cli.launcher COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/launcher_test.py $<TARGET_FILE:lensvp>)
 add_test(NAME cli.smoke COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.cmake)
 

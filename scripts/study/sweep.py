@@ -36,8 +36,12 @@ def file_hash(path):
 
 
 def binary_identity(lensvp):
-    """The binary and the plugin it loads for image/video files: a rebuild of either re-runs points."""
+    """The binary, the lensvp-main the launcher runs and the plugin it loads for image/video files:
+    a rebuild of any re-runs points."""
     ident = {"lensvp": file_hash(lensvp)}
+    main = os.path.join(os.path.dirname(lensvp), "lensvp-main")
+    if os.path.basename(lensvp) != "lensvp-main" and os.path.exists(main):
+        ident["lensvp_main"] = file_hash(main)
     plugin = os.path.join(os.path.dirname(lensvp), "liblensvp_media.so")
     if os.path.exists(plugin):
         ident["media_plugin"] = file_hash(plugin)

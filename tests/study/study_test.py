@@ -128,11 +128,11 @@ def test_sweep():
     other = os.path.join(WORK, "bin")
     os.makedirs(other, exist_ok=True)
     shutil.copy(LENSVP, os.path.join(other, "lensvp"))
-    plugin = os.path.join(os.path.dirname(LENSVP), "liblensvp_media.so")
-    if os.path.exists(plugin):
-        shutil.copy(plugin, other)
-    with open(os.path.join(other, "lensvp"), "ab") as f:
-        f.write(b"\0rebuilt")  # another binary (an ELF file runs with bytes appended)
+    for beside in ("lensvp-main", "liblensvp_media.so"):  # what the launcher runs, what that loads
+        if os.path.exists(os.path.join(os.path.dirname(LENSVP), beside)):
+            shutil.copy(os.path.join(os.path.dirname(LENSVP), beside), other)
+    with open(os.path.join(other, "lensvp-main"), "ab") as f:
+        f.write(b"\0rebuilt")  # another build of the simulator (an ELF file runs with bytes appended)
     p = lensvp("sweep", study, "-j", "2", "--out", out, "--quiet", "--lensvp", os.path.join(other, "lensvp"))
     check("(6 run now, 0 skipped" in p.stdout, p.stdout)
     # One more axis value: only the new points run.
