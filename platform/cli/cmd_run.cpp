@@ -161,7 +161,7 @@ int run_rc100(const RunOptions& o) {
   j["swap"] = o.swap;
   j["k"] = o.k;  // at boot
   j["k_end"] = b.regs.peek(LENSVP_REG_K) / 65536.0;  // in the K register at the end (keys step it)
-  j["straightness"] = frame_straightness_json(b.dac.last_image(), o.board);
+  if (straightness_wanted(o)) j["straightness"] = frame_straightness_json(b.dac.last_image(), o.board);
   inside.finish(j);
   const platform::FirmwareReport fw = b.firmware_report();
   if (b.has_firmware()) {
@@ -208,7 +208,7 @@ int run_rc100(const RunOptions& o) {
               << "  block RAMs: correction " << b.lut_ram.blocks() << ", interpolation " << b.interp.bram_blocks()
               << (b.fifo ? ", output FIFO " + std::to_string(fifo_blocks) : std::string()) << " of " << b.fpga.blocks
               << " (paper: 1 and 3)\n"
-              << straightness_line(j["straightness"], "the last frame");
+              << straightness_line(j.value("straightness", nlohmann::json()), "the last frame");
     if (b.has_firmware())
       std::cout << "  firmware: booted in "
                 << std::setprecision(1) << fw.boot_done.to_seconds() * 1e6 << " us (" << fw.bus_accesses

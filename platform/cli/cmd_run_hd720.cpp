@@ -169,7 +169,7 @@ int run_hd720(const RunOptions& o) {
   j["output_fifo"] = output_fifo_json(b.path, b.fifo.get());
   j["swap"] = o.swap;
   j["k"] = cfg.mesh_file.empty() ? nlohmann::json(cfg.k) : nlohmann::json(nullptr);
-  j["straightness"] = frame_straightness_json(b.sink.last_image(), o.board);
+  if (straightness_wanted(o)) j["straightness"] = frame_straightness_json(b.sink.last_image(), o.board);
   inside.finish(j);
 
   write_stats(o, j);
@@ -195,7 +195,7 @@ int run_hd720(const RunOptions& o) {
     if (!mesh_error.is_null()) std::cout << ", worst error " << std::setprecision(4) << mesh_error.get<double>() << " px";
     std::cout << "\n  FIR multipliers: " << b.multipliers().total() << " of the device's " << b.fpga.multipliers << " ("
               << (b.multipliers().fits() ? "fits" : "does NOT fit: " + b.multipliers().reason()) << ")";
-    std::cout << "\n" << straightness_line(j["straightness"], "the last frame");
+    std::cout << "\n" << straightness_line(j.value("straightness", nlohmann::json()), "the last frame");
   }
   return run_interrupted() ? 128 + run_interrupted() : 0;
 }

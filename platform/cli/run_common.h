@@ -62,6 +62,9 @@ void limit_warnings(const RunOptions& o);
 // simulated), writes its diagram and returns true; the run then ends there.
 bool write_board_diagram(const RunOptions& o, const sc_core::sc_module& board, const std::vector<platform::ClockDomain>& clocks);
 
+// The last frame's chessboard search (up to ~20 ms when there is no board) only when its result
+// is shown: in the summary or in --stats.
+inline bool straightness_wanted(const RunOptions& o) { return !o.quiet || !o.stats.empty(); }
 // --stats FILE, when asked for (whole or not at all); adds "interrupted": true after a signal.
 void write_stats(const RunOptions& o, nlohmann::json& j);
 
