@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <unistd.h>
@@ -42,6 +43,13 @@ int main(int argc, char** argv) {
   if (argc == 3 && is_help(argv[2]))
     for (const CommandHelp& c : kCommandHelp)
       if (std::strcmp(argv[1], c.command) == 0) return print(c.text, argv[0]);
+  // Large blocks (frame-store banks, frames, libsystemc's 3 MB scratch heap) on transparent huge
+  // pages: about 600 fewer page faults a run, which are dear on a virtual machine.  A user's own
+  // glibc tunables are kept.
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (!tunables) setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
+  else if (!std::strstr(tunables, "glibc.malloc.hugetlb"))
+    setenv("GLIBC_TUNABLES", (std::string(tunables) + ":glibc.malloc.hugetlb=1").c_str(), 1);
   const std::string main_path = beside_this_executable("lensvp-main");
   execv(main_path.c_str(), argv);
   std::fprintf(stderr, "lensvp: cannot run %s: %s\n", main_path.c_str(), std::strerror(errno));
