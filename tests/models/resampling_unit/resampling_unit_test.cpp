@@ -55,18 +55,20 @@ struct Tap : sc_core::sc_module {
   }
 };
 
-// unit -> tap -> output FIFO (fifo_depth > 0) -> sink; fifo_depth 0: lock-step, no FIFO.
-struct Board {
-  explicit Board(double mhz, int fps, int frames, int fifo_depth = 512)
+// The hd720 datapath's parts around the unit: camera -> frame store -> unit (+ line buffer) and
+// the output FIFO (fifo_depth > 0) -> sink.  The unit's line-buffer read port and its scanline
+// output are left for the test to bind (directly, or through a tap or checker).
+struct Parts {
+  Parts(double mhz, int fps, int frames, int fifo_depth = 512)
       : clk{"unit", mhz},
         timing(hd720_timing(fps)),
         core(std::make_shared<const resampler::FineResampler>(resampler::mesh_from_barrel(resampler::default_lens()),
                                                               resampler::make_fir_bank())),
+        camera(std::make_shared<FrameSource>("@pattern", cv::Size(1280, 720), 16.0 / 9.0)),
         store("store", 1280, 720, 3, clk, SwapPolicy::immediate, 0x400000),
-        source("source", std::make_shared<FrameSource>("@pattern", cv::Size(1280, 720), 16.0 / 9.0), store, timing),
+        source("source", camera, store, timing),
         buffer("buffer", LineBufferGeometry{}, virtex2_xc2v1000(), clk),
         sink("sink", timing),
-        tap("tap"),
         unit("unit", [&] {
           UnitDatapath d;
           d.clock = clk;
@@ -75,30 +77,40 @@ struct Board {
     source.out.bind(store.write_port);
     unit.frame_read.bind(store.read_port);
     unit.fill.bind(buffer.fill);
-    unit.buffer_read.bind(buffer.read);
-    unit.pixels_out.bind(tap.in);
     if (fifo_depth > 0) {
       fifo = std::make_unique<OutputFifo>("fifo", fifo_depth, 3, clk, display_raster(timing), timing.frame_period(),
                                           virtex2_xc2v1000());
-      tap.out.bind(fifo->in);
       fifo->out.bind(sink.in);
-    } else {
-      tap.out.bind(sink.in);
     }
     tlm::tlm_global_quantum::instance().set(timing.line_period());
     sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   }
+  // Where the unit's scanlines (or a tap's) go: the FIFO, or the sink in lock-step.
+  tlm::tlm_target_socket<>& display_in() {
+    if (fifo) return fifo->in;
+    return sink.in;
+  }
   Clock clk;
   Hd720Timing timing;
   std::shared_ptr<const resampler::FineResampler> core;
+  std::shared_ptr<FrameSource> camera;
   FrameStore store;
   HdSource source;
   LineBuffer buffer;
   HdSink sink;
-  Tap tap;
   ResamplingUnit unit;
   std::unique_ptr<OutputFifo> fifo;
+};
+
+// unit -> tap -> output FIFO (fifo_depth > 0) -> sink; fifo_depth 0: lock-step, no FIFO.
+struct Board : Parts {
+  explicit Board(double mhz, int fps, int frames, int fifo_depth = 512) : Parts(mhz, fps, frames, fifo_depth), tap("tap") {
+    unit.buffer_read.bind(buffer.read);
+    unit.pixels_out.bind(tap.in);
+    tap.out.bind(display_in());
+  }
+  Tap tap;
 };
 
 // Output pixels a second the model delivered: rows back to back (the unit lags the 60 Hz
@@ -189,31 +201,13 @@ struct HintingTap : sc_core::sc_module {
 };
 
 TEST(ResamplingUnit, AReusedScanlinePayloadStartsEveryLineWithTheDmiHintCleared) {
-  Clock clk{"unit", 105.0};
-  const Hd720Timing timing = hd720_timing(50);
-  auto core = std::make_shared<const resampler::FineResampler>(resampler::mesh_from_barrel(resampler::default_lens()),
-                                                               resampler::make_fir_bank());
-  FrameStore store("store", 1280, 720, 3, clk, SwapPolicy::immediate, 0x400000);
-  HdSource source("source", std::make_shared<FrameSource>("@pattern", cv::Size(1280, 720), 16.0 / 9.0), store, timing);
-  LineBuffer buffer("buffer", LineBufferGeometry{}, virtex2_xc2v1000(), clk);
-  HdSink sink("sink", timing);
-  UnitDatapath dp;
-  dp.clock = clk;
-  ResamplingUnit unit("unit", dp, core, store, buffer, sink, 1, display_path(105.0, 74.25, 512, "resampling unit"));
-  OutputFifo fifo("fifo", 512, 3, clk, display_raster(timing), timing.frame_period(), virtex2_xc2v1000());
+  Parts b(105.0, 50, 1);
   TlmChecker check("check");
   HintingTap tap("tap");
-  source.out.bind(store.write_port);
-  unit.frame_read.bind(store.read_port);
-  unit.fill.bind(buffer.fill);
-  unit.buffer_read.bind(buffer.read);
-  unit.pixels_out.bind(check.in);
+  b.unit.buffer_read.bind(b.buffer.read);
+  b.unit.pixels_out.bind(check.in);
   check.out.bind(tap.in);
-  tap.out.bind(fifo.in);
-  fifo.out.bind(sink.in);
-  tlm::tlm_global_quantum::instance().set(timing.line_period());
-  sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
-  sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  tap.out.bind(b.display_in());
   sc_core::sc_report_handler::set_actions(TlmChecker::kMsgId, sc_core::SC_ERROR, sc_core::SC_DISPLAY);
   sc_core::sc_start();
   EXPECT_EQ(tap.lines, 720);
@@ -253,47 +247,28 @@ struct DmiRevoker : sc_core::sc_module {
 // drops it and asks again before its next read, and an invalidation of addresses past the
 // storage leaves its pointer alone.  The frames are the core's either way.
 TEST(ResamplingUnit, TakesTheLineBuffersDmiAgainAfterAnInvalidationAndOnlyThen) {
-  Clock clk{"unit", 105.0};
-  const Hd720Timing timing = hd720_timing(50);
-  auto core = std::make_shared<const resampler::FineResampler>(resampler::mesh_from_barrel(resampler::default_lens()),
-                                                               resampler::make_fir_bank());
-  auto camera = std::make_shared<FrameSource>("@pattern", cv::Size(1280, 720), 16.0 / 9.0);
-  FrameStore store("store", 1280, 720, 3, clk, SwapPolicy::immediate, 0x400000);
-  HdSource source("source", camera, store, timing);
-  LineBuffer buffer("buffer", LineBufferGeometry{}, virtex2_xc2v1000(), clk);
-  HdSink sink("sink", timing);
-  UnitDatapath dp;
-  dp.clock = clk;
-  ResamplingUnit unit("unit", dp, core, store, buffer, sink, 3, display_path(105.0, 74.25, 512, "resampling unit"));
-  OutputFifo fifo("fifo", 512, 3, clk, display_raster(timing), timing.frame_period(), virtex2_xc2v1000());
+  Parts b(105.0, 50, 3);
   DmiRevoker revoker("revoker");
-  const LineBufferGeometry& g = buffer.geometry();
+  const LineBufferGeometry& g = b.buffer.geometry();
   const sc_dt::uint64 storage_end = sc_dt::uint64(g.capacity()) * g.channels * g.width * 2 - 1;
-  revoker.revoke = {{timing.frame_period() * 1.3, {storage_end + 1, storage_end + 4096}},  // past it: kept
-                    {timing.frame_period() * 1.5, {0, storage_end}},                       // all of it
-                    {timing.frame_period() * 2.5, {64, 127}}};                              // a part of it
-  source.out.bind(store.write_port);
-  unit.frame_read.bind(store.read_port);
-  unit.fill.bind(buffer.fill);
-  unit.buffer_read.bind(revoker.in);
-  revoker.out.bind(buffer.read);
-  unit.pixels_out.bind(fifo.in);
-  fifo.out.bind(sink.in);
-  tlm::tlm_global_quantum::instance().set(timing.line_period());
-  sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
-  sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  revoker.revoke = {{b.timing.frame_period() * 1.3, {storage_end + 1, storage_end + 4096}},  // past it: kept
+                    {b.timing.frame_period() * 1.5, {0, storage_end}},                       // all of it
+                    {b.timing.frame_period() * 2.5, {64, 127}}};                              // a part of it
+  b.unit.buffer_read.bind(revoker.in);
+  revoker.out.bind(b.buffer.read);
+  b.unit.pixels_out.bind(b.display_in());
   sc_core::sc_start();
   EXPECT_EQ(revoker.requests, 3) << "the first read, then once after each invalidation inside the storage";
-  ASSERT_EQ(sink.frames().size(), 3u);
+  ASSERT_EQ(b.sink.frames().size(), 3u);
   int compared = 0;
-  for (const auto& f : sink.frames()) {
+  for (const auto& f : b.sink.frames()) {
     if (f.source_frame < 0 || f.torn) continue;
-    const cv::Mat want = core->process(camera->frame(f.source_frame));
+    const cv::Mat want = b.core->process(b.camera->frame(f.source_frame));
     EXPECT_EQ(f.checksum, fnv1a64(want.data, want.total() * want.elemSize())) << "output frame " << f.frame;
     ++compared;
   }
   EXPECT_GE(compared, 2);
-  EXPECT_EQ(sink.underruns(), 0u);
+  EXPECT_EQ(b.sink.underruns(), 0u);
 }
 
 }  // namespace
