@@ -31,6 +31,7 @@ add_library(lensvp_models STATIC
   router/router.cpp
   control_regs/control_regs.cpp
   frame_store/frame_store.cpp
+  video_decoder/decode_ahead.cpp
   video_decoder/frame_source.cpp
   video_decoder/video_decoder.cpp
   vga_dac/vga_dac.cpp
@@ -52,7 +53,8 @@ add_library(lensvp_models STATIC
   run_trace/trace_events.cpp
   run_trace/signal_trace.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
-target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC nlohmann_json::nlohmann_json)
+target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC nlohmann_json::nlohmann_json
+                      Threads::Threads)
 # Checked build: the boards bind every socket through a TlmChecker (tlm_check/bind_checked.h).
 target_compile_definitions(lensvp_models PUBLIC $<$<BOOL:${LENSVP_TLM_CHECK}>:LENSVP_TLM_CHECK=1>)
 

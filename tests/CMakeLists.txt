@@ -26,6 +26,20 @@ function(lensvp_add_sc_test name)
   endif()
 endfunction()
 
+# Video clips (MJPG and XVID, PAL and VGA, a corrupt and a truncated one) for the video-input
+# tests and scripts/bench-video: build/tests/make_clips DIR [FRAMES].
+add_executable(make_clips support/make_clips.cpp)
+target_link_libraries(make_clips PRIVATE lensvp_core)
+# A video as --input, decoded ahead on a worker thread: every clip on both boards gives the
+# displayed frames of a run that decodes in the simulation thread; SIGINT and short runs.
+add_test(NAME cli.video_clips COMMAND make_clips ${CMAKE_CURRENT_BINARY_DIR}/video_clips 48)
+set_tests_properties(cli.video_clips PROPERTIES FIXTURES_SETUP video_clips)
+foreach(t mjpg_pal mjpg_vga xvid_pal xvid_vga mjpg_pal_corrupt xvid_pal_truncated stop)
+  add_test(NAME cli.video_input.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/video_input_test.py
+           $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/video_clips ${CMAKE_CURRENT_BINARY_DIR}/video_input_${t} ${t})
+  set_tests_properties(cli.video_input.${t} PROPERTIES FIXTURES_REQUIRED video_clips TIMEOUT 900)
+endforeach()
+
 # Outputs written whole or not at all, bounded readers (models/fileio).
 add_executable(fileio_tests fileio/fileio_test.cpp)
 target_link_libraries(fileio_tests PRIVATE lensvp_fileio GTest::gtest GTest::gtest_main)

@@ -41,6 +41,9 @@ const PluginApi& api() {
   static std::once_flag once;
   static std::string error;
   std::call_once(once, [] {
+    // FFmpeg's log off (OpenCV reads this when its FFmpeg backend first starts): a video read
+    // on a worker thread cannot catch stderr (leave_stderr_alone), so FFmpeg must stay quiet itself.
+    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // AV_LOG_QUIET
     for (const auto& path : candidates()) {
       void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
       if (!h) {
@@ -108,16 +111,20 @@ class QuietVideoReader final : public VideoReader {
   explicit QuietVideoReader(VideoReader* r) : r_(r) {}
   bool is_opened() const override { return r_->is_opened(); }
   bool read(cv::Mat& frame) override {
+    if (!catch_) return r_->read(frame);
     StderrCapture quiet(false);
     return r_->read(frame);
   }
   void rewind() override {
+    if (!catch_) return r_->rewind();
     StderrCapture quiet(false);
     r_->rewind();
   }
+  void leave_stderr_alone() override { catch_ = false; }
 
  private:
   std::unique_ptr<VideoReader> r_;
+  bool catch_ = true;
 };
 
 }  // namespace

@@ -25,13 +25,17 @@ cv::Mat imread(const std::string& path, int flags);
 std::string input_file_problem(const std::string& path);
 bool imwrite(const std::string& path, const cv::Mat& image);
 
-// A video file (cv::VideoCapture).
+// A video file (cv::VideoCapture).  open_video's reader runs each read with stderr caught
+// (the codecs' messages discarded) until leave_stderr_alone(): from then on reads do not touch
+// the process's stderr, so that a worker thread may read while the simulation thread writes to
+// it (FFmpeg's own log is off in this process: OPENCV_FFMPEG_LOGLEVEL, unless the user set it).
 class VideoReader {
  public:
   virtual ~VideoReader() = default;
   virtual bool is_opened() const = 0;
   virtual bool read(cv::Mat& frame) = 0;  // the next frame; false at the end
   virtual void rewind() = 0;              // back to frame 0
+  virtual void leave_stderr_alone() {}
 };
 std::unique_ptr<VideoReader> open_video(const std::string& path);
 

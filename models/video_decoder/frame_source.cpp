@@ -17,8 +17,9 @@ cv::Rect capture_window(int width, int height) {
   return {(kPalActiveWidth - width) / 2, (kPalActiveHeight - height) / 2, width, height};
 }
 
-FrameSource::FrameSource(const std::string& spec, cv::Size raster, double display_aspect)
-    : spec_(spec), raster_(raster), display_aspect_(display_aspect) {
+FrameSource::FrameSource(const std::string& spec, cv::Size raster, double display_aspect, int ahead)
+    : spec_(spec), raster_(raster), display_aspect_(display_aspect), ahead_(ahead) {
+  if (ahead < 0) throw std::invalid_argument("input frames decoded ahead: " + std::to_string(ahead) + " (0 or more)");
   if (spec.empty() || spec == "@pattern") {
     description_ = "built-in test pattern (moving marker)";
     return;
@@ -32,6 +33,20 @@ FrameSource::FrameSource(const std::string& spec, cv::Size raster, double displa
     return;
   }
   video_ = media::open_video(spec);
+  open_video();
+}
+
+FrameSource::FrameSource(std::unique_ptr<media::VideoReader> reader, const std::string& name, cv::Size raster,
+                         double display_aspect, int ahead)
+    : spec_(name), raster_(raster), display_aspect_(display_aspect), video_(std::move(reader)), ahead_(ahead) {
+  if (ahead < 0) throw std::invalid_argument("input frames decoded ahead: " + std::to_string(ahead) + " (0 or more)");
+  open_video();
+}
+
+FrameSource::~FrameSource() { worker_.reset(); }
+
+void FrameSource::open_video() {
+  const std::string& spec = spec_;
   cv::Mat first;
   if (!video_->is_opened() || !video_->read(first) || first.empty())
     throw std::invalid_argument("input '" + spec + "': neither an image nor a video OpenCV can decode");
@@ -64,6 +79,21 @@ cv::Mat FrameSource::fit_to_raster(const cv::Mat& picture) const {
   return out;
 }
 
+DecodedFrame FrameSource::decode_next() {
+  if (before_decode) before_decode(video_frames_read_);
+  DecodedFrame d;
+  cv::Mat f;
+  if (!video_->read(f) || f.empty()) {  // loop at the end
+    video_->rewind();
+    if (!video_->read(f) || f.empty())
+      d.stopped = "input '" + spec_ + "': the video stopped decoding after " + std::to_string(video_frames_read_) +
+                  " frames";
+  }
+  ++video_frames_read_;
+  if (d.stopped.empty()) d.picture = fit_to_raster(f);
+  return d;
+}
+
 cv::Mat FrameSource::frame(int n) {
   if (!still_.empty()) return still_;
   if (!video_) {  // the pattern: the still part drawn once, the marker per frame
@@ -72,15 +102,22 @@ cv::Mat FrameSource::frame(int n) {
     core::draw_frame_marker(f, n);
     return f;
   }
-  cv::Mat f;
-  if (!video_->read(f) || f.empty()) {  // loop at the end
-    video_->rewind();
-    if (!video_->read(f) || f.empty())
-      SC_REPORT_ERROR("lensvp/video_decoder", ("input '" + spec_ + "': the video stopped decoding after " +
-                                               std::to_string(video_frames_read_) + " frames").c_str());
+  DecodedFrame d;
+  if (ahead_ > 0) {
+    if (!worker_) {
+      video_->leave_stderr_alone();  // the worker's reads must not redirect the process's stderr
+      worker_ = std::make_unique<DecodeAhead>([this] { return decode_next(); }, ahead_);
+    }
+    d = worker_->take();
+    if (d.failure) std::rethrow_exception(d.failure);
+  } else {
+    d = decode_next();
   }
-  ++video_frames_read_;
-  return fit_to_raster(f);
+  if (!d.stopped.empty()) {
+    SC_REPORT_ERROR("lensvp/video_decoder", d.stopped.c_str());
+    throw std::runtime_error(d.stopped);  // (when SC_ERROR is configured not to throw)
+  }
+  return d.picture;
 }
 
 }  // namespace lensvp::models

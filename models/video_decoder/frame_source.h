@@ -6,34 +6,58 @@
 // picture fills 720x576 exactly).  Grey input is shown as colour with R = G = B.
 // Other rasters (the 720p camera: 1280x720, square pixels, 16:9) pass their active size and
 // display aspect; the fitting is the same.
+// A video's frames are decoded and fitted `ahead` frames ahead on a worker thread (DecodeAhead)
+// and handed over in order, so what frame() returns never depends on the threads' timing;
+// ahead = 0 decodes in the caller's thread when asked (the same frames, one after the other).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 
 #include "media/media.h"
+#include "video_decoder/decode_ahead.h"
 
 namespace lensvp::models {
 
 constexpr int kPalActiveWidth = 720;
 constexpr int kPalActiveHeight = 576;
+// Video frames decoded ahead by default: enough to ride out a slow frame, ~1.2 MB each (PAL) or
+// 2.7 MB (720p).
+constexpr int kDefaultInputAhead = 3;
 
 class FrameSource {
  public:
   // "" or "@pattern": the test pattern; else an image or a video file.  Throws
   // std::invalid_argument naming the file when it cannot be opened or decoded.
+  // `ahead`: video frames decoded ahead on a worker thread (0: none, decoded in frame()).
   explicit FrameSource(const std::string& spec, cv::Size raster = {kPalActiveWidth, kPalActiveHeight},
-                       double display_aspect = 4.0 / 3.0);
+                       double display_aspect = 4.0 / 3.0, int ahead = kDefaultInputAhead);
+  // Tests: a video source reading `reader` (already open, at frame 0) instead of a file.
+  FrameSource(std::unique_ptr<media::VideoReader> reader, const std::string& name, cv::Size raster,
+              double display_aspect, int ahead);
+  ~FrameSource();  // stops and joins the worker, if one runs
 
   // Input frame n as the camera delivers it: raster-sized (720x576 by default), 8-bit BGR.
+  // A video ignores n: each call returns the clip's next frame (looping at its end), so a
+  // dropped input frame (never asked for) does not advance the clip.  A clip that stops
+  // decoding is an SC_REPORT_ERROR here, in the caller's thread.
   cv::Mat frame(int n);
   cv::Mat pal_frame(int n) { return frame(n); }
   cv::Size raster() const { return raster_; }
   std::string describe() const { return description_; }
+  int ahead() const { return ahead_; }
+  bool is_video() const { return bool(video_); }
+
+  // Tests: runs on the worker before it decodes the clip's k-th frame (to slow it down).
+  // Set before the first frame(): the worker starts then.
+  std::function<void(int k)> before_decode;
 
  private:
+  void open_video();  // checks the clip (one frame: a still) and rewinds it
   cv::Mat fit_to_raster(const cv::Mat& picture) const;
+  DecodedFrame decode_next();  // the clip's next frame, fitted (the worker's, or frame()'s when ahead_ = 0)
 
   std::string spec_, description_;
   cv::Size raster_;
@@ -42,6 +66,8 @@ class FrameSource {
   cv::Mat pattern_;  // the test pattern's still part
   std::unique_ptr<media::VideoReader> video_;  // loads the media plugin (videoio) only for a video
   int video_frames_read_ = 0;
+  int ahead_ = 0;
+  std::unique_ptr<DecodeAhead> worker_;  // started by the first frame() of a video when ahead_ > 0
 };
 
 // The capture window the decoder writes into the frame store: the centre of the PAL

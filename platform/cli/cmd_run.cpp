@@ -41,6 +41,7 @@ std::string default_firmware_image() {
 int run_rc100(const RunOptions& o) {
   platform::Rc100Config cfg;
   cfg.input = o.input;
+  cfg.input_ahead = o.input_ahead;
   cfg.frames = o.frames;
   cfg.correction.k = o.k;
   cfg.correction.norm = core::normalisation_from_string(o.norm);
@@ -236,6 +237,11 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--platform", o->platform, "board to simulate: rc100 | hd720")
       ->check(one_of({"rc100", "hd720"}))->capture_default_str();
   cmd->add_option("--input", o->input, "image or video file (default: built-in test pattern)");
+  o->input_ahead = models::kDefaultInputAhead;
+  cmd->add_option("--input-ahead", o->input_ahead,
+                  "video input: frames decoded and fitted ahead on a worker thread, handed over in order (0: decode "
+                  "in the simulation thread; the frames are the same)")
+      ->check(range(0, 64))->capture_default_str();
   cmd->add_option("--frames", o->frames, "output frames to simulate")->check(range(1, 1000000))->capture_default_str();
   cmd->add_option("--k", o->k, "normalised distortion parameter k (hd720: the resampler core's default lens)")->capture_default_str();
   cmd->add_option("--centre", o->centre, "centre of distortion X,Y in pixels (default: image centre)");

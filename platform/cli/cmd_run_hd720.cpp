@@ -24,6 +24,7 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
     throw UsageError("--firmware, --keys and --trace-bus are options of --platform rc100");
   platform::Hd720Config c;
   c.input = o.input;
+  c.input_ahead = o.input_ahead;
   c.frames = o.frames;
   c.fps = o.fps ? o.fps : 50;
   c.mesh_file = o.mesh;

@@ -18,6 +18,7 @@ struct InsideRunOptions {
 struct RunOptions {
   std::string platform = "rc100", input, centre, interp = "cache1", swap = "immediate", out, stats, norm = "corner";
   int frames = 60;
+  int input_ahead = 0;  // video frames decoded ahead on a worker thread (0: in the simulation thread); the CLI's default: models::kDefaultInputAhead
   double k = 0.3, clock_mhz = 25.175;
   bool force = false, quiet = false;
   int max_warnings = -1;  // model warnings printed at most (-1: 10, 0 with --quiet)

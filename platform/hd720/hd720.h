@@ -35,6 +35,7 @@ namespace lensvp::platform {
 
 struct Hd720Config {
   std::string input;  // "" or "@pattern": built-in test pattern; else image or video file
+  int input_ahead = models::kDefaultInputAhead;  // video frames decoded ahead on a worker thread (0: none)
   int frames = 60;    // output frames to simulate
   int fps = 50;       // 50 or 60 (source and sink)
   // The lens: a mesh file, or else the one-parameter barrel model with k and centre.

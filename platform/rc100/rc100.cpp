@@ -57,7 +57,9 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
       regs("regs", core_clock),
       lut_ram("lut_ram", fpga, core::MagnificationLut::kEntries, core::MagnificationLut::kStoredBits, core_clock),
       frame_store("frame_store", kWidth, kHeight, 3, core_clock, c.swap),
-      decoder("decoder", std::make_shared<models::FrameSource>(c.input), frame_store),
+      decoder("decoder", std::make_shared<models::FrameSource>(
+                             c.input, cv::Size(models::kPalActiveWidth, models::kPalActiveHeight), 4.0 / 3.0, c.input_ahead),
+              frame_store),
       dac("dac", vga, 3),
       interp("interp", core_clock, vga, frame_store, c.interp, fpga, path),
       pipeline("pipeline", core_clock, regs, lut_ram, frame_store, dac, c.frames),

@@ -47,6 +47,7 @@ namespace lensvp::platform {
 
 struct Rc100Config {
   std::string input;  // "" or "@pattern": built-in test pattern; else image or video file
+  int input_ahead = models::kDefaultInputAhead;  // video frames decoded ahead on a worker thread (0: none)
   int frames = 60;    // output frames to simulate
   core::CorrectionConfig correction;  // k, centre, normalisation (width/height: 640x480)
   core::InterpVariant interp = core::InterpVariant::cache1;

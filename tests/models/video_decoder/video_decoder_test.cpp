@@ -6,17 +6,23 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <systemc>
 #include <tlm>
@@ -207,6 +213,208 @@ TEST_F(FrameSourceFiles, ExtremeAspectFitsTheRaster) {
   ASSERT_TRUE(cv::imwrite(p, cv::Mat(1, 20000, CV_8UC3, cv::Scalar(255, 255, 255))));
   FrameSource src(p);
   EXPECT_EQ(src.pal_frame(0).size(), cv::Size(720, 576));
+}
+
+// ---- Decoding ahead on a worker thread --------------------------------------------------------
+
+// A 12-frame clip whose frames all differ (a bar that moves, a colour that changes).
+std::string write_moving_clip(const std::string& p, const char* fourcc, int frames = 12) {
+  cv::VideoWriter w(p, cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]), 25, {320, 240});
+  if (!w.isOpened()) return "";
+  for (int i = 0; i < frames; ++i) {
+    cv::Mat f(240, 320, CV_8UC3, cv::Scalar(20 * i, 128, 240 - 20 * i));
+    cv::rectangle(f, cv::Rect(20 * i, 40, 30, 160), cv::Scalar(255, 255, 255), cv::FILLED);
+    w.write(f);
+  }
+  return p;
+}
+
+// The frames `calls` calls of frame() return, each its own copy.
+std::vector<cv::Mat> frames_of(FrameSource& src, int calls, const std::function<void(int)>& between = {}) {
+  std::vector<cv::Mat> out;
+  for (int n = 0; n < calls; ++n) {
+    out.push_back(src.frame(n).clone());
+    if (between) between(n);
+  }
+  return out;
+}
+
+void expect_same_frames(const std::vector<cv::Mat>& want, const std::vector<cv::Mat>& got, const std::string& what) {
+  ASSERT_EQ(want.size(), got.size()) << what;
+  for (std::size_t i = 0; i < want.size(); ++i)
+    ASSERT_EQ(cv::norm(want[i], got[i], cv::NORM_INF), 0.0) << what << ": frame " << i;
+}
+
+TEST_F(FrameSourceFiles, DecodedAheadTheFramesAreTheSameInTheSameOrder) {
+  for (const char* fourcc : {"MJPG", "XVID"}) {
+    const std::string p = write_moving_clip(path(std::string(fourcc) + ".avi"), fourcc);
+    if (p.empty()) {
+      ADD_FAILURE() << "OpenCV cannot write " << fourcc << " here";
+      continue;
+    }
+    FrameSource inline_src(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, 0);
+    const std::vector<cv::Mat> want = frames_of(inline_src, 30);  // two and a half loops
+    for (int k = 0; k < 12; ++k)
+      ASSERT_GT(cv::norm(want[std::size_t(k)], want[std::size_t(k + 1)], cv::NORM_INF), 0.0) << fourcc << " frames differ";
+    EXPECT_EQ(cv::norm(want[0], want[12], cv::NORM_INF), 0.0) << fourcc << ": the clip loops after its 12 frames";
+    EXPECT_EQ(cv::norm(want[5], want[29], cv::NORM_INF), 0.0) << fourcc;
+    for (int ahead : {1, 3, 8}) {
+      FrameSource src(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, ahead);
+      EXPECT_EQ(src.ahead(), ahead);
+      expect_same_frames(want, frames_of(src, 30), std::string(fourcc) + " ahead " + std::to_string(ahead));
+    }
+    // The 720p camera's raster too (a 4:3 clip pillarboxed in 16:9).
+    FrameSource hd_inline(p, {1280, 720}, 16.0 / 9.0, 0), hd(p, {1280, 720}, 16.0 / 9.0, 3);
+    expect_same_frames(frames_of(hd_inline, 14), frames_of(hd, 14), std::string(fourcc) + " 720p");
+  }
+}
+
+// Whatever the two threads' speeds, the k-th call gets the k-th frame: a worker slowed at
+// random (so the caller waits for it), then a caller slowed at random (so the queue is full).
+TEST_F(FrameSourceFiles, DecodedAheadTheOrderDoesNotDependOnTheThreadsTiming) {
+  const std::string p = write_moving_clip(path("clip.avi"), "MJPG");
+  ASSERT_FALSE(p.empty()) << "OpenCV cannot write MJPG here";
+  FrameSource inline_src(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, 0);
+  const std::vector<cv::Mat> want = frames_of(inline_src, 40);
+  std::mt19937 rng(7);
+  const auto pause = [](std::mt19937& r) { std::this_thread::sleep_for(std::chrono::microseconds(r() % 4000)); };
+  {
+    std::mt19937 worker_rng(11);
+    FrameSource slow_worker(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, 2);
+    slow_worker.before_decode = [&](int) { pause(worker_rng); };
+    expect_same_frames(want, frames_of(slow_worker, 40), "slow worker");
+  }
+  {
+    FrameSource slow_caller(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, 2);
+    expect_same_frames(want, frames_of(slow_caller, 40, [&](int) { pause(rng); }), "slow caller");
+  }
+  {
+    std::mt19937 worker_rng(13);
+    FrameSource both(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, 1);
+    both.before_decode = [&](int) { pause(worker_rng); };
+    expect_same_frames(want, frames_of(both, 40, [&](int) { pause(rng); }), "both slowed, one frame ahead");
+  }
+}
+
+// The worker holds at most `ahead` frames the caller has not taken (memory bounded): it
+// decodes frame k only once the caller has taken frame k - ahead.
+TEST_F(FrameSourceFiles, DecodedAheadAtMostAheadFramesAreHeld) {
+  const std::string p = write_moving_clip(path("clip.avi"), "MJPG");
+  ASSERT_FALSE(p.empty()) << "OpenCV cannot write MJPG here";
+  constexpr int kAhead = 3;
+  FrameSource src(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, kAhead);
+  std::atomic<int> started{0};
+  src.before_decode = [&](int k) {
+    EXPECT_EQ(k, started.load()) << "frames are decoded in order";
+    ++started;
+  };
+  int taken = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (int i = 0; i < 7; ++i) src.frame(taken++);
+    // Wait until the worker has filled the queue again, then see that it goes no further.
+    for (int i = 0; i < 5000 && started.load() < taken + kAhead; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    EXPECT_EQ(started.load(), taken + kAhead) << "after " << taken << " frames taken";
+  }
+}
+
+// Destroying the source stops the worker wherever it is: waiting for room in a full queue,
+// or inside a (slow) decode; a source whose worker never started; a source never asked.
+TEST_F(FrameSourceFiles, DecodedAheadTheWorkerStopsWhenTheSourceGoes) {
+  const std::string p = write_moving_clip(path("clip.avi"), "MJPG");
+  ASSERT_FALSE(p.empty()) << "OpenCV cannot write MJPG here";
+  {
+    FrameSource full(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, 2);
+    full.frame(0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the queue fills; the worker waits
+  }
+  {
+    std::atomic<bool> in_decode{false};
+    FrameSource slow(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, 4);
+    slow.before_decode = [&](int k) {
+      if (k == 1) {
+        in_decode = true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+    };
+    slow.frame(0);
+    while (!in_decode) std::this_thread::yield();
+  }
+  FrameSource never(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, 3);
+  EXPECT_TRUE(never.is_video());
+}
+
+// A reader standing in for a clip: `good` frames; only the first `rewinds_that_work` rewinds
+// go back to frame 0 (later ones leave it at its end: the clip "stopped decoding"); read
+// number `throw_at` (from 0) throws.
+class FakeClip : public media::VideoReader {
+ public:
+  FakeClip(int good, int rewinds_that_work, int throw_at = -1)
+      : good_(good), rewinds_that_work_(rewinds_that_work), throw_at_(throw_at) {}
+  bool is_opened() const override { return true; }
+  bool read(cv::Mat& frame) override {
+    if (reads_++ == throw_at_) throw std::runtime_error("decoder exploded");
+    if (pos_ >= good_) return false;
+    frame = cv::Mat(240, 320, CV_8UC3, cv::Scalar(10 * pos_++, 0, 0));
+    return true;
+  }
+  void rewind() override {
+    if (++rewinds_ <= rewinds_that_work_) pos_ = 0;
+  }
+
+ private:
+  int good_, rewinds_that_work_, throw_at_, pos_ = 0, reads_ = 0, rewinds_ = 0;
+};
+
+struct ReportSeen {
+  std::string message;
+  std::thread::id thread;
+};
+ReportSeen g_report;
+void recording_handler(const sc_core::sc_report& r, const sc_core::sc_actions& a) {
+  if (r.get_severity() == sc_core::SC_ERROR) g_report = {r.get_msg(), std::this_thread::get_id()};
+  sc_core::sc_report_handler::default_handler(r, a);
+}
+
+// "The video stopped decoding" is reported by frame() in the caller's thread, at the same
+// call with or without the worker; what the decoder throws arrives there too.
+TEST(FrameSource, DecodedAheadErrorsArriveInTheCallersThreadAtTheirFrame) {
+  sc_core::sc_report_handler::set_handler(recording_handler);
+  for (int ahead : {0, 1, 3}) {
+    g_report = {};
+    // The opening check reads 2 frames and rewinds (that works); 5 good frames, then the end:
+    // the rewind does not work, the read after it fails.
+    FrameSource src(std::make_unique<FakeClip>(5, 1), "fake.avi", {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0,
+                    ahead);
+    for (int n = 0; n < 5; ++n) ASSERT_NO_THROW(src.frame(n)) << "ahead " << ahead << " frame " << n;
+    try {
+      src.frame(5);
+      ADD_FAILURE() << "ahead " << ahead << ": no error at frame 5";
+    } catch (const sc_core::sc_report& r) {
+      EXPECT_STREQ(r.get_msg(), "input 'fake.avi': the video stopped decoding after 5 frames") << "ahead " << ahead;
+    }
+    EXPECT_EQ(g_report.message, "input 'fake.avi': the video stopped decoding after 5 frames");
+    EXPECT_EQ(g_report.thread, std::this_thread::get_id()) << "ahead " << ahead << ": reported in the caller's thread";
+  }
+  for (int ahead : {0, 2}) {
+    // Reads 0 and 1 are the opening check; frames 0, 1, 2 are reads 2, 3, 4; read 5 throws.
+    FrameSource src(std::make_unique<FakeClip>(50, 1, 5), "fake.avi", {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0,
+                    ahead);
+    for (int n = 0; n < 3; ++n) ASSERT_NO_THROW(src.frame(n)) << "ahead " << ahead;
+    try {
+      src.frame(3);
+      ADD_FAILURE() << "ahead " << ahead << ": no exception at frame 3";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "decoder exploded") << "ahead " << ahead;
+    }
+    EXPECT_NO_THROW(src.frame(4)) << "ahead " << ahead << ": the clip goes on after a throw";
+  }
+  sc_core::sc_report_handler::set_handler(sc_core::sc_report_handler::default_handler);
+}
+
+TEST(FrameSource, DecodedAheadRefusesANegativeDepth) {
+  EXPECT_THROW(FrameSource("@pattern", {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, -1), std::invalid_argument);
 }
 
 TEST(FrameSource, CaptureWindowIsTheCentreOfTheActiveArea) {

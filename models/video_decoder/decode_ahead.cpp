@@ -1,0 +1,66 @@
+#include "video_decoder/decode_ahead.h"
+
+#include <csignal>
+#include <pthread.h>
+#include <stdexcept>
+
+namespace lensvp::models {
+
+DecodeAhead::DecodeAhead(std::function<DecodedFrame()> decode, int depth)
+    : decode_(std::move(decode)), depth_(std::size_t(depth)) {
+  if (depth < 1) throw std::invalid_argument("decode ahead: the queue must hold at least one frame");
+  // The worker starts with every signal blocked: SIGINT / SIGTERM stay with the simulation
+  // thread, whose handler stops the run at a frame boundary.
+  sigset_t all, before;
+  sigfillset(&all);
+  pthread_sigmask(SIG_SETMASK, &all, &before);
+  try {
+    worker_ = std::thread(&DecodeAhead::run, this);
+  } catch (...) {
+    pthread_sigmask(SIG_SETMASK, &before, nullptr);
+    throw;
+  }
+  pthread_sigmask(SIG_SETMASK, &before, nullptr);
+}
+
+DecodeAhead::~DecodeAhead() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  space_.notify_all();
+  worker_.join();
+}
+
+DecodedFrame DecodeAhead::take() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  ready_.wait(lock, [this] { return !queue_.empty(); });
+  DecodedFrame f = std::move(queue_.front());
+  queue_.pop_front();
+  lock.unlock();
+  space_.notify_one();
+  return f;
+}
+
+void DecodeAhead::run() {
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      space_.wait(lock, [this] { return stop_ || queue_.size() < depth_; });
+      if (stop_) return;
+    }
+    DecodedFrame f;
+    try {
+      f = decode_();
+    } catch (...) {
+      f.failure = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(std::move(f));
+    }
+    ready_.notify_one();
+  }
+}
+
+}  // namespace lensvp::models

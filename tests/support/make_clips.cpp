@@ -1,0 +1,98 @@
+// Writes the video clips the video-input tests and scripts/bench-video use (cv::VideoWriter,
+// FFmpeg): a camera-like scene (the test pattern and a chessboard panning, sensor noise, the
+// frame number) so that frames differ, decoding costs what real footage costs, and a loop back
+// to frame 0 is visible.
+//   make_clips DIR [FRAMES]   (FRAMES default 48)
+//   DIR/mjpg_pal.avi  mjpg_vga.avi  xvid_pal.avi  xvid_vga.avi   720x576 (PAL) and 640x480 (VGA)
+//   DIR/mjpg_pal_corrupt.avi   mjpg_pal.avi with 4 KiB of its middle overwritten
+//   DIR/xvid_pal_truncated.avi  xvid_pal.avi cut at 60 % of its bytes
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <string>
+#include <vector>
+
+#include "core/correction.h"
+
+namespace {
+
+// Frame i of a scene `size` big: a larger still scene seen through a window that pans.
+cv::Mat scene_frame(const cv::Mat& world, cv::Size size, int i, cv::RNG& rng) {
+  const int dx = (world.cols - size.width) * (i % 24) / 24, dy = (world.rows - size.height) * (i % 16) / 16;
+  cv::Mat f = world(cv::Rect(dx, dy, size.width, size.height)).clone();
+  cv::Mat noise(size, CV_16SC3);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 5);
+  cv::Mat f16;
+  f.convertTo(f16, CV_16SC3);
+  f16 += noise;
+  f16.convertTo(f, CV_8UC3);
+  cv::putText(f, std::to_string(i), {size.width / 10, size.height / 6}, cv::FONT_HERSHEY_SIMPLEX, 2.5,
+              cv::Scalar(255, 255, 255), 5);
+  return f;
+}
+
+cv::Mat make_world(cv::Size size) {
+  const cv::Size big(size.width * 3 / 2, size.height * 3 / 2);
+  cv::Mat world = lensvp::core::test_pattern(big.width, big.height, 3);
+  const int sq = big.height / 12;  // a chessboard in the lower right quarter
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 9; ++x)
+      if ((x + y) % 2 == 0)
+        cv::rectangle(world, cv::Rect(big.width / 2 + x * sq / 2, big.height / 2 + y * sq / 2, sq / 2, sq / 2),
+                      cv::Scalar(20, 20, 20), cv::FILLED);
+  return world;
+}
+
+bool write_clip(const std::string& path, const char* fourcc, cv::Size size, int frames) {
+  cv::VideoWriter w(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]), 25,
+                    size);
+  if (!w.isOpened()) {
+    std::cerr << "make_clips: OpenCV (FFmpeg) cannot write " << fourcc << " to " << path << "\n";
+    return false;
+  }
+  const cv::Mat world = make_world(size);
+  cv::RNG rng(12345);
+  for (int i = 0; i < frames; ++i) w.write(scene_frame(world, size, i, rng));
+  return true;
+}
+
+std::vector<char> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+bool write_bytes(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), std::streamsize(bytes.size()));
+  return bool(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || argc > 3) {
+    std::cerr << "usage: make_clips DIR [FRAMES]\n";
+    return 2;
+  }
+  const std::string dir = argv[1];
+  const int frames = argc > 2 ? std::atoi(argv[2]) : 48;
+  if (frames < 2) {
+    std::cerr << "make_clips: FRAMES must be 2 or more\n";
+    return 2;
+  }
+  const cv::Size pal(720, 576), vga(640, 480);
+  bool ok = write_clip(dir + "/mjpg_pal.avi", "MJPG", pal, frames) && write_clip(dir + "/mjpg_vga.avi", "MJPG", vga, frames) &&
+            write_clip(dir + "/xvid_pal.avi", "XVID", pal, frames) && write_clip(dir + "/xvid_vga.avi", "XVID", vga, frames);
+  if (!ok) return 1;
+  std::vector<char> bytes = read_bytes(dir + "/mjpg_pal.avi");
+  for (std::size_t i = bytes.size() / 2, end = std::min(bytes.size(), i + 4096); i < end; ++i) bytes[i] = char(i * 37);
+  ok = write_bytes(dir + "/mjpg_pal_corrupt.avi", bytes);
+  bytes = read_bytes(dir + "/xvid_pal.avi");
+  bytes.resize(bytes.size() * 6 / 10);
+  ok = ok && write_bytes(dir + "/xvid_pal_truncated.avi", bytes);
+  if (!ok) std::cerr << "make_clips: cannot write into " << dir << "\n";
+  return ok ? 0 : 1;
+}
