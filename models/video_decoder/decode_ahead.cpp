@@ -21,6 +21,7 @@ DecodeAhead::DecodeAhead(std::function<DecodedFrame()> decode, int depth)
     throw;
   }
   pthread_sigmask(SIG_SETMASK, &before, nullptr);
+  pthread_setname_np(worker_.native_handle(), "lensvp-decode");  // as top and perf show it
 }
 
 DecodeAhead::~DecodeAhead() {

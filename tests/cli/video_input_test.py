@@ -13,6 +13,7 @@ the displayed frames are the same as when the simulation thread decodes them its
 """
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -90,7 +91,8 @@ def check_stop(lensvp, clips, work):
             fail(f"{board}: a 5-frame run exited {p.returncode}: {p.stderr}")
     # SIGINT: stopped at a frame boundary, the frames so far whole.
     frames = os.path.join(work, "frames")
-    os.makedirs(frames, exist_ok=True)
+    shutil.rmtree(frames, ignore_errors=True)  # (a previous run's frame_00002.png would signal at once)
+    os.makedirs(frames)
     stats = os.path.join(work, "stop.json")
     p = subprocess.Popen([lensvp, "run", "--input", clip, "--frames", "100000", "--out", frames, "--stats", stats,
                           "--force"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

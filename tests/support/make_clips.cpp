@@ -1,6 +1,5 @@
 // Writes the video clips the video-input tests and scripts/bench-video use (cv::VideoWriter,
-// FFmpeg): a camera-like scene (the test pattern and a chessboard panning, sensor noise, the
-// frame number) so that frames differ, decoding costs what real footage costs, and a loop back
+// FFmpeg): a camera-like scene (the test pattern panning, sensor noise, the frame number) so that frames differ, decoding costs what real footage costs, and a loop back
 // to frame 0 is visible.
 //   make_clips DIR [FRAMES]   (FRAMES default 48)
 //   DIR/mjpg_pal.avi  mjpg_vga.avi  xvid_pal.avi  xvid_vga.avi   720x576 (PAL) and 640x480 (VGA)
@@ -34,17 +33,8 @@ cv::Mat scene_frame(const cv::Mat& world, cv::Size size, int i, cv::RNG& rng) {
   return f;
 }
 
-cv::Mat make_world(cv::Size size) {
-  const cv::Size big(size.width * 3 / 2, size.height * 3 / 2);
-  cv::Mat world = lensvp::core::test_pattern(big.width, big.height, 3);
-  const int sq = big.height / 12;  // a chessboard in the lower right quarter
-  for (int y = 0; y < 6; ++y)
-    for (int x = 0; x < 9; ++x)
-      if ((x + y) % 2 == 0)
-        cv::rectangle(world, cv::Rect(big.width / 2 + x * sq / 2, big.height / 2 + y * sq / 2, sq / 2, sq / 2),
-                      cv::Scalar(20, 20, 20), cv::FILLED);
-  return world;
-}
+// The scene: the test pattern (bars, grid, circles), half as large again as the clip.
+cv::Mat make_world(cv::Size size) { return lensvp::core::test_pattern(size.width * 3 / 2, size.height * 3 / 2, 3); }
 
 bool write_clip(const std::string& path, const char* fourcc, cv::Size size, int frames) {
   cv::VideoWriter w(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]), 25,
