@@ -32,6 +32,7 @@ class HdSource : public sc_core::sc_module {
   int frames_written() const { return frames_written_; }
   int frames_dropped() const { return frames_dropped_; }
   const Hd720Timing& timing() const { return timing_; }
+  const FrameSource& frame_source() const { return *source_; }
   // When row y of input frame n has fully arrived (its burst into the frame store starts).
   sc_core::sc_time row_arrival(int n, int y) const {
     return phase_ + timing_.pixel_time(n, y, timing_.h_active - 1) + timing_.pixel_clock.period();

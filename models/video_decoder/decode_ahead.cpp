@@ -1,5 +1,6 @@
 #include "video_decoder/decode_ahead.h"
 
+#include <chrono>
 #include <csignal>
 #include <pthread.h>
 #include <stdexcept>
@@ -35,7 +36,12 @@ DecodeAhead::~DecodeAhead() {
 
 DecodedFrame DecodeAhead::take() {
   std::unique_lock<std::mutex> lock(mutex_);
-  ready_.wait(lock, [this] { return !queue_.empty(); });
+  if (queue_.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ready_.wait(lock, [this] { return !queue_.empty(); });
+    ++waits_;
+    waited_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   DecodedFrame f = std::move(queue_.front());
   queue_.pop_front();
   lock.unlock();

@@ -40,6 +40,10 @@ class DecodeAhead {
   // The next result in order; waits (wall-clock time only) while the worker has none ready.
   DecodedFrame take();
   int depth() const { return int(depth_); }
+  // take() calls that found nothing ready and waited for the worker, and their wall time (the
+  // worker fell behind: a figure of this run's speed, not of the model).
+  int waits() const { return waits_; }
+  double waited_s() const { return waited_s_; }
 
  private:
   void run();
@@ -50,6 +54,8 @@ class DecodeAhead {
   std::condition_variable ready_, space_;
   std::deque<DecodedFrame> queue_;
   bool stop_ = false;
+  int waits_ = 0;         // (the taker's own: read and written in its thread only)
+  double waited_s_ = 0;
   std::thread worker_;
 };
 

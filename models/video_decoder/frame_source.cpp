@@ -1,6 +1,7 @@
 #include "video_decoder/frame_source.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>  // IMREAD_COLOR only: the calls go through the media plugin
 #include <opencv2/imgproc.hpp>
@@ -62,7 +63,7 @@ void FrameSource::open_video() {
   description_ = "video " + spec + " (" + std::to_string(first.cols) + "x" + std::to_string(first.rows) + ")";
 }
 
-cv::Mat FrameSource::fit_to_raster(const cv::Mat& picture) const {
+void FrameSource::fit_to_raster(const cv::Mat& picture, cv::Mat& out) const {
   cv::Mat bgr;
   if (picture.channels() == 1) cv::cvtColor(picture, bgr, cv::COLOR_GRAY2BGR);
   else if (picture.channels() == 4) cv::cvtColor(picture, bgr, cv::COLOR_BGRA2BGR);
@@ -72,17 +73,29 @@ cv::Mat FrameSource::fit_to_raster(const cv::Mat& picture) const {
   int w = raster_.width, h = raster_.height;
   if (aspect > raster_aspect) h = std::max(1, int(std::lround(raster_.height * raster_aspect / aspect)));
   else w = std::max(1, int(std::lround(raster_.width * aspect / raster_aspect)));
-  cv::Mat scaled;
-  cv::resize(bgr, scaled, {w, h}, 0, 0, w < bgr.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
-  cv::Mat out(raster_, CV_8UC3, cv::Scalar::all(0));
-  scaled.copyTo(out(cv::Rect((raster_.width - w) / 2, (raster_.height - h) / 2, w, h)));
+  // Scaled straight into its place in the raster; only the bars around it are cleared.
+  if (out.size() != raster_ || out.type() != CV_8UC3) out.create(raster_, CV_8UC3);
+  const cv::Rect place((raster_.width - w) / 2, (raster_.height - h) / 2, w, h);
+  cv::Mat dst = out(place);
+  const std::uint8_t* const at = dst.data;
+  cv::resize(bgr, dst, {w, h}, 0, 0, w < bgr.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
+  CV_Assert(dst.data == at);  // written in place
+  out(cv::Rect(0, 0, raster_.width, place.y)).setTo(cv::Scalar::all(0));
+  out(cv::Rect(0, place.y + h, raster_.width, raster_.height - place.y - h)).setTo(cv::Scalar::all(0));
+  out(cv::Rect(0, place.y, place.x, h)).setTo(cv::Scalar::all(0));
+  out(cv::Rect(place.x + w, place.y, raster_.width - place.x - w, h)).setTo(cv::Scalar::all(0));
+}
+
+cv::Mat FrameSource::fit_to_raster(const cv::Mat& picture) const {
+  cv::Mat out;
+  fit_to_raster(picture, out);
   return out;
 }
 
 DecodedFrame FrameSource::decode_next() {
   if (before_decode) before_decode(video_frames_read_);
   DecodedFrame d;
-  cv::Mat f;
+  cv::Mat& f = decoded_;  // (the decoder writes into the same buffer every frame)
   if (!video_->read(f) || f.empty()) {  // loop at the end
     video_->rewind();
     if (!video_->read(f) || f.empty())
@@ -90,7 +103,13 @@ DecodedFrame FrameSource::decode_next() {
                   " frames";
   }
   ++video_frames_read_;
-  if (d.stopped.empty()) d.picture = fit_to_raster(f);
+  if (d.stopped.empty()) {
+    {
+      std::lock_guard<std::mutex> lock(spare_mutex_);
+      if (!spare_.empty()) d.picture = std::move(spare_.back()), spare_.pop_back();
+    }
+    fit_to_raster(f, d.picture);
+  }
   return d;
 }
 
@@ -117,6 +136,13 @@ cv::Mat FrameSource::frame(int n) {
     SC_REPORT_ERROR("lensvp/video_decoder", d.stopped.c_str());
     throw std::runtime_error(d.stopped);  // (when SC_ERROR is configured not to throw)
   }
+  // The frame handed out last time goes back to the decoder for a later frame when nobody
+  // else holds it any more (the caller has let it go: no page faults for a new buffer).
+  if (handed_.u && handed_.u->refcount == 1) {
+    std::lock_guard<std::mutex> lock(spare_mutex_);
+    spare_.push_back(std::move(handed_));
+  }
+  handed_ = d.picture;
   return d.picture;
 }
 

@@ -13,6 +13,8 @@
 
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <vector>
 #include <opencv2/core.hpp>
 #include <string>
 
@@ -48,6 +50,9 @@ class FrameSource {
   cv::Size raster() const { return raster_; }
   std::string describe() const { return description_; }
   int ahead() const { return ahead_; }
+  // A video decoded ahead: frames the caller waited for (the worker behind) and the wall time.
+  int ahead_waits() const { return worker_ ? worker_->waits() : 0; }
+  double ahead_waited_s() const { return worker_ ? worker_->waited_s() : 0.0; }
   bool is_video() const { return bool(video_); }
 
   // Tests: runs on the worker before it decodes the clip's k-th frame (to slow it down).
@@ -57,6 +62,7 @@ class FrameSource {
  private:
   void open_video();  // checks the clip (one frame: a still) and rewinds it
   cv::Mat fit_to_raster(const cv::Mat& picture) const;
+  void fit_to_raster(const cv::Mat& picture, cv::Mat& out) const;  // into `out` (reallocated if not the raster)
   DecodedFrame decode_next();  // the clip's next frame, fitted (the worker's, or frame()'s when ahead_ = 0)
 
   std::string spec_, description_;
@@ -66,6 +72,11 @@ class FrameSource {
   cv::Mat pattern_;  // the test pattern's still part
   std::unique_ptr<media::VideoReader> video_;  // loads the media plugin (videoio) only for a video
   int video_frames_read_ = 0;
+  cv::Mat decoded_;  // the decoder's output, before fitting (the worker's, once it runs)
+  // Buffers of frames handed out and let go, for the decoder to fit later frames into.
+  cv::Mat handed_;  // the frame frame() returned last (the caller's thread only)
+  std::mutex spare_mutex_;
+  std::vector<cv::Mat> spare_;
   int ahead_ = 0;
   std::unique_ptr<DecodeAhead> worker_;  // started by the first frame() of a video when ahead_ > 0
 };

@@ -45,6 +45,7 @@ class VideoDecoder : public sc_core::sc_module {
   int frames_written() const { return frames_written_; }
   int frames_dropped() const { return frames_dropped_; }
   const PalTiming& timing() const { return timing_; }
+  const FrameSource& source() const { return *source_; }
 
  private:
   void capture();

@@ -116,6 +116,7 @@ int run_rc100(const RunOptions& o) {
   j["input_fps"] = b.decoder.frames_written() / sim_s;
   j["input_frames"] = b.decoder.frames_written();
   j["dropped_input_frames"] = b.decoder.frames_dropped();
+  add_input_ahead_stats(j, b.decoder.source());
   j["underruns"] = b.dac.underruns();
   j["framestore_reads_per_pixel"] = n.framestore_reads_per_pixel();
   j["interpolator"] = interp_counters_json(n);

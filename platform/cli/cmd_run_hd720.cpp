@@ -127,6 +127,7 @@ int run_hd720(const RunOptions& o) {
   j["input_fps"] = b.source.frames_written() / sim_s;
   j["input_frames"] = b.source.frames_written();
   j["dropped_input_frames"] = b.source.frames_dropped();
+  add_input_ahead_stats(j, b.source.frame_source());
   j["underruns"] = b.sink.underruns();
   const int total_blocks = b.bram_blocks_total();
   j["bram_blocks"] = {{"line_buffer", b.line_buffer.blocks()},

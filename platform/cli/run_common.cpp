@@ -211,6 +211,12 @@ double sustainable_fps(double frame_rate, double clock_mhz, double required_mhz,
   return fps;
 }
 
+void add_input_ahead_stats(nlohmann::json& j, const models::FrameSource& source) {
+  j["input_ahead"] = source.is_video() ? source.ahead() : 0;
+  j["input_waits"] = source.ahead_waits();
+  j["input_wait_s"] = source.ahead_waited_s();
+}
+
 void write_stats(const RunOptions& o, nlohmann::json& j) {
   if (g_signal) j["interrupted"] = true;
   if (o.stats.empty()) return;

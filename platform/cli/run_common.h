@@ -14,8 +14,13 @@
 #include "frame_store/frame_store.h"
 #include "output_fifo/display_path.h"
 #include "output_fifo/output_fifo.h"
+#include "video_decoder/frame_source.h"
 
 namespace lensvp::cli {
+
+// --stats: how the video input was decoded (input_ahead: frames decoded ahead, 0 when in the
+// simulation thread or not a video; input_waits / input_wait_s: frames the simulation waited for).
+void add_input_ahead_stats(nlohmann::json& j, const models::FrameSource& source);
 
 // Every output of `lensvp run` checked before any work (cli/outputs.h): --stats,
 // --trace-bus, --out (and none of them naming an input).  A new output option: add it here.

@@ -269,6 +269,20 @@ TEST_F(FrameSourceFiles, DecodedAheadTheFramesAreTheSameInTheSameOrder) {
   }
 }
 
+// A frame the caller keeps is never reused for a later one (buffers are recycled only once
+// the caller has let go of them).
+TEST_F(FrameSourceFiles, DecodedAheadAFrameKeptIsNotOverwritten) {
+  const std::string p = write_moving_clip(path("clip.avi"), "MJPG");
+  ASSERT_FALSE(p.empty()) << "OpenCV cannot write MJPG here";
+  for (int ahead : {0, 2}) {
+    FrameSource src(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, ahead);
+    src.frame(0);
+    const cv::Mat kept = src.frame(1), copy = kept.clone();
+    for (int n = 2; n < 30; ++n) src.frame(n);
+    EXPECT_EQ(cv::norm(kept, copy, cv::NORM_INF), 0.0) << "ahead " << ahead;
+  }
+}
+
 // Whatever the two threads' speeds, the k-th call gets the k-th frame: a worker slowed at
 // random (so the caller waits for it), then a caller slowed at random (so the queue is full).
 TEST_F(FrameSourceFiles, DecodedAheadTheOrderDoesNotDependOnTheThreadsTiming) {
