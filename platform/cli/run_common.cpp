@@ -1,6 +1,7 @@
 #include "cli/run_common.h"
 
 #include <chrono>
+#include <ctime>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -84,6 +85,12 @@ extern "C" void on_stop_signal(int sig) {
 }
 }  // namespace
 
+// The simulation thread's CPU time in sc_start (what the model cost, whatever else the
+// machine or the decode worker did meanwhile).
+namespace {
+double g_sim_thread_cpu_s = 0;
+}  // namespace
+
 int run_interrupted() { return g_signal; }
 
 std::string interrupted_line() {
@@ -132,8 +139,12 @@ double simulate(const RunOptions& o, std::function<void(int)>& on_frame_done) {
               << "/" << o.frames << " frames" << std::flush;
   };
   const auto wall0 = std::chrono::steady_clock::now();
+  timespec cpu0{}, cpu1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
   sc_core::sc_start();
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  g_sim_thread_cpu_s = double(cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * double(cpu1.tv_nsec - cpu0.tv_nsec);
   if (progress) std::cerr << "\n";
   return wall;
 }
@@ -165,6 +176,8 @@ int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>
   j["sim_wall_s"] = wall_s;
   j["sim_mpix_per_s"] = double(frames.size()) * width * height / wall_s / 1e6;
   j["sim_frames_per_wall_s"] = double(frames.size()) / wall_s;
+  j["sim_thread_cpu_s"] = g_sim_thread_cpu_s;
+  j["sim_mpix_per_thread_cpu_s"] = g_sim_thread_cpu_s > 0 ? double(frames.size()) * width * height / g_sim_thread_cpu_s / 1e6 : 0.0;
   j["output_checksums"] = sums;
   j["output_sources"] = sources;
   return good;
