@@ -609,5 +609,36 @@ TEST(VideoDecoder, RowsArriveFieldByFieldAtTheirPalLineTimes) {
   EXPECT_EQ(rec.bursts.front().at, sc_time(47 * 64, sc_core::SC_US) + sc_time(61037037, sc_core::SC_PS));
 }
 
+// The decoder model on a video decoded ahead by a worker slowed at random: each frame it
+// writes into the frame store is the clip's next frame (as decoded in one thread), at the
+// PAL timing, whatever the worker's speed.
+TEST_F(FrameSourceFiles, DecoderOnAVideoDecodedAheadWritesTheClipsFramesInOrder) {
+  const std::string p = write_moving_clip(path("clip.avi"), "XVID");
+  ASSERT_FALSE(p.empty()) << "OpenCV cannot write XVID here";
+  FrameSource inline_src(p, {kPalActiveWidth, kPalActiveHeight}, 4.0 / 3.0, 0);
+  const std::vector<cv::Mat> want = frames_of(inline_src, 30);
+  auto src = std::make_shared<FrameSource>(p, cv::Size(kPalActiveWidth, kPalActiveHeight), 4.0 / 3.0, 2);
+  std::mt19937 rng(5);
+  src->before_decode = [&rng](int) { std::this_thread::sleep_for(std::chrono::microseconds(rng() % 8000)); };
+  FrameStore store("store", kW, kH, kC, kCore, SwapPolicy::immediate);
+  VideoDecoder decoder("decoder", src, store);
+  Initiator display("display");
+  decoder.out.bind(store.write_port);
+  display.socket.bind(store.read_port);
+  tlm::tlm_global_quantum::instance().set(sc_time(32, sc_core::SC_US));
+  int checked = 0;
+  decoder.on_frame_end = [&](int n, sc_time t) {
+    const int bank = store.bank_frame(0) == n ? 0 : 1;
+    ASSERT_EQ(store.bank_frame(bank), n);
+    const cv::Mat got(kH, kW, CV_8UC3, const_cast<std::uint8_t*>(store.bank_data(bank)));
+    EXPECT_EQ(cv::norm(got, want[std::size_t(n)](capture_window(kW, kH)), cv::NORM_INF), 0.0) << "frame " << n;
+    EXPECT_EQ(t, row_arrives(decoder.timing(), n, 527) + kCore.cycles(640)) << "frame " << n;
+    ++checked;
+  };
+  sc_core::sc_start(sc_time(40 * 30 - 1, sc_core::SC_MS));
+  EXPECT_EQ(checked, 30);
+  EXPECT_EQ(decoder.frames_written(), 30);
+}
+
 }  // namespace
 }  // namespace lensvp::models
