@@ -265,7 +265,8 @@ TEST_F(FrameSourceFiles, DecodedAheadTheFramesAreTheSameInTheSameOrder) {
     }
     // The 720p camera's raster too (a 4:3 clip pillarboxed in 16:9).
     FrameSource hd_inline(p, {1280, 720}, 16.0 / 9.0, 0), hd(p, {1280, 720}, 16.0 / 9.0, 3);
-    expect_same_frames(frames_of(hd_inline, 14), frames_of(hd, 14), std::string(fourcc) + " 720p");
+    const std::vector<cv::Mat> hd_want = frames_of(hd_inline, 14);
+    expect_same_frames(hd_want, frames_of(hd, 14), std::string(fourcc) + " 720p");
   }
 }
 
