@@ -24,6 +24,7 @@ platform::Hd720Config hd720_config(const RunOptions& o) {
     throw UsageError("--firmware, --keys and --trace-bus are options of --platform rc100");
   platform::Hd720Config c;
   c.input = o.input;
+  c.input_ahead = o.input_ahead;
   c.frames = o.frames;
   c.fps = o.fps ? o.fps : 50;
   c.mesh_file = o.mesh;
@@ -126,6 +127,7 @@ int run_hd720(const RunOptions& o) {
   j["input_fps"] = b.source.frames_written() / sim_s;
   j["input_frames"] = b.source.frames_written();
   j["dropped_input_frames"] = b.source.frames_dropped();
+  add_input_ahead_stats(j, b.source.frame_source());
   j["underruns"] = b.sink.underruns();
   const int total_blocks = b.bram_blocks_total();
   j["bram_blocks"] = {{"line_buffer", b.line_buffer.blocks()},
