@@ -40,6 +40,24 @@ InterpCounters& InterpCounters::operator+=(const InterpCounters& o) {
   return *this;
 }
 
+InterpCounters& InterpCounters::operator-=(const InterpCounters& o) {
+  output_pixels -= o.output_pixels;
+  framestore_reads -= o.framestore_reads;
+  blanking_reads -= o.blanking_reads;
+  priming_reads -= o.priming_reads;
+  cache_reads -= o.cache_reads;
+  cache_writes -= o.cache_writes;
+  for (int i = 0; i < kScenarioSlots; ++i) {
+    scenario[std::size_t(i)] -= o.scenario[std::size_t(i)];
+    three_point_by_scenario[std::size_t(i)] -= o.three_point_by_scenario[std::size_t(i)];
+  }
+  three_point_pixels -= o.three_point_pixels;
+  degraded_pixels -= o.degraded_pixels;
+  cache_alias_errors -= o.cache_alias_errors;
+  lookahead_stalls -= o.lookahead_stalls;
+  return *this;
+}
+
 namespace {
 
 template <int C>

@@ -39,9 +39,11 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "bilinear.h"
+#include "four_point_row.h"
 #include "lookahead_interpolator.h"
 #include "mapping.h"
 
@@ -78,6 +80,7 @@ struct InterpCounters {
   std::uint64_t lookahead_stalls = 0;    // cache2: clocks the interpolator waited for a fetch
 
   InterpCounters& operator+=(const InterpCounters& o);
+  InterpCounters& operator-=(const InterpCounters& o);
   double framestore_reads_per_pixel() const {
     return output_pixels ? double(framestore_reads) / double(output_pixels) : 0.0;
   }
@@ -87,6 +90,24 @@ struct InterpCounters {
 struct CacheGeometry {
   int entries = 0;
   int bits_per_entry = 0;
+};
+
+// Where a value the one-row machine holds came from: the frame-buffer read that fetched it
+// (the plan's symbolic machine holds these instead of pixels).
+struct PixelSource {
+  std::uint32_t off = 0;  // y·W + x of the pixel read
+  std::int32_t line = 0;  // the line of the frame whose reads fetched it (-1: the priming pass)
+};
+
+// What the frame plan did (cache1; see "The frame plan" in README.md).
+struct PlanStats {
+  std::uint64_t frames_built = 0;     // frames whose symbolic run made the plan
+  std::uint64_t frames_replayed = 0;  // frames that started from the plan
+  std::uint64_t lines_replayed = 0;   // lines made from the plan (gather + blend)
+  std::uint64_t lines_general = 0;    // lines of replayed frames run through the machine
+  std::uint64_t materialised = 0;     // times the machine's cache was rebuilt from the plan
+  std::uint64_t snapshots = 0;        // frame buffers copied before they changed
+  std::uint64_t epochs = 0;           // frame-buffer changes met in replayed frames
 };
 
 template <int C>
@@ -115,6 +136,10 @@ class Interpolator {
   void begin_frame() {
     if (la_) return la_->begin_frame();
     for (auto& s : slot_) s.rowv = 0;
+    mode_ = Mode::general;
+    line_no_ = -1;
+    frame_rows_ok_ = false;
+    frame_same_ = false;
   }
 
   // First row of coordinates sent once more before the frame (outputs dropped).
@@ -126,7 +151,7 @@ class Interpolator {
       line_ = {0, la_->stats().priming_fetches - before, 0};
       return sync_lookahead();
     }
-    if (variant_ != InterpVariant::four) cache_line<true>(coords, n, nullptr, read, nullptr);
+    if (variant_ != InterpVariant::four) plan_prime(coords, n, read);
     line_ = {0, std::uint64_t(std::max(n, 0)) + 4, 0};
   }
 
@@ -148,7 +173,7 @@ class Interpolator {
       if (kinds) std::fill(kinds, kinds + std::max(n, 0), std::uint8_t(PixelKind::exact));
       return;
     }
-    cache_line<false>(coords, n, out, read, kinds);
+    plan_scanline(coords, n, out, read, kinds);
   }
 
   const InterpCounters& counters() const { return n_; }
@@ -187,6 +212,29 @@ class Interpolator {
   // holds the two against each other); only the speed differs.
   void set_steady_loop(bool on) { steady_loop_ = on; }
 
+  // cache1's frame plan (README.md, "The frame plan"): on, a frame whose coordinates are the
+  // last frame's is made from the plan built on that frame (gather + blend); off, every frame
+  // runs through the machine.  Same bits, kinds and counters either way (tested).
+  void set_plan(bool on) { plan_on_ = on; }
+  const PlanStats& plan_stats() const { return ps_; }
+  // The plan's contract: while a frame is made from the plan, the pixels behind a reader it
+  // has used in this frame (its row 0 at `base`) must not change, except after this call
+  // (a frame buffer about to be written: the plan copies what it may still need, and takes
+  // the data from the next line on as new).  A reader whose base differs from the last
+  // line's is new data (a bank swap); the old one must then still be readable as it was.
+  void source_will_change(const std::uint8_t* base) {
+    if (mode_ != Mode::replay) return;  // the machine holds its own values
+    for (auto& e : epochs_)
+      if (e.base == base && e.snap < 0) {
+        if (snaps_used_ == snaps_.size()) snaps_.emplace_back();
+        auto& s = snaps_[snaps_used_];
+        s.assign(base, base + std::size_t(w_) * std::size_t(h_) * C);
+        e.snap = int(snaps_used_++);
+        ++ps_.snapshots;
+      }
+    if (!epochs_.empty() && epochs_.back().base == base) new_epoch_pending_ = true;
+  }
+
  private:
   // The hot loops are compiled once more for the default 8 fraction bits (shifts by a
   // constant); kF = 0 takes f_ at run time.
@@ -211,13 +259,37 @@ class Interpolator {
   // engine, LookaheadInterpolator.)
   // Packed as two words (two stores a write-back, not four): rowv = 2·row + valid, so
   // valid = rowv & 1 and the tag, row & 1, is bit 1 (the hardware's two bits are the low
-  // bits of the checker's row).
-  struct Slot {
-    Word pix = 0;
+  // bits of the checker's row).  V is the pixel (Word), or for the plan's symbolic machine
+  // the read it came from (PixelSource).
+  template <class V>
+  struct SlotT {
+    V pix{};
     std::int32_t rowv = 0;  // 2·row + valid; row is the checker's
     int valid() const { return rowv & 1; }
     int tag() const { return (rowv >> 1) & 1; }
     int row() const { return rowv >> 1; }
+  };
+  using Slot = SlotT<Word>;
+  using SymSlot = SlotT<PixelSource>;
+
+  // The symbolic frame buffer: a read yields where it read, on which line.
+  struct SymReader {
+    int line;
+  };
+  template <class V>
+  static constexpr bool kSymbolic = std::is_same_v<V, PixelSource>;
+  template <class V, class Reader>
+  V fetch(Reader& read, int x, int y) const {
+    if constexpr (kSymbolic<V>) return PixelSource{std::uint32_t(y) * std::uint32_t(w_) + std::uint32_t(x), read.line};
+    else return load_pixel(read(x, y));
+  }
+
+  // What the symbolic machine records of one output pixel: the corners it holds (A..D),
+  // which are held (genuine or aliased; the rest estimated), its kind, and the corner the
+  // pixel's read went to.
+  struct PixelRecord {
+    PixelSource corner[4];
+    std::uint8_t kind, held, target;
   };
 
   static constexpr unsigned kAll = 0xFu;  // corner masks: bit c for corner c (A..D)
@@ -253,10 +325,13 @@ class Interpolator {
     }
   }
 
-  template <bool kPriming, class Reader>
-  void cache_line(const Coord* coords, int n, std::uint8_t* out, Reader& read, std::uint8_t* kinds) {
-    if (f_ == kCommonF) run_line<kPriming, kCommonF>(coords, n, out, read, kinds);
-    else run_line<kPriming, 0>(coords, n, out, read, kinds);
+  // The machine on its own slots and counters: real (V = Word, a frame-buffer Reader) or
+  // symbolic (V = PixelSource, a SymReader, `rec` receiving each pixel's record).
+  template <bool kPriming, class V, class Reader>
+  void cache_line(SlotT<V>* slots, InterpCounters& nc, const Coord* coords, int n, std::uint8_t* out, Reader& read,
+                  std::uint8_t* kinds, PixelRecord* rec = nullptr) {
+    if (f_ == kCommonF) run_line<kPriming, kCommonF>(slots, nc, coords, n, out, read, kinds, rec);
+    else run_line<kPriming, 0>(slots, nc, coords, n, out, read, kinds, rec);
   }
 
   // Output pixel from the four corners (genuine pixels).
@@ -264,7 +339,8 @@ class Interpolator {
     bilinear_genuine_px<C>(a, b, c, d, xf, yf, f, o);
   }
 
-  static void put(Slot& s, Word pix, int row) {
+  template <class V>
+  static void put(SlotT<V>& s, V pix, int row) {
     s.pix = pix;
     s.rowv = row * 2 + 1;
   }
@@ -277,29 +353,30 @@ class Interpolator {
   // straight sequence for both steps (selects, no moves through memory).  Every other
   // pixel goes through slow_step, the general machine.  Output pixels and kinds are
   // collected per block in local buffers (their byte stores then cannot alias the reader's
-  // state).
+  // state).  The symbolic machine runs this same code (no steady_run, no arithmetic).
   static constexpr int kBlock = 128;
-  template <bool kPriming, int kF, class Reader>
-  void run_line(const Coord* coords, int n, std::uint8_t* out, Reader& read, std::uint8_t* kinds) {
+  template <bool kPriming, int kF, class V, class Reader>
+  void run_line(SlotT<V>* const slots, InterpCounters& nc, const Coord* coords, int n, std::uint8_t* out,
+                Reader& read, std::uint8_t* kinds, PixelRecord* rec) {
+    constexpr bool kSym = kSymbolic<V>;
     if (n <= 0) return;
     const int f = kF ? kF : f_, fmask = (1 << f) - 1;
     const unsigned wmax = unsigned(w_ - 1), hmax = unsigned(h_ - 1);
-    Slot* const slots = slot_.data();
     LineCounts cnt;
     std::uint8_t obuf[kBlock * C], kbuf[kBlock];
 
     // Horizontal (or, priming, vertical) blanking: load the first neighbourhood, A, B, C, D.
     const int x0 = coords[0].x >> f, y0 = coords[0].y >> f;
-    Word nb[4];
+    V nb[4];
     {
       const int xa = std::clamp(x0, 0, w_ - 1), xb = std::clamp(x0 + 1, 0, w_ - 1);
       const int ya = std::clamp(y0, 0, h_ - 1), yc = std::clamp(y0 + 1, 0, h_ - 1);
-      nb[kA] = load_pixel(read(xa, ya));
-      nb[kB] = load_pixel(read(xb, ya));
-      nb[kC] = load_pixel(read(xa, yc));
-      nb[kD] = load_pixel(read(xb, yc));
+      nb[kA] = fetch<V>(read, xa, ya);
+      nb[kB] = fetch<V>(read, xb, ya);
+      nb[kC] = fetch<V>(read, xa, yc);
+      nb[kD] = fetch<V>(read, xb, yc);
     }
-    Word a = nb[kA], b = nb[kB], c = nb[kC], d = nb[kD];
+    V a = nb[kA], b = nb[kB], c = nb[kC], d = nb[kD];
     // The first pixel keeps that neighbourhood, as scenario 1 does: it runs as one, and is
     // counted as scenario 0 at the end.
     bool steady = true;
@@ -311,13 +388,15 @@ class Interpolator {
       const int len = std::min(kBlock, n - b0);
       const Coord* const q = coords + b0;
       for (int j = 0; j < len; ++j) {
-        if (steady && !kPriming && steady_loop_) {
-          // Steady pixels in a tight loop of their own (few live values, no bookkeeping
-          // but the slot), up to the first pixel that needs the general machine.
-          const int run = steady_run<kF>(q + j, len - j, a, b, c, d, xp, yp, obuf + j * C, read);
-          if (kinds) std::memset(kbuf + j, std::uint8_t(PixelKind::exact), std::size_t(run));
-          j += run;
-          if (j == len) break;
+        if constexpr (!kSym) {
+          if (steady && !kPriming && steady_loop_) {
+            // Steady pixels in a tight loop of their own (few live values, no bookkeeping
+            // but the slot), up to the first pixel that needs the general machine.
+            const int run = steady_run<kF>(slots, q + j, len - j, a, b, c, d, xp, yp, obuf + j * C, read);
+            if (kinds) std::memset(kbuf + j, std::uint8_t(PixelKind::exact), std::size_t(run));
+            j += run;
+            if (j == len) break;
+          }
         }
         const int xi = q[j].x >> f, yi = q[j].y >> f;
         const int dx = xi - xp, dy = yi - yp;
@@ -328,14 +407,14 @@ class Interpolator {
         if (steady && dy == 0 && unsigned(dx) <= 1 && inside) {
           const int col = xi + 1;
           // cache1: the y-offset bit has the parity of yi -> top-right, else bottom-right.
-          Slot& s = slots[col];
+          SlotT<V>& s = slots[col];
           const int rowv = s.rowv;
           if (dx <= (rowv & 1)) {
             const int odd = ((rowv >> 1) ^ yi) & 1;  // the slot holds row yi + 1: it gives D
-            const Word v = load_pixel(read(col, yi + 1 - (dx & odd)));
+            const V v = fetch<V>(read, col, yi + 1 - (dx & odd));
             const bool wrong = (dx != 0) & (yi + odd != (rowv >> 1));
             const bool right = dx != 0;
-            const Word top = odd ? v : s.pix, bottom = odd ? s.pix : v;  // on a step right
+            const V top = odd ? v : s.pix, bottom = odd ? s.pix : v;  // on a step right
             a = right ? b : a;
             c = right ? d : c;
             b = right ? top : b;
@@ -347,22 +426,29 @@ class Interpolator {
             }
             put(s, d, yi + 1);
             if (!kPriming) {
-              blend(a, b, c, d, q[j].x & fmask, q[j].y & fmask, f, obuf + j * C);
-              if (kinds) kbuf[j] = std::uint8_t(steady ? PixelKind::exact : PixelKind::alias);
+              const PixelKind kind = steady ? PixelKind::exact : PixelKind::alias;
+              if constexpr (kSym) {
+                if (rec) rec[b0 + j] = PixelRecord{{a, b, c, d}, std::uint8_t(kind), std::uint8_t(kAll), 0};
+              } else {
+                blend(a, b, c, d, q[j].x & fmask, q[j].y & fmask, f, obuf + j * C);
+                if (kinds) kbuf[j] = std::uint8_t(kind);
+              }
             }
             continue;
           }
         }
         nb[kA] = a, nb[kB] = b, nb[kC] = c, nb[kD] = d;
-        const PixelKind kind = slow_step<kPriming>(nb, held, taint, cnt, q[j], xi, yi, dx, dy,
-                                                               obuf + j * C, read);
+        const PixelKind kind = slow_step<kPriming>(slots, nb, held, taint, cnt, q[j], xi, yi, dx, dy, obuf + j * C,
+                                                   read, rec ? rec + b0 + j : nullptr);
         kbuf[j] = std::uint8_t(kind);
         steady = held == kAll && taint == 0;
         a = nb[kA], b = nb[kB], c = nb[kC], d = nb[kD];
       }
-      if (!kPriming) {
-        std::memcpy(out + std::size_t(b0) * C, obuf, std::size_t(len) * C);
-        if (kinds) std::memcpy(kinds + b0, kbuf, std::size_t(len));
+      if constexpr (!kSym) {
+        if (!kPriming) {
+          std::memcpy(out + std::size_t(b0) * C, obuf, std::size_t(len) * C);
+          if (kinds) std::memcpy(kinds + b0, kbuf, std::size_t(len));
+        }
       }
     }
 
@@ -373,23 +459,23 @@ class Interpolator {
     const std::uint64_t fast = std::uint64_t(n) - slow;
     const std::uint64_t fast_right = std::uint64_t(std::int64_t(xp) - x0 - cnt.slow_dx);
     // One active read a pixel and one cache read a pixel, by construction.
-    (kPriming ? n_.priming_reads : n_.blanking_reads) += 4;
-    (kPriming ? n_.priming_reads : n_.framestore_reads) += std::uint64_t(n);
-    n_.cache_reads += std::uint64_t(n);
-    n_.cache_writes += fast + cnt.writes;
-    n_.cache_alias_errors += cnt.alias;
+    (kPriming ? nc.priming_reads : nc.blanking_reads) += 4;
+    (kPriming ? nc.priming_reads : nc.framestore_reads) += std::uint64_t(n);
+    nc.cache_reads += std::uint64_t(n);
+    nc.cache_writes += fast + cnt.writes;
+    nc.cache_alias_errors += cnt.alias;
     if (!kPriming) {
-      n_.output_pixels += std::uint64_t(n);
+      nc.output_pixels += std::uint64_t(n);
       for (int s = 0; s < kScenarioSlots; ++s) {
-        n_.scenario[std::size_t(s)] += cnt.scenario[s];
-        n_.three_point_by_scenario[std::size_t(s)] += cnt.three_point_by_scenario[s];
+        nc.scenario[std::size_t(s)] += cnt.scenario[s];
+        nc.three_point_by_scenario[std::size_t(s)] += cnt.three_point_by_scenario[s];
       }
-      n_.scenario[2] += fast_right;
-      n_.scenario[1] += fast - fast_right;
-      n_.scenario[1] -= 1;                    // the line start ran as scenario 1 (fast or slow) ...
-      n_.scenario[kScenarioLineStart] += 1;   // ... and is counted here
-      n_.three_point_pixels += cnt.three_point;
-      n_.degraded_pixels += cnt.degraded;
+      nc.scenario[2] += fast_right;
+      nc.scenario[1] += fast - fast_right;
+      nc.scenario[1] -= 1;                    // the line start ran as scenario 1 (fast or slow) ...
+      nc.scenario[kScenarioLineStart] += 1;   // ... and is counted here
+      nc.three_point_pixels += cnt.three_point;
+      nc.degraded_pixels += cnt.degraded;
     }
   }
 
@@ -400,12 +486,11 @@ class Interpolator {
   // having written their outputs to o.  The first that does not qualify is left to the
   // caller (a slot of the wrong row included: the caller counts the alias).
   template <int kF, class Reader>
-  int steady_run(const Coord* q, int len, Word& a, Word& b, Word& c, Word& d, int& xp, int yp, std::uint8_t* o,
-                 Reader& read) {
+  int steady_run(Slot* const slots, const Coord* q, int len, Word& a, Word& b, Word& c, Word& d, int& xp, int yp,
+                 std::uint8_t* o, Reader& read) {
     const int f = kF ? kF : f_, fmask = (1 << f) - 1;
     const unsigned wmax = unsigned(w_ - 1);
     if (unsigned(yp) >= unsigned(h_ - 1)) return 0;
-    Slot* const slots = slot_.data();
     const int row_rowv = 2 * (yp + 1) + 1;  // a slot written back on this row: row yp + 1, valid
     // The run stays on rows yp and yp + 1: their pixels addressed from the row starts (a
     // Reader's rows are contiguous), so the loop holds two pointers, not the reader.
@@ -478,20 +563,26 @@ class Interpolator {
     return kD;
   }
 
+  // The kind of a pixel with corners missing (what estimate returns).
+  static PixelKind estimate_kind(unsigned held) {
+    const unsigned missing = ~held & kAll;
+    return (missing & (missing - 1)) == 0 ? PixelKind::three_point : PixelKind::degraded;
+  }
+
   // The general machine, for one pixel outside the steady state (never the first of a
   // line), on the neighbourhood nb (corners A..D; a corner not held has no meaningful
-  // value).  Writes the C output bytes to o and returns the pixel's kind.
-  template <bool kPriming, class Reader>
-  [[gnu::always_inline]] inline PixelKind slow_step(Word (&nb)[4], unsigned& held, unsigned& taint, LineCounts& cnt,
-                                                    const Coord& q, int xi, int yi, int dx, int dy, std::uint8_t* o,
-                                                    Reader& read) {
-    Slot* const slots = slot_.data();
+  // value).  Writes the C output bytes to o (symbolic: the record to rec) and returns the
+  // pixel's kind.
+  template <bool kPriming, class V, class Reader>
+  [[gnu::always_inline]] inline PixelKind slow_step(SlotT<V>* const slots, V (&nb)[4], unsigned& held,
+                                                    unsigned& taint, LineCounts& cnt, const Coord& q, int xi, int yi,
+                                                    int dx, int dy, std::uint8_t* o, Reader& read, PixelRecord* rec) {
     const int col = std::clamp(xi + 1, 0, w_ - 1);  // the cache is read at the right column
     const int scen = scenario_of(dx, dy);
     ++cnt.scenario[scen];
     cnt.slow_dx += dx;
     {
-      Word moved[4] = {};
+      V moved[4] = {};
       for (int to = 0; to < 4; ++to)
         if (kMoves[scen][to] >= 0) moved[to] = nb[kMoves[scen][to]];
       for (int to = 0; to < 4; ++to) nb[to] = moved[to];
@@ -502,7 +593,7 @@ class Interpolator {
     // Cache read: a slot offers its pixel for one corner; it is taken if that corner is not
     // held.  A taken pixel whose true row differs is an alias (counted, and the corner
     // tainted until it is read again).
-    auto offer = [&](const Slot& s, int corner, int row, bool offered) {
+    auto offer = [&](const SlotT<V>& s, int corner, int row, bool offered) {
       if (!offered || (held & bit(corner))) return;
       if (row != s.row()) {
         ++cnt.alias;  // the hardware takes a pixel of another row
@@ -512,7 +603,7 @@ class Interpolator {
       held |= bit(corner);
     };
     // cache1: the y-offset bit has the parity of yi -> top-right, else bottom-right.
-    const Slot& s = slots[col];
+    const SlotT<V>& s = slots[col];
     const int odd = (s.tag() ^ yi) & 1;
     offer(s, kB + 2 * odd, yi + odd, s.valid());
 
@@ -520,22 +611,27 @@ class Interpolator {
     const int target = fetch_target(held);
     held |= bit(target);
     taint &= ~bit(target);
-    nb[target] = load_pixel(
-        read(std::clamp(xi + (target & 1), 0, w_ - 1), std::clamp(yi + (target >> 1), 0, h_ - 1)));
+    nb[target] = fetch<V>(read, std::clamp(xi + (target & 1), 0, w_ - 1), std::clamp(yi + (target >> 1), 0, h_ - 1));
 
     PixelKind kind = taint ? PixelKind::alias : PixelKind::exact;
     if (!kPriming) {
       const int fmask = (1 << f_) - 1, xf = q.x & fmask, yf = q.y & fmask;
       if (held == kAll) {
-        blend(nb[kA], nb[kB], nb[kC], nb[kD], xf, yf, f_, o);
+        if constexpr (!kSymbolic<V>) blend(nb[kA], nb[kB], nb[kC], nb[kD], xf, yf, f_, o);
       } else {
-        kind = estimate(nb, held, target, xf, yf, o);
+        if constexpr (kSymbolic<V>) kind = estimate_kind(held);
+        else kind = estimate(nb, held, target, xf, yf, o);
         if (kind == PixelKind::three_point) {
           ++cnt.three_point;
           ++cnt.three_point_by_scenario[scen];
         } else {
           ++cnt.degraded;
         }
+      }
+      if constexpr (kSymbolic<V>) {
+        if (rec)
+          *rec = PixelRecord{{nb[kA], nb[kB], nb[kC], nb[kD]}, std::uint8_t(kind), std::uint8_t(held),
+                             std::uint8_t(target)};
       }
     }
 
@@ -568,6 +664,266 @@ class Interpolator {
     return three_point ? PixelKind::three_point : PixelKind::degraded;
   }
 
+  // ---- The frame plan (cache1) ----------------------------------------------------------
+  //
+  // Which read supplies each corner, whether a slot aliases, whether a corner is missing,
+  // and every counter depend on the coordinates alone.  A frame whose coordinates equal the
+  // last frame's runs the symbolic machine beside the real one and records, per line, the
+  // pixels that are not a plain four-point blend of their clamped 2×2 neighbourhood (the
+  // exceptions: aliased, estimated, or a corner from another address), the line's counters,
+  // and the oldest read any of its pixels uses.  Every later frame with those coordinates is
+  // made from the plan: the line's four-point blend from the current frame buffer, the
+  // exceptions patched from their recorded reads, the counters added.  A value read on an
+  // earlier line from other data (a bank swap since: a new epoch) is not in the current
+  // buffer: lines using such values run the real machine, its cache rebuilt from the plan
+  // (materialise: the symbolic slots from the nearest checkpoint, each value read from the
+  // data of its read's epoch); so do all lines after a coordinate that differs.
+  static constexpr int kCheckpointLines = 16;
+  enum class Mode : std::uint8_t { general, build, replay };
+  struct PlanException {
+    std::uint16_t x;
+    std::uint8_t kind, held, target;
+    std::uint32_t off[4];  // pixel index (y·W + x) of each held corner's read
+  };
+  struct PlanLine {
+    std::uint32_t exc_begin = 0, exc_end = 0;
+    std::int32_t min_origin = 0;  // the oldest line whose read any pixel of this line uses
+    std::int32_t suffix_min = 0;  // min_origin over this line and every later one
+    InterpCounters delta;         // what the line adds to the counters
+  };
+  struct Plan {
+    bool complete = false;
+    PlanLine prime;
+    std::vector<PlanLine> lines;
+    std::vector<PlanException> exc;
+    std::vector<SymSlot> checkpoints;  // the symbolic slots before lines 0, K, 2K, ... (w each)
+    std::vector<SymSlot> sym;          // the symbolic machine's slots
+    std::vector<PixelRecord> rec;      // one line's records
+    InterpCounters sym_n;
+  };
+  struct Epoch {
+    int start;  // first line read from it (-1: the priming pass)
+    const std::uint8_t* base;
+    int snap;  // its copy in snaps_, or -1 (the data is still at base)
+  };
+
+  // Row 0 of a reader whose rows are contiguous and W·C bytes apart, else null (no plan).
+  template <class Reader>
+  const std::uint8_t* flat_base(Reader& read) const {
+    const std::uint8_t* base = read(0, 0);
+    const std::size_t row = std::size_t(w_) * C;
+    if (read(0, 1) != base + row || read(w_ - 1, h_ - 1) != base + (std::size_t(h_) - 1) * row + std::size_t(w_ - 1) * C)
+      return nullptr;
+    return base;
+  }
+  Coord* coord_row(int line) { return coords_.data() + std::size_t(line + 1) * std::size_t(w_); }
+  // Compares a row with the last frame's (copying it there when it differs).
+  bool same_row(int line, const Coord* coords) {
+    Coord* mine = coord_row(line);
+    if (frame_same_ && std::memcmp(mine, coords, std::size_t(w_) * sizeof(Coord)) == 0) return true;
+    frame_same_ = false;
+    if (plan_) plan_->complete = false;
+    std::memcpy(mine, coords, std::size_t(w_) * sizeof(Coord));
+    return false;
+  }
+  void drop_frame_plan() {
+    frame_rows_ok_ = false;
+    frame_same_ = false;
+    coords_full_ = false;
+    if (plan_) plan_->complete = false;
+  }
+
+  template <class Reader>
+  void plan_prime(const Coord* coords, int n, Reader& read) {
+    const std::uint8_t* base = plan_on_ && n == w_ ? flat_base(read) : nullptr;
+    line_no_ = 0;
+    epochs_.clear();
+    snaps_used_ = 0;
+    new_epoch_pending_ = false;
+    general_until_ = 0;
+    if (!base) {
+      drop_frame_plan();
+      mode_ = Mode::general;
+      return cache_line<true>(slot_.data(), n_, coords, n, nullptr, read, nullptr);
+    }
+    if (coords_.size() != std::size_t(h_ + 1) * std::size_t(w_)) coords_.assign(std::size_t(h_ + 1) * std::size_t(w_), {});
+    frame_rows_ok_ = true;
+    frame_same_ = coords_full_;
+    const bool same = same_row(-1, coords);
+    if (same && plan_ && plan_->complete) {
+      mode_ = Mode::replay;
+      epochs_.push_back({-1, base, -1});
+      n_ += plan_->prime.delta;
+      ++ps_.frames_replayed;
+      return;
+    }
+    mode_ = same ? Mode::build : Mode::general;
+    cache_line<true>(slot_.data(), n_, coords, n, nullptr, read, nullptr);
+    if (mode_ == Mode::build) {
+      if (!plan_) plan_ = std::make_unique<Plan>();
+      Plan& p = *plan_;
+      p.complete = false;
+      p.lines.assign(std::size_t(h_), PlanLine{});
+      p.exc.clear();
+      p.sym.assign(std::size_t(w_), SymSlot{});
+      p.rec.resize(std::size_t(w_));
+      p.checkpoints.resize(std::size_t((h_ + kCheckpointLines - 1) / kCheckpointLines) * std::size_t(w_));
+      p.sym_n = InterpCounters{};
+      SymReader sr{-1};
+      cache_line<true>(p.sym.data(), p.sym_n, coords, n, nullptr, sr, nullptr);
+      p.prime.delta = p.sym_n;
+    }
+  }
+
+  template <class Reader>
+  void plan_scanline(const Coord* coords, int n, std::uint8_t* out, Reader& read, std::uint8_t* kinds) {
+    const int line = line_no_ >= 0 ? line_no_++ : line_no_;
+    const bool whole = plan_on_ && frame_rows_ok_ && n == w_ && line >= 0 && line < h_;
+    const std::uint8_t* base = whole ? flat_base(read) : nullptr;
+    if (!base) {  // no plan for the rest of this frame
+      if (mode_ == Mode::replay) materialise(line);
+      mode_ = Mode::general;
+      drop_frame_plan();
+      return cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
+    }
+    const bool same = same_row(line, coords);
+    if (mode_ == Mode::replay) {
+      if (!same) {  // the plan no longer describes this frame
+        materialise(line);
+        mode_ = Mode::general;
+        ++ps_.lines_general;
+        return cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
+      }
+      if (base != epochs_.back().base || new_epoch_pending_) {
+        // New data from this line on: lines using values read before run the machine.
+        new_epoch_pending_ = false;
+        epochs_.push_back({line, base, -1});
+        ++ps_.epochs;
+        const int until = stale_until(line);
+        if (until > line) {
+          if (line >= general_until_) materialise(line);
+          general_until_ = std::max(general_until_, until);
+        }
+      }
+      if (line < general_until_) {
+        ++ps_.lines_general;
+        return cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
+      }
+      return replay_line(line, coords, out, base, kinds);
+    }
+    if (!same && mode_ == Mode::build) mode_ = Mode::general;
+    cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
+    if (mode_ == Mode::build) build_line(line, coords);
+    if (line == h_ - 1 && frame_rows_ok_) coords_full_ = true;
+  }
+
+  // The first line from `from` on whose pixels use no read older than `from` (nor does any
+  // line after it), or h.
+  int stale_until(int from) const {
+    const auto& lines = plan_->lines;
+    int l = from;
+    while (l < h_ && lines[std::size_t(l)].suffix_min < from) ++l;
+    return l;
+  }
+
+  // The symbolic machine on line `line`; its records into the plan.
+  void build_line(int line, const Coord* coords) {
+    Plan& p = *plan_;
+    if (line % kCheckpointLines == 0)
+      std::copy(p.sym.begin(), p.sym.end(), p.checkpoints.begin() + std::ptrdiff_t(line / kCheckpointLines) * w_);
+    const InterpCounters before = p.sym_n;
+    SymReader sr{line};
+    cache_line<false>(p.sym.data(), p.sym_n, coords, w_, nullptr, sr, nullptr, p.rec.data());
+    PlanLine& pl = p.lines[std::size_t(line)];
+    pl.delta = p.sym_n;
+    pl.delta -= before;
+    pl.exc_begin = std::uint32_t(p.exc.size());
+    std::int32_t oldest = line;
+    for (int x = 0; x < w_; ++x) {
+      const PixelRecord& r = p.rec[std::size_t(x)];
+      const int xi = coords[x].x >> f_, yi = coords[x].y >> f_;
+      const std::uint32_t x0 = std::uint32_t(std::clamp(xi, 0, w_ - 1)), x1 = std::uint32_t(std::clamp(xi + 1, 0, w_ - 1));
+      const std::uint32_t y0 = std::uint32_t(std::clamp(yi, 0, h_ - 1)), y1 = std::uint32_t(std::clamp(yi + 1, 0, h_ - 1));
+      const std::uint32_t w = std::uint32_t(w_);
+      const std::uint32_t canon[4] = {y0 * w + x0, y0 * w + x1, y1 * w + x0, y1 * w + x1};
+      bool plain = r.kind == std::uint8_t(PixelKind::exact) && r.held == kAll;
+      for (int c = 0; c < 4; ++c) {
+        if (!(r.held & bit(c))) continue;
+        oldest = std::min(oldest, r.corner[c].line);
+        plain = plain && r.corner[c].off == canon[c];
+      }
+      if (!plain) {
+        PlanException e{std::uint16_t(x), r.kind, r.held, r.target, {0, 0, 0, 0}};
+        for (int c = 0; c < 4; ++c)
+          if (r.held & bit(c)) e.off[c] = r.corner[c].off;
+        p.exc.push_back(e);
+      }
+    }
+    pl.exc_end = std::uint32_t(p.exc.size());
+    pl.min_origin = oldest;
+    if (line == h_ - 1) {
+      std::int32_t m = h_;
+      for (int l = h_ - 1; l >= 0; --l) {
+        m = std::min(m, p.lines[std::size_t(l)].min_origin);
+        p.lines[std::size_t(l)].suffix_min = m;
+      }
+      p.complete = true;
+      ++ps_.frames_built;
+    }
+  }
+
+  // A line made from the plan, every value from `base` (the current data: no pixel of the
+  // line uses an older read).
+  void replay_line(int line, const Coord* coords, std::uint8_t* out, const std::uint8_t* base, std::uint8_t* kinds) {
+    const Plan& p = *plan_;
+    const PlanLine& pl = p.lines[std::size_t(line)];
+    four_point_row(base, w_, h_, C, f_, coords, w_, out);
+    if (kinds) std::memset(kinds, std::uint8_t(PixelKind::exact), std::size_t(w_));
+    const int fmask = (1 << f_) - 1;
+    for (std::uint32_t i = pl.exc_begin; i < pl.exc_end; ++i) {
+      const PlanException& e = p.exc[i];
+      Word nb[4] = {0, 0, 0, 0};
+      for (int c = 0; c < 4; ++c)
+        if (e.held & bit(c)) nb[c] = load_pixel(base + std::size_t(e.off[c]) * C);
+      const Coord q = coords[e.x];
+      std::uint8_t* o = out + std::size_t(e.x) * C;
+      if (e.held == kAll) blend(nb[kA], nb[kB], nb[kC], nb[kD], q.x & fmask, q.y & fmask, f_, o);
+      else estimate(nb, e.held, e.target, q.x & fmask, q.y & fmask, o);
+      if (kinds) kinds[e.x] = e.kind;
+    }
+    n_ += pl.delta;
+    ++ps_.lines_replayed;
+  }
+
+  // The real machine's cache as it stands before line `line` of this frame: the symbolic
+  // slots from the checkpoint before it run on to the line, each value read from the data
+  // of its read's epoch.
+  void materialise(int line) {
+    Plan& p = *plan_;
+    line = std::clamp(line, 0, h_);
+    const int cp = std::min(line / kCheckpointLines, (h_ - 1) / kCheckpointLines);
+    std::copy(p.checkpoints.begin() + std::ptrdiff_t(cp) * w_, p.checkpoints.begin() + std::ptrdiff_t(cp + 1) * w_,
+              p.sym.begin());
+    InterpCounters scratch;
+    for (int l = cp * kCheckpointLines; l < line; ++l) {
+      SymReader sr{l};
+      cache_line<false>(p.sym.data(), scratch, coord_row(l), w_, nullptr, sr, nullptr);
+    }
+    for (int x = 0; x < w_; ++x) {
+      const SymSlot& s = p.sym[std::size_t(x)];
+      Slot& r = slot_[std::size_t(x)];
+      r.rowv = s.rowv;
+      r.pix = s.valid() ? load_pixel(epoch_data(s.pix.line) + std::size_t(s.pix.off) * C) : 0;
+    }
+    ++ps_.materialised;
+  }
+  const std::uint8_t* epoch_data(int read_line) const {
+    const Epoch* e = &epochs_.front();
+    for (const Epoch& x : epochs_)
+      if (x.start <= read_line) e = &x;
+    return e->snap >= 0 ? snaps_[std::size_t(e->snap)].data() : e->base;
+  }
+
   // four: pixel 0 waits for its own 4 reads, then 4 reads a pixel (or its slot, if longer);
   // cache1: pixel 0 waits for the 4 line-start loads, then one read a pixel, in its slot.
   LineTiming affine_timing(std::uint64_t pace, std::uint64_t pixels) const {
@@ -598,6 +954,22 @@ class Interpolator {
   bool steady_loop_ = true;
   std::vector<Slot> slot_;
   InterpCounters n_;
+
+  // The frame plan (cache1).
+  bool plan_on_ = true;
+  std::unique_ptr<Plan> plan_;
+  std::vector<Coord> coords_;  // the priming row and every line of the last frame
+  bool coords_full_ = false;   // coords_ holds a whole frame
+  Mode mode_ = Mode::general;
+  int line_no_ = -1;           // the next line of this frame
+  bool frame_rows_ok_ = false;  // every row of this frame so far was a whole row of a flat reader
+  bool frame_same_ = false;     // every row of this frame so far equals the last frame's
+  int general_until_ = 0;       // replayed frame: lines before this run the machine
+  std::vector<Epoch> epochs_;   // replayed frame: the data its reads came from, in order
+  std::vector<std::vector<std::uint8_t>> snaps_;
+  std::size_t snaps_used_ = 0;
+  bool new_epoch_pending_ = false;
+  PlanStats ps_;
 };
 
 }  // namespace lensvp::core

@@ -326,3 +326,145 @@ TEST(LineTiming, TwoRowCacheStallsWhereFetchesOutrunAClockAPixelAndNotWithMoreCl
   EXPECT_EQ(two.last_line().stalls, 0u);
   EXPECT_EQ(two.pacing(), 4);
 }
+
+// The frame plan (cache1) against the machine: the same output bytes, pixel kinds and every
+// counter, frame after frame, through a frame that builds the plan, frames made from it, bank
+// swaps mid-frame (torn frames: the cache still holds the old frame's pixels), two swaps in a
+// frame, a swap between the priming pass and line 0, data changed in place after
+// source_will_change, coordinates that change in the middle of a frame made from the plan,
+// and a new mapping that builds a new plan.
+namespace {
+
+void expect_same_counters(const InterpCounters& a, const InterpCounters& b, const std::string& where) {
+  EXPECT_EQ(a.output_pixels, b.output_pixels) << where;
+  EXPECT_EQ(a.framestore_reads, b.framestore_reads) << where;
+  EXPECT_EQ(a.blanking_reads, b.blanking_reads) << where;
+  EXPECT_EQ(a.priming_reads, b.priming_reads) << where;
+  EXPECT_EQ(a.cache_reads, b.cache_reads) << where;
+  EXPECT_EQ(a.cache_writes, b.cache_writes) << where;
+  EXPECT_EQ(a.scenario, b.scenario) << where;
+  EXPECT_EQ(a.three_point_by_scenario, b.three_point_by_scenario) << where;
+  EXPECT_EQ(a.three_point_pixels, b.three_point_pixels) << where;
+  EXPECT_EQ(a.degraded_pixels, b.degraded_pixels) << where;
+  EXPECT_EQ(a.cache_alias_errors, b.cache_alias_errors) << where;
+  EXPECT_EQ(a.lookahead_stalls, b.lookahead_stalls) << where;
+}
+
+std::vector<Coord> mapping(CorrectionConfig cfg) {
+  static const MagnificationLut lut;
+  return DistortionPipeline(make_pipeline_params(cfg), lut.table().data()).frame();
+}
+
+template <int C>
+void expect_plan_changes_nothing(CorrectionConfig cfg, InterpVariant v = InterpVariant::cache1) {
+  const int w = cfg.width, h = cfg.height;
+  const auto map1 = mapping(cfg);
+  CorrectionConfig other = cfg;
+  other.k = cfg.k * 0.5 + 0.1;
+  const auto map2 = mapping(other);
+  const cv::Mat a = test_pattern(w, h, C, 0), b = 255 - test_pattern(w, h, C, 7);
+  cv::Mat m = noise(w, h, C == 1 ? CV_8UC1 : CV_8UC3);  // changed in place in frame 5
+  MatReader<C> ra{&a}, rb{&b}, rm{&m};
+  Interpolator<C> plan(v, w, h, cfg.frac_bits), ref(v, w, h, cfg.frac_bits);
+  ref.set_plan(false);
+  std::vector<std::uint8_t> out[2], kinds[2];
+  for (int i = 0; i < 2; ++i) out[i].resize(std::size_t(w) * C), kinds[i].resize(std::size_t(w));
+  const int frames = 12;
+  for (int frame = 0; frame < frames; ++frame) {
+    // Which data and which coordinates each line reads (-1: the priming pass).
+    auto reader = [&](int y) -> MatReader<C>& {
+      switch (frame) {
+        case 3: return y < h / 3 ? ra : rb;                       // one swap
+        case 4: return y < 0 ? rb : y < 2 * h / 3 ? ra : rb;      // swaps before line 0 and at 2h/3
+        case 5: return rm;                                        // changed in place at h/2
+        case 10: return y < 1 ? ra : rb;                          // a swap at line 1 (new plan)
+        default: return ra;
+      }
+    };
+    auto coords = [&](int y) {
+      const bool second = frame >= 7 || (frame == 6 && y >= h / 2);
+      return (second ? map2 : map1).data() + std::size_t(std::max(y, 0)) * std::size_t(w);
+    };
+    if (frame == 5) m = noise(w, h, C == 1 ? CV_8UC1 : CV_8UC3);
+    for (auto* it : {&plan, &ref}) {
+      it->begin_frame();
+      it->prime(coords(-1), w, reader(-1));
+    }
+    for (int y = 0; y < h; ++y) {
+      if (frame == 5 && y == h / 2) {
+        plan.source_will_change(m.data);
+        cv::bitwise_not(m, m);
+      }
+      plan.scanline(coords(y), w, out[0].data(), reader(y), kinds[0].data());
+      ref.scanline(coords(y), w, out[1].data(), reader(y), kinds[1].data());
+      const std::string where = "frame " + std::to_string(frame) + " line " + std::to_string(y) + " k=" +
+                                std::to_string(cfg.k) + " C=" + std::to_string(C);
+      ASSERT_EQ(out[0], out[1]) << where;
+      ASSERT_EQ(kinds[0], kinds[1]) << where;
+      if (y % 61 == 0 || y == h - 1) expect_same_counters(plan.counters(), ref.counters(), where);
+    }
+  }
+  expect_same_counters(plan.counters(), ref.counters(), "end");
+  if (v == InterpVariant::cache1) {
+    const PlanStats& s = plan.plan_stats();
+    EXPECT_EQ(s.frames_built, 2u) << "frames 1 and 8, k=" << cfg.k << " C=" << C;
+    EXPECT_EQ(s.frames_replayed, 8u) << "frames 2..6 (6 leaves the plan mid-way) and 9..11";
+    EXPECT_GT(s.lines_replayed, std::uint64_t(5 * h));
+    EXPECT_GE(s.epochs, 5u);
+    EXPECT_GE(s.materialised, 5u);
+    EXPECT_GE(s.snapshots, 1u);
+  }
+}
+
+}  // namespace
+
+TEST(FramePlan, SameBitsKindsAndCountersAsTheMachine) {
+  for (double k : {0.0, 0.05, 0.3, 0.6, 0.95}) {
+    CorrectionConfig cfg;
+    cfg.k = k;
+    expect_plan_changes_nothing<1>(cfg);
+    cfg.width = 320;
+    cfg.height = 240;
+    expect_plan_changes_nothing<3>(cfg);
+  }
+}
+
+TEST(FramePlan, SameBitsOffCentreEdgeNormalisationAndOtherFractionBits) {
+  CorrectionConfig cfg;
+  cfg.k = 0.4;
+  cfg.centre_x = 250;
+  cfg.centre_y = 300;
+  cfg.norm = Normalisation::edge;
+  expect_plan_changes_nothing<3>(cfg);
+  cfg.frac_bits = 5;
+  expect_plan_changes_nothing<1>(cfg);
+  cfg = CorrectionConfig{};
+  cfg.width = 1280;
+  cfg.height = 720;
+  cfg.k = 0.3;
+  expect_plan_changes_nothing<1>(cfg);
+}
+
+TEST(FramePlan, VectorRowEqualsTheScalarFourPoint) {
+  // Every pixel of a strongly distorted frame, and coordinates past every edge of the image.
+  for (int c : {1, 3}) {
+    for (int f : {8, 3, 10}) {
+      CorrectionConfig cfg;
+      cfg.width = 200;
+      cfg.height = 150;
+      cfg.k = 0.9;
+      cfg.frac_bits = f;
+      std::vector<Coord> q = mapping(cfg);
+      cv::RNG rng(7);
+      for (int i = 0; i < 3000; ++i)
+        q.push_back({rng.uniform(-3 << f, (cfg.width + 3) << f), rng.uniform(-3 << f, (cfg.height + 3) << f)});
+      for (int i = 0; i < 64; ++i)
+        q.push_back({(cfg.width - 1 - i % 3) << f | (i & ((1 << f) - 1)), (cfg.height - 1 - i / 3 % 3) << f});
+      const cv::Mat img = noise(cfg.width, cfg.height, c == 1 ? CV_8UC1 : CV_8UC3);
+      std::vector<std::uint8_t> vec(q.size() * std::size_t(c)), ref(vec.size());
+      four_point_row(img.data, cfg.width, cfg.height, c, f, q.data(), int(q.size()), vec.data());
+      four_point_row_scalar(img.data, cfg.width, cfg.height, c, f, q.data(), int(q.size()), ref.data());
+      ASSERT_EQ(vec, ref) << "channels " << c << " F " << f;
+    }
+  }
+}
