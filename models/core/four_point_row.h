@@ -15,8 +15,10 @@
 
 namespace lensvp::core {
 
-void four_point_row(const std::uint8_t* frame, int width, int height, int channels, int frac_bits, const Coord* q,
-                    int n, std::uint8_t* out);
+// With `expect` given, also compares q[0..n) with it (the comparison rides on the loads the
+// blend needs) and returns whether they are equal; without, returns true.
+bool four_point_row(const std::uint8_t* frame, int width, int height, int channels, int frac_bits, const Coord* q,
+                    int n, std::uint8_t* out, const Coord* expect = nullptr);
 
 // The scalar code alone (the reference the vector code is tested against).
 void four_point_row_scalar(const std::uint8_t* frame, int width, int height, int channels, int frac_bits,

@@ -680,10 +680,15 @@ class Interpolator {
   // data of its read's epoch); so do all lines after a coordinate that differs.
   static constexpr int kCheckpointLines = 16;
   enum class Mode : std::uint8_t { general, build, replay };
+  // An exception's pixel is a weighted sum of the pixels it holds: the bilinear's integers
+  // are exact (no rounding before the last shift), and the planar estimate and the degraded
+  // copy are linear in the held corners, so the weights are fixed by xf, yf and which
+  // corners are held.  out = clamp((Σ weight·pixel + 2^(2F-1)) >> 2F, 0, 255), per channel.
   struct PlanException {
-    std::uint16_t x;
-    std::uint8_t kind, held, target;
-    std::uint32_t off[4];  // pixel index (y·W + x) of each held corner's read
+    std::uint32_t x;
+    std::uint32_t kind;
+    std::int32_t weight[4];
+    std::uint32_t off[4];  // pixel index (y·W + x) of each corner's read (weight 0: any pixel)
   };
   struct PlanLine {
     std::uint32_t exc_begin = 0, exc_end = 0;
@@ -786,14 +791,7 @@ class Interpolator {
       drop_frame_plan();
       return cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
     }
-    const bool same = same_row(line, coords);
     if (mode_ == Mode::replay) {
-      if (!same) {  // the plan no longer describes this frame
-        materialise(line);
-        mode_ = Mode::general;
-        ++ps_.lines_general;
-        return cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
-      }
       if (base != epochs_.back().base || new_epoch_pending_) {
         // New data from this line on: lines using values read before run the machine.
         new_epoch_pending_ = false;
@@ -805,12 +803,19 @@ class Interpolator {
           general_until_ = std::max(general_until_, until);
         }
       }
-      if (line < general_until_) {
+      if (line < general_until_) {  // the machine's cache is current
+        if (!same_row(line, coords)) mode_ = Mode::general;
         ++ps_.lines_general;
         return cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
       }
-      return replay_line(line, coords, out, base, kinds);
+      if (replay_line(line, coords, out, base, kinds)) return;
+      // The plan no longer describes this frame: the machine from here on.
+      same_row(line, coords);
+      materialise(line);
+      mode_ = Mode::general;
+      return cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
     }
+    const bool same = same_row(line, coords);
     if (!same && mode_ == Mode::build) mode_ = Mode::general;
     cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
     if (mode_ == Mode::build) build_line(line, coords);
@@ -824,6 +829,27 @@ class Interpolator {
     int l = from;
     while (l < h_ && lines[std::size_t(l)].suffix_min < from) ++l;
     return l;
+  }
+
+  PlanException exception_of(int x, const PixelRecord& r, const Coord& q) const {
+    const int one = 1 << f_, xf = q.x & (one - 1), yf = q.y & (one - 1);
+    const std::int32_t beta[4] = {(one - xf) * (one - yf), xf * (one - yf), (one - xf) * yf, xf * yf};
+    PlanException e{std::uint32_t(x), r.kind, {beta[0], beta[1], beta[2], beta[3]}, {0, 0, 0, 0}};
+    const unsigned missing = ~unsigned(r.held) & kAll;
+    if (missing && (missing & (missing - 1)) == 0) {
+      // planar_estimate: a corner = its two edge-neighbours - the opposite one.
+      const int m = __builtin_ctz(missing);
+      const int opposite = 3 - m, n1 = m ^ 1, n2 = m ^ 2;
+      e.weight[n1] += beta[m];
+      e.weight[n2] += beta[m];
+      e.weight[opposite] -= beta[m];
+      e.weight[m] = 0;
+    } else if (missing) {  // degraded: every missing corner is the pixel just read
+      for (int c = 0; c < 4; ++c)
+        if (missing & bit(c)) e.weight[r.target] += beta[c], e.weight[c] = 0;
+    }
+    for (int c = 0; c < 4; ++c) e.off[c] = r.corner[(r.held & bit(c)) ? c : r.target].off;
+    return e;
   }
 
   // The symbolic machine on line `line`; its records into the plan.
@@ -852,12 +878,7 @@ class Interpolator {
         oldest = std::min(oldest, r.corner[c].line);
         plain = plain && r.corner[c].off == canon[c];
       }
-      if (!plain) {
-        PlanException e{std::uint16_t(x), r.kind, r.held, r.target, {0, 0, 0, 0}};
-        for (int c = 0; c < 4; ++c)
-          if (r.held & bit(c)) e.off[c] = r.corner[c].off;
-        p.exc.push_back(e);
-      }
+      if (!plain) p.exc.push_back(exception_of(x, r, coords[x]));
     }
     pl.exc_end = std::uint32_t(p.exc.size());
     pl.min_origin = oldest;
@@ -873,26 +894,29 @@ class Interpolator {
   }
 
   // A line made from the plan, every value from `base` (the current data: no pixel of the
-  // line uses an older read).
-  void replay_line(int line, const Coord* coords, std::uint8_t* out, const std::uint8_t* base, std::uint8_t* kinds) {
+  // line uses an older read).  False if the line's coordinates are not the plan's (`out` is
+  // then to be made again).
+  bool replay_line(int line, const Coord* coords, std::uint8_t* out, const std::uint8_t* base, std::uint8_t* kinds) {
     const Plan& p = *plan_;
     const PlanLine& pl = p.lines[std::size_t(line)];
-    four_point_row(base, w_, h_, C, f_, coords, w_, out);
+    if (!four_point_row(base, w_, h_, C, f_, coords, w_, out, coord_row(line))) return false;
     if (kinds) std::memset(kinds, std::uint8_t(PixelKind::exact), std::size_t(w_));
-    const int fmask = (1 << f_) - 1;
+    const int half = 1 << (2 * f_ - 1), shift = 2 * f_;
     for (std::uint32_t i = pl.exc_begin; i < pl.exc_end; ++i) {
       const PlanException& e = p.exc[i];
-      Word nb[4] = {0, 0, 0, 0};
-      for (int c = 0; c < 4; ++c)
-        if (e.held & bit(c)) nb[c] = load_pixel(base + std::size_t(e.off[c]) * C);
-      const Coord q = coords[e.x];
+      const std::uint8_t* px[4];
+      for (int c = 0; c < 4; ++c) px[c] = base + std::size_t(e.off[c]) * C;
       std::uint8_t* o = out + std::size_t(e.x) * C;
-      if (e.held == kAll) blend(nb[kA], nb[kB], nb[kC], nb[kD], q.x & fmask, q.y & fmask, f_, o);
-      else estimate(nb, e.held, e.target, q.x & fmask, q.y & fmask, o);
-      if (kinds) kinds[e.x] = e.kind;
+      for (int ch = 0; ch < C; ++ch) {
+        const int v = e.weight[0] * px[0][ch] + e.weight[1] * px[1][ch] + e.weight[2] * px[2][ch] +
+                      e.weight[3] * px[3][ch];
+        o[ch] = std::uint8_t(std::clamp((v + half) >> shift, 0, 255));
+      }
+      if (kinds) kinds[e.x] = std::uint8_t(e.kind);
     }
     n_ += pl.delta;
     ++ps_.lines_replayed;
+    return true;
   }
 
   // The real machine's cache as it stands before line `line` of this frame: the symbolic
