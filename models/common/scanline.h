@@ -29,6 +29,11 @@ struct ScanlineExt : tlm::tlm_extension<ScanlineExt> {
   // Decoupled from the display: a row past the next vsync, which the hardware never makes; sent
   // only so that the unit knows the work the frame would have taken (its required clock).
   bool dropped = false;
+  // The coordinates' frame (the distortion unit's copy of the latched mapping's): row r of it
+  // at coord_frame + r·width coordinates.  Rows with the same nonzero `mapping` come from the
+  // same, unchanged frame (a new mapping gets a new id).  0: not given.
+  const void* coord_frame = nullptr;
+  std::uint64_t mapping = 0;
   int source_frame = -1;      // input frame the pixels came from (-1: nothing decoded yet)
   bool mixed_source = false;  // rows of more than one input frame were read (a tear)
 

@@ -216,6 +216,14 @@ class Interpolator {
   // last frame's is made from the plan built on that frame (gather + blend); off, every frame
   // runs through the machine.  Same bits, kinds and counters either way (tested).
   void set_plan(bool on) { plan_on_ = on; }
+  // The caller keeps the frame's coordinates at `frame` (row r at frame + r·W, the priming
+  // pass row 0), unchanged while `id` is the same, and passes every row by its place there:
+  // the plan then keeps no copy of the coordinates and knows a row by its place and the id
+  // instead of comparing it.  Given before prime; id 0: not given (rows are compared).
+  void set_coordinate_frame(const Coord* frame, std::uint64_t id) {
+    ext_frame_ = id ? frame : nullptr;
+    ext_id_ = id;
+  }
   const PlanStats& plan_stats() const { return ps_; }
   // The plan's contract: while a frame is made from the plan, the pixels behind a reader it
   // has used in this frame (its row 0 at `base`) must not change, except after this call
@@ -721,10 +729,19 @@ class Interpolator {
       return nullptr;
     return base;
   }
-  Coord* coord_row(int line) { return coords_.data() + std::size_t(line + 1) * std::size_t(w_); }
+  const Coord* coord_row(int line) const {
+    if (plan_ext_) return ext_frame_ + std::size_t(std::max(line, 0)) * std::size_t(w_);
+    return coords_.data() + std::size_t(line + 1) * std::size_t(w_);
+  }
   // Compares a row with the last frame's (copying it there when it differs).
   bool same_row(int line, const Coord* coords) {
-    Coord* mine = coord_row(line);
+    if (plan_ext_) {  // by place and id
+      if (frame_same_ && coords == coord_row(line)) return true;
+      frame_same_ = false;
+      if (plan_) plan_->complete = false;
+      return false;
+    }
+    Coord* mine = coords_.data() + std::size_t(line + 1) * std::size_t(w_);
     if (frame_same_ && std::memcmp(mine, coords, std::size_t(w_) * sizeof(Coord)) == 0) return true;
     frame_same_ = false;
     if (plan_) plan_->complete = false;
@@ -751,7 +768,13 @@ class Interpolator {
       mode_ = Mode::general;
       return cache_line<true>(slot_.data(), n_, coords, n, nullptr, read, nullptr);
     }
-    if (coords_.size() != std::size_t(h_ + 1) * std::size_t(w_)) coords_.assign(std::size_t(h_ + 1) * std::size_t(w_), {});
+    const bool ext = ext_frame_ != nullptr;
+    if (ext != plan_ext_ || (ext && ext_id_ != last_ext_id_)) coords_full_ = false;  // other coordinates
+    plan_ext_ = ext;
+    last_ext_id_ = ext_id_;
+    if (ext) std::vector<Coord>().swap(coords_);
+    else if (coords_.size() != std::size_t(h_ + 1) * std::size_t(w_))
+      coords_.assign(std::size_t(h_ + 1) * std::size_t(w_), {});
     frame_rows_ok_ = true;
     frame_same_ = coords_full_;
     const bool same = same_row(-1, coords);
@@ -899,7 +922,9 @@ class Interpolator {
   bool replay_line(int line, const Coord* coords, std::uint8_t* out, const std::uint8_t* base, std::uint8_t* kinds) {
     const Plan& p = *plan_;
     const PlanLine& pl = p.lines[std::size_t(line)];
-    if (!four_point_row(base, w_, h_, C, f_, coords, w_, out, coord_row(line))) return false;
+    if (plan_ext_ ? !same_row(line, coords) : !four_point_row(base, w_, h_, C, f_, coords, w_, out, coord_row(line)))
+      return false;
+    if (plan_ext_) four_point_row(base, w_, h_, C, f_, coords, w_, out);
     if (kinds) std::memset(kinds, std::uint8_t(PixelKind::exact), std::size_t(w_));
     const int half = 1 << (2 * f_ - 1), shift = 2 * f_;
     for (std::uint32_t i = pl.exc_begin; i < pl.exc_end; ++i) {
@@ -982,7 +1007,10 @@ class Interpolator {
   // The frame plan (cache1).
   bool plan_on_ = true;
   std::unique_ptr<Plan> plan_;
-  std::vector<Coord> coords_;  // the priming row and every line of the last frame
+  std::vector<Coord> coords_;  // the priming row and every line of the last frame (unless given)
+  const Coord* ext_frame_ = nullptr;  // the caller's frame of coordinates (set_coordinate_frame)
+  std::uint64_t ext_id_ = 0, last_ext_id_ = 0;
+  bool plan_ext_ = false;  // the plan's coordinates are the caller's frame
   bool coords_full_ = false;   // coords_ holds a whole frame
   Mode mode_ = Mode::general;
   int line_no_ = -1;           // the next line of this frame

@@ -60,12 +60,37 @@ std::optional<core::PipelineParams> DistortionUnit::latch_config() {
   return good_;
 }
 
-sc_time DistortionUnit::send(std::vector<core::Coord>& coords, ScanlineExt& ext, const sc_time& limit) {
+namespace {
+bool same_params(const core::PipelineParams& a, const core::PipelineParams& b) {
+  return a.width == b.width && a.height == b.height && a.cx2 == b.cx2 && a.cy2 == b.cy2 && a.k_q16 == b.k_q16 &&
+         a.norm == b.norm && a.norm_shift == b.norm_shift && a.frac_bits == b.frac_bits;
+}
+}  // namespace
+
+void DistortionUnit::key_mapping(const core::PipelineParams& p) {
+  if (mapping_id_ && same_params(p, mapping_params_) && lut_latch_ == mapping_lut_) return;
+  mapping_params_ = p;
+  mapping_lut_ = lut_latch_;
+  mapping_.resize(std::size_t(p.width) * std::size_t(p.height));
+  mapping_made_.assign(std::size_t(p.height), false);
+  ++mapping_id_;
+}
+
+core::Coord* DistortionUnit::mapping_row(const core::DistortionPipeline& pipe, int y) {
+  core::Coord* row = mapping_.data() + std::size_t(y) * std::size_t(store_.width());
+  if (!mapping_made_[std::size_t(y)]) {
+    pipe.scanline(y, row);
+    mapping_made_[std::size_t(y)] = true;
+  }
+  return row;
+}
+
+sc_time DistortionUnit::send(core::Coord* coords, ScanlineExt& ext, const sc_time& limit) {
   tlm::tlm_generic_payload gp;
   gp.set_command(tlm::TLM_WRITE_COMMAND);
   gp.set_address(std::uint64_t(ext.row < 0 ? 0 : ext.row));
-  gp.set_data_ptr(reinterpret_cast<unsigned char*>(coords.data()));
-  gp.set_data_length(unsigned(coords.size() * sizeof(core::Coord)));
+  gp.set_data_ptr(reinterpret_cast<unsigned char*>(coords));
+  gp.set_data_length(unsigned(std::size_t(store_.width()) * sizeof(core::Coord)));
   gp.set_streaming_width(gp.get_data_length());
   gp.set_extension(&ext);
   const sc_time now = sc_core::sc_time_stamp();
@@ -89,7 +114,7 @@ void DistortionUnit::sync_to(const sc_time& t) {
 void DistortionUnit::scan() {
   const VgaTiming& vga = dac_.timing();
   const int w = store_.width(), h = store_.height();
-  std::vector<core::Coord> coords(static_cast<std::size_t>(w));
+  idle_line_.assign(std::size_t(w), core::Coord{0, 0});
   for (int f = 0; f < frames_; ++f) {
     qk_.set(vga.frame_start(f) > sc_core::sc_time_stamp() ? vga.frame_start(f) - sc_core::sc_time_stamp()
                                                             : sc_core::SC_ZERO_TIME);
@@ -98,34 +123,38 @@ void DistortionUnit::scan() {
     regs_.set_banks(store_.write_bank() < 0 ? 1 - bank : store_.write_bank(), bank);
     const std::optional<core::PipelineParams> p = latch_config();
     std::optional<core::DistortionPipeline> pipe;
-    if (p) pipe.emplace(*p, lut_latch_.data());
+    if (p) {
+      pipe.emplace(*p, lut_latch_.data());
+      key_mapping(*p);
+    }
 
     ScanlineExt ext;
     ext.frame = f;
+    ext.coord_frame = p ? mapping_.data() : nullptr;
+    ext.mapping = p ? mapping_id_ : 0;
     ext.bank = p ? bank : -1;  // -1: disabled, the interpolator sends black
     sc_time next = vga.line_start(f, 0) - vga.line_period() * 2.0;  // decoupled: when the unit is free
     // Decoupled, this process never runs past the next vsync, whatever the unit's lag.
     const sc_time next_vsync = vga.frame_start(f + 1);
     if (pipe) {  // priming: the first row once more, in the vertical blanking
-      pipe->scanline(0, coords.data());
       ext.row = -1;
       ext.start = next;
-      next = send(coords, ext, next_vsync);
+      next = send(mapping_row(*pipe, 0), ext, next_vsync);
     }
     for (int y = 0; y < h; ++y) {
       // Decoupled, the next vsync resets the path: rows not started by then are never made
       // (the interpolator is told their coordinates, for the work the frame needed).
       if (decoupled_ && next >= next_vsync) {
         if (!pipe) break;
-        pipe->scanline(y, coords.data());
         ext.row = y;
         ext.start = next;
         ext.dropped = true;
-        send(coords, ext, next_vsync);
+        send(mapping_row(*pipe, y), ext, next_vsync);
         continue;
       }
+      core::Coord* coords = idle_line_.data();  // disabled: no coordinates (the unit sends black)
       if (pipe) {
-        pipe->scanline(y, coords.data());
+        coords = mapping_row(*pipe, y);
         lut_.account(0, std::uint64_t(w), 0);  // entry idx on port A
         lut_.account(1, std::uint64_t(w), 0);  // entry idx+1 (or idx-1) on port B
       }

@@ -55,7 +55,13 @@ class DistortionUnit : public sc_core::sc_module {
   std::optional<core::PipelineParams> latch_config();
   // Sends a line at ext.start; returns when the interpolator can take the next one.  This
   // process's local time goes no further than `limit`.
-  sc_core::sc_time send(std::vector<core::Coord>& coords, ScanlineExt& ext, const sc_core::sc_time& limit);
+  sc_core::sc_time send(core::Coord* coords, ScanlineExt& ext, const sc_core::sc_time& limit);
+  // Row y of the latched mapping's coordinates, computed once per mapping (the same
+  // registers and LUT give the same coordinates: a frame of them is kept, rows made on first use).
+  core::Coord* mapping_row(const core::DistortionPipeline& pipe, int y);
+  // Keeps the frame of coordinates if the latched registers and LUT are those it was made
+  // with; else starts a new one (a new mapping id).
+  void key_mapping(const core::PipelineParams& p);
   // Simulated time catches up with t (if behind): what other processes wrote by t is visible.
   void sync_to(const sc_core::sc_time& t);
 
@@ -67,6 +73,13 @@ class DistortionUnit : public sc_core::sc_module {
   int frames_;
   tlm_utils::tlm_quantumkeeper qk_;
   std::vector<std::uint16_t> lut_latch_;
+  // The latched mapping's coordinates: W·H, row y valid once made; keyed on the registers and LUT.
+  std::vector<core::Coord> mapping_;
+  std::vector<bool> mapping_made_;
+  core::PipelineParams mapping_params_;
+  std::vector<std::uint16_t> mapping_lut_;
+  std::uint64_t mapping_id_ = 0;
+  std::vector<core::Coord> idle_line_;
   std::optional<core::PipelineParams> good_;
   bool decoupled_ = false;
   int frames_run_ = 0;

@@ -108,6 +108,7 @@ void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& del
   const sc_time now = sc_core::sc_time_stamp();
   const sc_time end = b.port.reserve(who, now + delay, pixels, &waited);  // end >= now + delay
   if (gp.is_write()) {
+    if (before_write) before_write(bank);
     std::memcpy(b.data.data() + off, gp.get_data_ptr(), len);
     b.pixels_written += pixels;
     // Rows written carry the input frame being written (tearing is judged from them).
@@ -148,8 +149,12 @@ unsigned FrameStore::transport_dbg(tlm::tlm_generic_payload& gp) {
   if (gp.get_command() == tlm::TLM_IGNORE_COMMAND || !locate(gp.get_address(), bank, off)) return 0;
   const unsigned n = unsigned(std::min<std::uint64_t>(gp.get_data_length(), banks_[0].data.size() - off));
   std::uint8_t* mem = banks_[std::size_t(bank)].data.data() + off;
-  if (gp.is_write()) std::memcpy(mem, gp.get_data_ptr(), n);
-  else std::memcpy(gp.get_data_ptr(), mem, n);
+  if (gp.is_write()) {
+    if (before_write && n) before_write(bank);
+    std::memcpy(mem, gp.get_data_ptr(), n);
+  } else {
+    std::memcpy(gp.get_data_ptr(), mem, n);
+  }
   return n;
 }
 

@@ -126,6 +126,10 @@ class FrameStore : public sc_core::sc_module {
   // Run traces: every booked burst on a bank's port (see SramPort::on_burst).
   void set_burst_probe(std::function<void(int bank, const SramPort::Burst&)> probe);
   std::uint64_t swaps() const { return swaps_; }
+  // Called with the bank before any write into it (a bus burst or a debug write): a DMI reader
+  // that still needs values it read from that bank (the interpolator's frame plan) copies them
+  // first.  Unset, it costs one test a write.
+  std::function<void(int bank)> before_write;
 
  private:
   struct Bank {

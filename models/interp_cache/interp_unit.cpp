@@ -27,6 +27,10 @@ InterpolationUnit::InterpolationUnit(sc_core::sc_module_name name, Clock core_cl
   frame_read.register_invalidate_direct_mem_ptr(this, &InterpolationUnit::invalidate_dmi);
   demand_.width = store.width();
   set_variant(variant);
+  // A bank about to be written may still hold values the plan reads later in this frame.
+  store.before_write = [this](int bank) {
+    if (dmi_[bank]) interp_->source_will_change(dmi_[bank]);
+  };
 }
 
 void InterpolationUnit::make_rams(const BramDevice& device) {
@@ -189,6 +193,7 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
       demand_.clear();
       demand_.prime_start_ps = ps(ext->start - vga_.frame_start(ext->frame));
       interp_->begin_frame();
+      interp_->set_coordinate_frame(static_cast<const core::Coord*>(ext->coord_frame), ext->mapping);
       interp_->prime(coords, w, reader);
       start = free_at_ = earliest;
     } else {

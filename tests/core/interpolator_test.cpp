@@ -355,8 +355,10 @@ std::vector<Coord> mapping(CorrectionConfig cfg) {
   return DistortionPipeline(make_pipeline_params(cfg), lut.table().data()).frame();
 }
 
+// frame_given: the caller gives the plan its frame of coordinates by place and id
+// (set_coordinate_frame) instead of having the rows compared.
 template <int C>
-void expect_plan_changes_nothing(CorrectionConfig cfg, InterpVariant v = InterpVariant::cache1) {
+void expect_plan_changes_nothing(CorrectionConfig cfg, bool frame_given = false, InterpVariant v = InterpVariant::cache1) {
   const int w = cfg.width, h = cfg.height;
   const auto map1 = mapping(cfg);
   CorrectionConfig other = cfg;
@@ -386,6 +388,7 @@ void expect_plan_changes_nothing(CorrectionConfig cfg, InterpVariant v = InterpV
       return (second ? map2 : map1).data() + std::size_t(std::max(y, 0)) * std::size_t(w);
     };
     if (frame == 5) m = noise(w, h, C == 1 ? CV_8UC1 : CV_8UC3);
+    if (frame_given) plan.set_coordinate_frame(frame >= 7 ? map2.data() : map1.data(), frame >= 7 ? 2 : 1);
     for (auto* it : {&plan, &ref}) {
       it->begin_frame();
       it->prime(coords(-1), w, reader(-1));
@@ -426,6 +429,17 @@ TEST(FramePlan, SameBitsKindsAndCountersAsTheMachine) {
     cfg.width = 320;
     cfg.height = 240;
     expect_plan_changes_nothing<3>(cfg);
+  }
+}
+
+TEST(FramePlan, SameBitsWithTheCoordinateFrameGivenByPlace) {
+  for (double k : {0.05, 0.6}) {
+    CorrectionConfig cfg;
+    cfg.k = k;
+    expect_plan_changes_nothing<1>(cfg, true);
+    cfg.width = 320;
+    cfg.height = 240;
+    expect_plan_changes_nothing<3>(cfg, true);
   }
 }
 
