@@ -106,7 +106,7 @@ struct PlanStats {
   std::uint64_t lines_replayed = 0;   // lines made from the plan (gather + blend)
   std::uint64_t lines_general = 0;    // lines of replayed frames run through the machine
   std::uint64_t materialised = 0;     // times the machine's cache was rebuilt from the plan
-  std::uint64_t snapshots = 0;        // frame buffers copied before they changed
+  std::uint64_t captures = 0;         // caches valued before data they came from changed
   std::uint64_t epochs = 0;           // frame-buffer changes met in replayed frames
 };
 
@@ -225,23 +225,33 @@ class Interpolator {
     ext_id_ = id;
   }
   const PlanStats& plan_stats() const { return ps_; }
+  // Frees the plan and its coordinates (a run that ends; the next frames build them again).
+  void release_plan() {
+    plan_.reset();
+    std::vector<Coord>().swap(coords_);
+    std::vector<Word>().swap(captured_);
+    std::vector<std::int32_t>().swap(captured_rowv_);
+    coords_full_ = false;
+    begin_frame();
+  }
   // The plan's contract: while a frame is made from the plan, the pixels behind a reader it
   // has used in this frame (its row 0 at `base`) must not change, except after this call
-  // (a frame buffer about to be written: the plan copies what it may still need, and takes
-  // the data from the next line on as new).  A reader whose base differs from the last
+  // (a frame buffer about to be written: the plan values the cache while the data is intact,
+  // and takes the data from the next line on as new).  A reader whose base differs from the last
   // line's is new data (a bank swap); the old one must then still be readable as it was.
   void source_will_change(const std::uint8_t* base) {
     if (mode_ != Mode::replay) return;  // the machine holds its own values
-    for (auto& e : epochs_)
-      if (e.base == base && e.snap < 0) {
-        if (snaps_used_ == snaps_.size()) snaps_.emplace_back();
-        auto& s = snaps_[snaps_used_];
-        s.assign(base, base + std::size_t(w_) * std::size_t(h_) * C);
-        e.snap = int(snaps_used_++);
-        ++ps_.snapshots;
-      }
+    // Values read from it since the last capture may still be needed: the cache as it
+    // stands before the next line is valued now (W words, not a copy of the frame).
+    bool needed = false;
+    for (std::size_t i = 0; i < epochs_.size(); ++i) {
+      const int end = i + 1 < epochs_.size() ? epochs_[i + 1].start : line_no_;
+      needed = needed || (epochs_[i].base == base && end > capture_line_);
+    }
+    if (needed) capture(line_no_);
     if (!epochs_.empty() && epochs_.back().base == base) new_epoch_pending_ = true;
   }
+
 
  private:
   // The hot loops are compiled once more for the default 8 fraction bits (shifts by a
@@ -717,7 +727,6 @@ class Interpolator {
   struct Epoch {
     int start;  // first line read from it (-1: the priming pass)
     const std::uint8_t* base;
-    int snap;  // its copy in snaps_, or -1 (the data is still at base)
   };
 
   // Row 0 of a reader whose rows are contiguous and W·C bytes apart, else null (no plan).
@@ -760,7 +769,7 @@ class Interpolator {
     const std::uint8_t* base = plan_on_ && n == w_ ? flat_base(read) : nullptr;
     line_no_ = 0;
     epochs_.clear();
-    snaps_used_ = 0;
+    capture_line_ = kNoCapture;
     new_epoch_pending_ = false;
     general_until_ = 0;
     if (!base) {
@@ -780,7 +789,7 @@ class Interpolator {
     const bool same = same_row(-1, coords);
     if (same && plan_ && plan_->complete) {
       mode_ = Mode::replay;
-      epochs_.push_back({-1, base, -1});
+      epochs_.push_back({-1, base});
       n_ += plan_->prime.delta;
       ++ps_.frames_replayed;
       return;
@@ -818,7 +827,7 @@ class Interpolator {
       if (base != epochs_.back().base || new_epoch_pending_) {
         // New data from this line on: lines using values read before run the machine.
         new_epoch_pending_ = false;
-        epochs_.push_back({line, base, -1});
+        epochs_.push_back({line, base});
         ++ps_.epochs;
         const int until = stale_until(line);
         if (until > line) {
@@ -944,33 +953,61 @@ class Interpolator {
     return true;
   }
 
-  // The real machine's cache as it stands before line `line` of this frame: the symbolic
-  // slots from the checkpoint before it run on to the line, each value read from the data
-  // of its read's epoch.
-  void materialise(int line) {
+  // The symbolic cache as it stands before line `line` of this frame, into plan_->sym: from
+  // the capture if there is one (a value captured, not read), else from the checkpoint before
+  // the line, run on to the line.
+  void symbolic_slots(int line) {
     Plan& p = *plan_;
     line = std::clamp(line, 0, h_);
-    const int cp = std::min(line / kCheckpointLines, (h_ - 1) / kCheckpointLines);
-    std::copy(p.checkpoints.begin() + std::ptrdiff_t(cp) * w_, p.checkpoints.begin() + std::ptrdiff_t(cp + 1) * w_,
-              p.sym.begin());
+    int from;
+    if (capture_line_ != kNoCapture && capture_line_ <= line) {
+      for (int x = 0; x < w_; ++x)
+        p.sym[std::size_t(x)] = {PixelSource{std::uint32_t(x), kCapturedLine}, captured_rowv_[std::size_t(x)]};
+      from = capture_line_;
+    } else {
+      const int cp = std::min(line / kCheckpointLines, (h_ - 1) / kCheckpointLines);
+      std::copy(p.checkpoints.begin() + std::ptrdiff_t(cp) * w_, p.checkpoints.begin() + std::ptrdiff_t(cp + 1) * w_,
+                p.sym.begin());
+      from = cp * kCheckpointLines;
+    }
     InterpCounters scratch;
-    for (int l = cp * kCheckpointLines; l < line; ++l) {
+    for (int l = from; l < line; ++l) {
       SymReader sr{l};
       cache_line<false>(p.sym.data(), scratch, coord_row(l), w_, nullptr, sr, nullptr);
     }
+  }
+  // A symbolic value's pixel: captured, or read from the data of its read's epoch.
+  Word value_of(const PixelSource& src) const {
+    if (src.line == kCapturedLine) return captured_[src.off];
+    const Epoch* e = &epochs_.front();
+    for (const Epoch& x : epochs_)
+      if (x.start <= src.line) e = &x;
+    return load_pixel(e->base + std::size_t(src.off) * C);
+  }
+  // The real machine's cache as it stands before line `line` of this frame.
+  void materialise(int line) {
+    symbolic_slots(line);
     for (int x = 0; x < w_; ++x) {
-      const SymSlot& s = p.sym[std::size_t(x)];
+      const SymSlot& s = plan_->sym[std::size_t(x)];
       Slot& r = slot_[std::size_t(x)];
       r.rowv = s.rowv;
-      r.pix = s.valid() ? load_pixel(epoch_data(s.pix.line) + std::size_t(s.pix.off) * C) : 0;
+      r.pix = s.valid() ? value_of(s.pix) : 0;
     }
     ++ps_.materialised;
   }
-  const std::uint8_t* epoch_data(int read_line) const {
-    const Epoch* e = &epochs_.front();
-    for (const Epoch& x : epochs_)
-      if (x.start <= read_line) e = &x;
-    return e->snap >= 0 ? snaps_[std::size_t(e->snap)].data() : e->base;
+  // The cache before line `line` valued while the data it came from is intact.
+  void capture(int line) {
+    symbolic_slots(line);
+    std::vector<Word> values(static_cast<std::size_t>(w_));
+    captured_rowv_.resize(std::size_t(w_));
+    for (int x = 0; x < w_; ++x) {
+      const SymSlot& s = plan_->sym[std::size_t(x)];
+      values[std::size_t(x)] = s.valid() ? value_of(s.pix) : 0;
+      captured_rowv_[std::size_t(x)] = s.rowv;
+    }
+    captured_.swap(values);
+    capture_line_ = std::clamp(line, 0, h_);
+    ++ps_.captures;
   }
 
   // four: pixel 0 waits for its own 4 reads, then 4 reads a pixel (or its slot, if longer);
@@ -1018,8 +1055,10 @@ class Interpolator {
   bool frame_same_ = false;     // every row of this frame so far equals the last frame's
   int general_until_ = 0;       // replayed frame: lines before this run the machine
   std::vector<Epoch> epochs_;   // replayed frame: the data its reads came from, in order
-  std::vector<std::vector<std::uint8_t>> snaps_;
-  std::size_t snaps_used_ = 0;
+  static constexpr int kNoCapture = -1000, kCapturedLine = -2;
+  int capture_line_ = kNoCapture;  // replayed frame: the cache before this line is in captured_
+  std::vector<Word> captured_;
+  std::vector<std::int32_t> captured_rowv_;
   bool new_epoch_pending_ = false;
   PlanStats ps_;
 };

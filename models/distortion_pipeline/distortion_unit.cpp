@@ -68,12 +68,16 @@ bool same_params(const core::PipelineParams& a, const core::PipelineParams& b) {
 }  // namespace
 
 void DistortionUnit::key_mapping(const core::PipelineParams& p) {
-  if (mapping_id_ && same_params(p, mapping_params_) && lut_latch_ == mapping_lut_) return;
+  if (!mapping_.empty() && same_params(p, mapping_params_) && lut_latch_ == mapping_lut_) return;
   mapping_params_ = p;
   mapping_lut_ = lut_latch_;
   mapping_.resize(std::size_t(p.width) * std::size_t(p.height));
   mapping_made_.assign(std::size_t(p.height), false);
   ++mapping_id_;
+}
+
+void DistortionUnit::end_of_simulation() {
+  std::vector<core::Coord>().swap(mapping_);  // (a new mapping id if the run goes on)
 }
 
 core::Coord* DistortionUnit::mapping_row(const core::DistortionPipeline& pipe, int y) {

@@ -50,6 +50,7 @@ class DistortionUnit : public sc_core::sc_module {
 
  private:
   void scan();
+  void end_of_simulation() override;
   // Latches registers + LUT; returns the parameters to run with (the previous good ones if
   // the new configuration is refused), or nothing while disabled.
   std::optional<core::PipelineParams> latch_config();

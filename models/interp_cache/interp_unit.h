@@ -86,6 +86,7 @@ class InterpolationUnit : public sc_core::sc_module {
   };
 
   void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
+  void end_of_simulation() override { interp_->release_plan(); }  // (the plan is speed, not state)
   const std::uint8_t* bank_ptr(int bank);
   void invalidate_dmi(sc_dt::uint64 start, sc_dt::uint64 end);
   sc_core::sc_time book_reads(int bank, sc_core::sc_time start, std::uint64_t cycles);

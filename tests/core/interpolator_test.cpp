@@ -379,6 +379,7 @@ void expect_plan_changes_nothing(CorrectionConfig cfg, bool frame_given = false,
         case 3: return y < h / 3 ? ra : rb;                       // one swap
         case 4: return y < 0 ? rb : y < 2 * h / 3 ? ra : rb;      // swaps before line 0 and at 2h/3
         case 5: return rm;                                        // changed in place at h/2
+        case 6: return y < h / 4 ? rm : rb;  // a swap, the old bank rewritten at h/3, new coordinates at h/2
         case 10: return y < 1 ? ra : rb;                          // a swap at line 1 (new plan)
         default: return ra;
       }
@@ -387,14 +388,14 @@ void expect_plan_changes_nothing(CorrectionConfig cfg, bool frame_given = false,
       const bool second = frame >= 7 || (frame == 6 && y >= h / 2);
       return (second ? map2 : map1).data() + std::size_t(std::max(y, 0)) * std::size_t(w);
     };
-    if (frame == 5) m = noise(w, h, C == 1 ? CV_8UC1 : CV_8UC3);
+    if (frame == 5 || frame == 6) m = noise(w, h, C == 1 ? CV_8UC1 : CV_8UC3);
     if (frame_given) plan.set_coordinate_frame(frame >= 7 ? map2.data() : map1.data(), frame >= 7 ? 2 : 1);
     for (auto* it : {&plan, &ref}) {
       it->begin_frame();
       it->prime(coords(-1), w, reader(-1));
     }
     for (int y = 0; y < h; ++y) {
-      if (frame == 5 && y == h / 2) {
+      if ((frame == 5 && y == h / 2) || (frame == 6 && y == h / 3)) {
         plan.source_will_change(m.data);
         cv::bitwise_not(m, m);
       }
@@ -415,7 +416,7 @@ void expect_plan_changes_nothing(CorrectionConfig cfg, bool frame_given = false,
     EXPECT_GT(s.lines_replayed, std::uint64_t(5 * h));
     EXPECT_GE(s.epochs, 5u);
     EXPECT_GE(s.materialised, 5u);
-    EXPECT_GE(s.snapshots, 1u);
+    EXPECT_GE(s.captures, 2u);
   }
 }
 
