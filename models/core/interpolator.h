@@ -182,6 +182,7 @@ class Interpolator {
     if (la_) {
       la_ = std::make_unique<LookaheadInterpolator<C>>(w_, h_, f_);
       la_->set_pacing(int(pace_));
+      la_->set_plan(plan_on_);
     }
   }
   // Clocks of the last scanline (or priming pass): lead before pixel 0, total, stalls, and
@@ -215,7 +216,10 @@ class Interpolator {
   // cache1's frame plan (README.md, "The frame plan"): on, a frame whose coordinates are the
   // last frame's is made from the plan built on that frame (gather + blend); off, every frame
   // runs through the machine.  Same bits, kinds and counters either way (tested).
-  void set_plan(bool on) { plan_on_ = on; }
+  void set_plan(bool on) {
+    plan_on_ = on;
+    if (la_) la_->set_plan(on);
+  }
   // The caller keeps the frame's coordinates at `frame` (row r at frame + r·W, the priming
   // pass row 0), unchanged while `id` is the same, and passes every row by its place there:
   // the plan then keeps no copy of the coordinates and knows a row by its place and the id
@@ -240,6 +244,7 @@ class Interpolator {
   // and takes the data from the next line on as new).  A reader whose base differs from the last
   // line's is new data (a bank swap); the old one must then still be readable as it was.
   void source_will_change(const std::uint8_t* base) {
+    if (la_) return la_->source_will_change(base);
     if (mode_ != Mode::replay) return;  // the machine holds its own values
     // Values read from it since the last capture may still be needed: the cache as it
     // stands before the next line is valued now (W words, not a copy of the frame).

@@ -27,9 +27,12 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "bilinear.h"
+#include "four_point_row.h"
 #include "mapping.h"
 
 namespace lensvp::core {
@@ -73,10 +76,12 @@ class LookaheadInterpolator {
   // been): the line is run and scheduled, its counters are not kept.
   template <class Reader>
   LineTiming timing_of(const Coord* coords, int n, Reader& read) {
+    leave_plan(line_no_);  // (a dropped line: the rest of the frame runs the machine)
+    frame_rows_ok_ = false;
     const Stats st = st_;
     const std::uint64_t fetched = fetched_;
     discard_.resize(std::size_t(std::max(n, 0)) * C);
-    run<false>(coords, n, discard_.data(), read);
+    run<false>(slots_.data(), coords, n, discard_.data(), read);
     schedule(n);
     st_ = st;
     fetched_ = fetched;
@@ -85,6 +90,7 @@ class LookaheadInterpolator {
 
   // The last line's timing at another pacing (its fetch list replayed; nothing else changes).
   LineTiming timing_at(int clocks_per_pixel, int n) {
+    if (need_line_ >= 0) rebuild_need(need_line_);
     scratch_.resize(go_.size());
     std::uint64_t lead_issued = 0;
     return replay(std::uint64_t(std::max(clocks_per_pixel, 1)), n, scratch_.data(), &lead_issued);
@@ -92,31 +98,61 @@ class LookaheadInterpolator {
 
   void begin_frame() {
     for (auto& sl : slots_) sl.valid = 0;
+    mode_ = Mode::general;
+    line_no_ = -1;
+    frame_rows_ok_ = false;
   }
 
   template <class Reader>
   void prime(const Coord* coords, int n, Reader& read) {
-    const std::uint64_t before = fetched_;
-    run<true>(coords, n, nullptr, read);
-    st_.priming_fetches += fetched_ - before;
+    if (plan_prime(coords, n, read)) return;
+    prime_machine(coords, n, read);
   }
 
   template <class Reader>
   void scanline(const Coord* coords, int n, std::uint8_t* out, Reader& read) {
-    run<false>(coords, n, out, read);
+    if (plan_scanline(coords, n, out, read)) return;
+    line_start_st_ = st_;
+    run<false>(slots_.data(), coords, n, out, read);
     schedule(n);
+    if (mode_ == Mode::build) build_line(line_no_ - 1, coords);
+  }
+
+  // The frame plan, as cache1's (interpolator.h, README.md "The frame plan"): a frame whose
+  // coordinates are the last frame's is made from the plan built on that frame: the four-point
+  // row from the current data, the aliased pixels patched, the counters and the line's schedule
+  // (its fetch counts, stalls, when each pixel went) taken from the plan.  Here anything out of
+  // the plain (a reader whose data is not the frame's, other coordinates, a dropped line, the
+  // data about to change) brings the machine's cache up to date by running the machine over the
+  // frame's lines so far on the same data (its counters not counted again), and the rest of the
+  // frame runs the machine.
+  void set_plan(bool on) { plan_on_ = on; }
+  void source_will_change(const std::uint8_t* base) {
+    if (mode_ == Mode::replay && base == frame_base_) leave_plan(line_no_);
   }
 
   const Stats& stats() const { return st_; }
   const LineTiming& last_line() const { return line_; }
 
  private:
-  struct Slot {
-    std::uint32_t pix = 0;    // C bytes packed
+  template <class V>
+  struct SlotT {
+    V pix{};                  // C bytes packed (symbolic: the read it came from)
     std::uint8_t valid = 0;
     std::uint8_t tag = 0;     // row & 3
     std::int32_t row = 0;     // checker: the true row
   };
+  using Slot = SlotT<std::uint32_t>;
+  // The plan's symbolic machine holds where each value was read (pixel index) instead of it.
+  struct Src {
+    std::uint32_t off = 0;
+  };
+  struct SymReader {};
+  template <class V, class Reader>
+  V fetch(Reader& read, int x, int y) const {
+    if constexpr (std::is_same_v<V, Src>) return Src{std::uint32_t(y) * std::uint32_t(w_) + std::uint32_t(x)};
+    else return load(read(x, y));
+  }
 
   static_assert(C >= 1 && C <= 4, "1..4 channels of 8 bits");
 
@@ -135,10 +171,11 @@ class LookaheadInterpolator {
     return v;
   }
 
-  template <bool kPriming, class Reader>
-  void run(const Coord* coords, int n, std::uint8_t* out, Reader& read) {
+  template <bool kPriming, class V, class Reader>
+  void run(SlotT<V>* const slots, const Coord* coords, int n, std::uint8_t* out, Reader& read, Src* rec = nullptr) {
+    constexpr bool kSym = std::is_same_v<V, Src>;
     const int wmax = w_ - 1, hmax = h_ - 1, fmask = (1 << f_) - 1;
-    std::uint32_t nb[4] = {0, 0, 0, 0};  // held neighbourhood A, B, C, D (C bytes packed)
+    V nb[4] = {};  // held neighbourhood A, B, C, D (C bytes packed)
     unsigned held = 0;
     int xp = 0, yp = 0;
     std::uint64_t fetched = 0, alias = 0;
@@ -163,11 +200,11 @@ class LookaheadInterpolator {
       // Cache: both parity slots of the right column.
       // (clamped both ways: a coordinate off the image's left edge must not index outside)
       const int col = std::clamp(xi + 1, 0, wmax);
-      Slot* pair = &slots_[std::size_t(col) * 2];
+      SlotT<V>* pair = &slots[std::size_t(col) * 2];
       for (int r = 0; r < 2; ++r) {
         const int corner = r ? kD : kB, row = yi + r;
         if (held >> corner & 1u) continue;
-        const Slot& sl = pair[row & 1];
+        const SlotT<V>& sl = pair[row & 1];
         if (!sl.valid || ((sl.tag - row) & 3) != 0) continue;  // 2-bit tag: this row or not
         alias += sl.row != row;
         nb[corner] = sl.pix;
@@ -177,22 +214,26 @@ class LookaheadInterpolator {
       if (held != 0xF)
         for (int c = 0; c < 4; ++c)
           if (!(held >> c & 1u)) {
-            nb[c] = load(read(std::clamp(xi + (c & 1), 0, wmax), std::clamp(yi + (c >> 1), 0, hmax)));
+            nb[c] = fetch<V>(read, std::clamp(xi + (c & 1), 0, wmax), std::clamp(yi + (c >> 1), 0, hmax));
             ++fetched;
           }
       held = 0xF;
-      if (!kPriming) {
+      if constexpr (kSym) {
+        if (rec && !kPriming)
+          for (int c = 0; c < 4; ++c) rec[std::size_t(i) * 4 + std::size_t(c)] = nb[c];
+      } else if (!kPriming) {
         need_[std::size_t(i)] = fetched;
         bilinear_genuine_px<C>(nb[kA], nb[kB], nb[kC], nb[kD], coords[i].x & fmask, coords[i].y & fmask, f_,
                                out + std::size_t(i) * C);
         ++st_.scenario[std::size_t(scen)];
       }
       // Write back the right column, each pixel in the slot of its row's parity.
-      Slot& top = pair[yi & 1];
-      Slot& bottom = pair[(yi + 1) & 1];
+      SlotT<V>& top = pair[yi & 1];
+      SlotT<V>& bottom = pair[(yi + 1) & 1];
       top = {nb[kB], 1, std::uint8_t(yi & 3), yi};
       bottom = {nb[kD], 1, std::uint8_t((yi + 1) & 3), yi + 1};
     }
+    if constexpr (kSym) return;
     fetched_ += fetched;
     st_.alias_errors += alias;
     st_.cache_reads += std::uint64_t(std::max(n, 0));
@@ -235,6 +276,233 @@ class LookaheadInterpolator {
     st_.lead_fetches += lead_issued;
   }
 
+  template <class Reader>
+  void prime_machine(const Coord* coords, int n, Reader& read) {
+    const std::uint64_t before = fetched_;
+    run<true>(slots_.data(), coords, n, nullptr, read);
+    st_.priming_fetches += fetched_ - before;
+  }
+
+  // ---- The frame plan --------------------------------------------------------------------
+  enum class Mode : std::uint8_t { general, build, replay };
+  struct PlanException {  // an aliased pixel: the four corners it holds, the bilinear's weights
+    std::uint32_t x;
+    std::int32_t weight[4];
+    std::uint32_t off[4];
+  };
+  struct PlanLine {
+    std::uint32_t exc_begin = 0, exc_end = 0;
+    Stats delta;  // what the line adds (its schedule's stalls and lead fetches included)
+    std::uint64_t fetched = 0;
+    std::uint64_t cycles = 0;
+    std::int64_t go_at = -1;  // its go clocks in Plan::go, or -1: lead + pace·p (no stall)
+  };
+  struct Plan {
+    bool complete = false;
+    std::uint64_t pace = 1;
+    Stats prime_delta;
+    std::uint64_t prime_fetched = 0;
+    std::vector<PlanLine> lines;
+    std::vector<PlanException> exc;
+    std::vector<std::uint8_t> fetches;  // per pixel: the fetches it issued
+    std::vector<std::uint32_t> go;
+    std::vector<SlotT<Src>> sym;
+    std::vector<Src> rec;
+  };
+  struct FlatReader {
+    const std::uint8_t* base;
+    std::size_t row;
+    const std::uint8_t* operator()(int x, int y) const { return base + std::size_t(y) * row + std::size_t(x) * C; }
+  };
+
+  template <class Reader>
+  const std::uint8_t* flat_base(Reader& read) const {
+    const std::uint8_t* base = read(0, 0);
+    const std::size_t row = std::size_t(w_) * C;
+    if (read(0, 1) != base + row || read(w_ - 1, h_ - 1) != base + (std::size_t(h_) - 1) * row + std::size_t(w_ - 1) * C)
+      return nullptr;
+    return base;
+  }
+  Coord* coord_row(int line) { return coords_.data() + std::size_t(line + 1) * std::size_t(w_); }
+  bool same_row(int line, const Coord* coords) {
+    Coord* mine = coord_row(line);
+    if (frame_same_ && std::memcmp(mine, coords, std::size_t(w_) * sizeof(Coord)) == 0) return true;
+    frame_same_ = false;
+    if (plan_) plan_->complete = false;
+    std::memcpy(mine, coords, std::size_t(w_) * sizeof(Coord));
+    return false;
+  }
+  static void add(Stats& a, const Stats& b, int sign) {
+    const std::uint64_t s = std::uint64_t(std::int64_t(sign));
+    a.fetches += s * b.fetches, a.lead_fetches += s * b.lead_fetches, a.priming_fetches += s * b.priming_fetches;
+    a.cache_reads += s * b.cache_reads, a.cache_writes += s * b.cache_writes, a.alias_errors += s * b.alias_errors;
+    a.stalls += s * b.stalls, a.pixels += s * b.pixels;
+    for (std::size_t i = 0; i < a.scenario.size(); ++i) a.scenario[i] += s * b.scenario[i];
+  }
+
+  // True when the priming pass is made (from the plan, or by the machine here).
+  template <class Reader>
+  bool plan_prime(const Coord* coords, int n, Reader& read) {
+    line_no_ = 0;
+    const std::uint8_t* base = plan_on_ && n == w_ ? flat_base(read) : nullptr;
+    frame_base_ = base;
+    if (!base) {
+      frame_rows_ok_ = false;
+      coords_full_ = false;
+      if (plan_) plan_->complete = false;
+      mode_ = Mode::general;
+      return false;
+    }
+    if (coords_.size() != std::size_t(h_ + 1) * std::size_t(w_)) coords_.assign(std::size_t(h_ + 1) * std::size_t(w_), {});
+    frame_rows_ok_ = true;
+    frame_same_ = coords_full_;
+    const bool same = same_row(-1, coords);
+    if (same && plan_ && plan_->complete) {
+      mode_ = Mode::replay;
+      add(st_, plan_->prime_delta, 1);
+      fetched_ += plan_->prime_fetched;
+      return true;
+    }
+    mode_ = same ? Mode::build : Mode::general;
+    const Stats st = st_;
+    const std::uint64_t fetched = fetched_;
+    prime_machine(coords, n, read);
+    if (mode_ == Mode::build) {
+      if (!plan_) plan_ = std::make_unique<Plan>();
+      Plan& p = *plan_;
+      p.complete = false;
+      p.pace = pace_;
+      p.prime_delta = st_;
+      add(p.prime_delta, st, -1);
+      p.prime_fetched = fetched_ - fetched;
+      p.lines.assign(std::size_t(h_), PlanLine{});
+      p.exc.clear();
+      p.go.clear();
+      p.fetches.resize(std::size_t(w_) * std::size_t(h_));
+      p.sym.assign(slots_.size(), SlotT<Src>{});
+      p.rec.resize(std::size_t(w_) * 4);
+      SymReader sr;
+      run<true>(p.sym.data(), coords, n, nullptr, sr);
+    }
+    return true;
+  }
+
+  // True when the plan made the line.
+  template <class Reader>
+  bool plan_scanline(const Coord* coords, int n, std::uint8_t* out, Reader& read) {
+    const int line = line_no_ >= 0 ? line_no_++ : line_no_;
+    const bool whole = plan_on_ && frame_rows_ok_ && n == w_ && line >= 0 && line < h_;
+    const std::uint8_t* base = whole ? flat_base(read) : nullptr;
+    if (!base || base != frame_base_) {
+      leave_plan(line);
+      frame_rows_ok_ = false;
+      coords_full_ = false;
+      if (plan_) plan_->complete = false;
+      return false;
+    }
+    if (mode_ == Mode::replay) {
+      if (replay_line(line, coords, out, base)) return true;
+      same_row(line, coords);
+      leave_plan(line);
+      return false;
+    }
+    if (!same_row(line, coords) && mode_ == Mode::build) mode_ = Mode::general;
+    if (line == h_ - 1 && frame_rows_ok_) coords_full_ = true;
+    return false;  // (build: the caller runs the machine, then build_line)
+  }
+
+  void build_line(int line, const Coord* coords) {
+    if (mode_ != Mode::build || line < 0) return;
+    Plan& p = *plan_;
+    PlanLine& pl = p.lines[std::size_t(line)];
+    SymReader sr;
+    run<false>(p.sym.data(), coords, w_, nullptr, sr, p.rec.data());
+    pl.delta = st_;
+    add(pl.delta, line_start_st_, -1);
+    pl.fetched = need_[std::size_t(w_ - 1)];
+    std::uint8_t* fc = p.fetches.data() + std::size_t(line) * std::size_t(w_);
+    for (int x = 0; x < w_; ++x) fc[x] = std::uint8_t(need_[std::size_t(x)] - (x ? need_[std::size_t(x - 1)] : 0));
+    pl.cycles = line_.cycles;
+    bool affine = true;
+    for (int x = 0; x < w_; ++x) affine = affine && go_[std::size_t(x)] == line_.lead + pace_ * std::uint64_t(x);
+    pl.go_at = affine ? -1 : std::int64_t(p.go.size());
+    if (!affine) p.go.insert(p.go.end(), go_.begin(), go_.begin() + w_);
+    pl.exc_begin = std::uint32_t(p.exc.size());
+    const int one = 1 << f_;
+    for (int x = 0; x < w_; ++x) {
+      const int xi = coords[x].x >> f_, yi = coords[x].y >> f_;
+      const std::uint32_t x0 = std::uint32_t(std::clamp(xi, 0, w_ - 1)), x1 = std::uint32_t(std::clamp(xi + 1, 0, w_ - 1));
+      const std::uint32_t y0 = std::uint32_t(std::clamp(yi, 0, h_ - 1)), y1 = std::uint32_t(std::clamp(yi + 1, 0, h_ - 1));
+      const std::uint32_t w = std::uint32_t(w_);
+      const std::uint32_t canon[4] = {y0 * w + x0, y0 * w + x1, y1 * w + x0, y1 * w + x1};
+      const Src* r = &p.rec[std::size_t(x) * 4];
+      if (r[0].off == canon[0] && r[1].off == canon[1] && r[2].off == canon[2] && r[3].off == canon[3]) continue;
+      const int xf = coords[x].x & (one - 1), yf = coords[x].y & (one - 1);
+      p.exc.push_back({std::uint32_t(x),
+                       {(one - xf) * (one - yf), xf * (one - yf), (one - xf) * yf, xf * yf},
+                       {r[0].off, r[1].off, r[2].off, r[3].off}});
+    }
+    pl.exc_end = std::uint32_t(p.exc.size());
+    if (line == h_ - 1) p.complete = true;
+  }
+
+  bool replay_line(int line, const Coord* coords, std::uint8_t* out, const std::uint8_t* base) {
+    const Plan& p = *plan_;
+    if (p.pace != pace_) return false;
+    const PlanLine& pl = p.lines[std::size_t(line)];
+    if (!four_point_row(base, w_, h_, C, f_, coords, w_, out, coord_row(line))) return false;
+    const int half = 1 << (2 * f_ - 1), shift = 2 * f_;
+    for (std::uint32_t i = pl.exc_begin; i < pl.exc_end; ++i) {
+      const PlanException& e = p.exc[i];
+      std::uint8_t* o = out + std::size_t(e.x) * C;
+      for (int ch = 0; ch < C; ++ch) {
+        int v = 0;
+        for (int c = 0; c < 4; ++c) v += e.weight[c] * base[std::size_t(e.off[c]) * C + std::size_t(ch)];
+        o[ch] = std::uint8_t(std::clamp((v + half) >> shift, 0, 255));
+      }
+    }
+    add(st_, pl.delta, 1);
+    fetched_ += pl.fetched;
+    const std::uint64_t lead = std::uint64_t(s_.lead_clocks);
+    if (pl.go_at < 0)
+      for (int x = 0; x < w_; ++x) go_[std::size_t(x)] = std::uint32_t(lead + pace_ * std::uint64_t(x));
+    else
+      std::copy(p.go.begin() + pl.go_at, p.go.begin() + pl.go_at + w_, go_.begin());
+    line_ = {lead, pl.cycles, pl.delta.stalls, pace_, go_.data()};
+    need_line_ = line;  // need_ made from the plan's counts only if asked for (timing_at)
+    return true;
+  }
+  void rebuild_need(int line) {
+    const std::uint8_t* fc = plan_->fetches.data() + std::size_t(line) * std::size_t(w_);
+    std::uint64_t total = 0;
+    for (int x = 0; x < w_; ++x) need_[std::size_t(x)] = total += fc[x];
+    need_line_ = -1;
+  }
+
+  // The machine's cache brought up to date: the frame's lines so far run again on the frame's
+  // data (its counters, timing and need kept as they were), then the machine runs on.
+  void leave_plan(int lines_done) {
+    if (mode_ != Mode::replay) {
+      if (mode_ == Mode::build) mode_ = Mode::general;
+      return;
+    }
+    mode_ = Mode::general;
+    if (need_line_ >= 0) rebuild_need(need_line_);
+    const Stats st = st_;
+    const std::uint64_t fetched = fetched_;
+    const std::vector<std::uint64_t> need = need_;
+    const LineTiming line = line_;
+    FlatReader rd{frame_base_, std::size_t(w_) * C};
+    discard_.resize(std::size_t(w_) * C);
+    for (auto& sl : slots_) sl.valid = 0;
+    run<true>(slots_.data(), coord_row(-1), w_, nullptr, rd);
+    for (int l = 0; l < lines_done && l < h_; ++l) run<false>(slots_.data(), coord_row(l), w_, discard_.data(), rd);
+    st_ = st;
+    fetched_ = fetched;
+    need_ = need;
+    line_ = line;
+  }
+
   int w_, h_, f_;
   LookaheadSchedule s_;
   std::vector<Slot> slots_;
@@ -245,6 +513,17 @@ class LookaheadInterpolator {
   std::uint64_t fetched_ = 0;
   Stats st_;
   LineTiming line_;
+  Stats line_start_st_;  // st_ before the line being built
+
+  bool plan_on_ = true;
+  std::unique_ptr<Plan> plan_;
+  std::vector<Coord> coords_;  // the priming row and every line of the last frame
+  bool coords_full_ = false;
+  Mode mode_ = Mode::general;
+  int line_no_ = -1;
+  bool frame_rows_ok_ = false, frame_same_ = false;
+  const std::uint8_t* frame_base_ = nullptr;  // the data this frame reads
+  int need_line_ = -1;                        // need_ is that plan line's (not yet made)
 };
 
 }  // namespace lensvp::core

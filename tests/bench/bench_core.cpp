@@ -1,5 +1,9 @@
 // The streaming interpolator against cv::remap on the same mapping, one core.
 //   build/bench_core            (items_per_second = output pixels per second)
+// interp_* run frame after frame on one mapping, as the boards do: cache1's first frame runs
+// the machine, the second also builds the frame plan, the rest are made from it (every
+// benchmark run pays those two frames).  interp_*_machine runs the machine every frame
+// (set_plan(false)): today's general loop, the plan's reference.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -39,9 +43,10 @@ Setup make(int w, int h, int channels) {
 }
 
 template <int C>
-void interp_frame(benchmark::State& state, InterpVariant v, int w, int h) {
+void interp_frame(benchmark::State& state, InterpVariant v, int w, int h, bool plan = true) {
   const Setup s = make(w, h, C);
   Interpolator<C> it(v, w, h, s.cfg.frac_bits);
+  it.set_plan(plan);
   MatReader<C> rd{&s.img};
   cv::Mat out(h, w, s.img.type());
   for (auto _ : state) {
@@ -89,6 +94,8 @@ void opencv_remap(benchmark::State& state, int w, int h, int channels) {
 
 void interp_grey(benchmark::State& st, InterpVariant v, int w, int h) { interp_frame<1>(st, v, w, h); }
 void interp_rgb(benchmark::State& st, InterpVariant v, int w, int h) { interp_frame<3>(st, v, w, h); }
+void interp_grey_machine(benchmark::State& st, InterpVariant v, int w, int h) { interp_frame<1>(st, v, w, h, false); }
+void interp_rgb_machine(benchmark::State& st, InterpVariant v, int w, int h) { interp_frame<3>(st, v, w, h, false); }
 void core_grey(benchmark::State& st, InterpVariant v, int w, int h) { core_frame<1>(st, v, w, h); }
 void core_rgb(benchmark::State& st, InterpVariant v, int w, int h) { core_frame<3>(st, v, w, h); }
 
@@ -96,15 +103,21 @@ void core_rgb(benchmark::State& st, InterpVariant v, int w, int h) { core_frame<
 
 BENCHMARK_CAPTURE(opencv_remap, vga_grey, 640, 480, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_grey, cache1_vga_grey, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interp_grey_machine, cache1_vga_grey, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_grey, cache2_vga_grey, InterpVariant::cache2, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_grey, four_vga_grey, InterpVariant::four, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_grey, pipeline_cache1_vga_grey, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pipeline_frame, vga, 640, 480)->Unit(benchmark::kMillisecond);
 // The RC100 board's own frames (VGA, colour): what the platform's speed is set against.
+BENCHMARK_CAPTURE(opencv_remap, vga_rgb, 640, 480, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interp_rgb, cache1_vga_rgb, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interp_rgb_machine, cache1_vga_rgb, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interp_rgb, cache2_vga_rgb, InterpVariant::cache2, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_rgb, pipeline_cache1_vga_rgb, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_rgb, pipeline_cache2_vga_rgb, InterpVariant::cache2, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(opencv_remap, hd720_rgb, 1280, 720, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interp_rgb_machine, cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache2_hd720_rgb, InterpVariant::cache2, 1280, 720)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_rgb, pipeline_cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);
 

@@ -405,6 +405,18 @@ void expect_plan_changes_nothing(CorrectionConfig cfg, bool frame_given = false,
                                 std::to_string(cfg.k) + " C=" + std::to_string(C);
       ASSERT_EQ(out[0], out[1]) << where;
       ASSERT_EQ(kinds[0], kinds[1]) << where;
+      // The line's schedule (cache2's look-ahead: stalls, when each pixel went), also replayed
+      // at another pacing.
+      for (int pace = 0; pace < (y % 97 == 0 ? 3 : 1); ++pace) {
+        const LineTiming lp = pace ? plan.timing_at(pace, w) : plan.last_line();
+        const LineTiming lr = pace ? ref.timing_at(pace, w) : ref.last_line();
+        ASSERT_EQ(lp.lead, lr.lead) << where;
+        ASSERT_EQ(lp.cycles, lr.cycles) << where;
+        ASSERT_EQ(lp.stalls, lr.stalls) << where;
+        ASSERT_EQ(lp.step, lr.step) << where;
+        ASSERT_EQ(lp.go_clocks == nullptr, lr.go_clocks == nullptr) << where;
+        for (int x = 0; lp.go_clocks && x < w; ++x) ASSERT_EQ(lp.go_clocks[x], lr.go_clocks[x]) << where << " x " << x;
+      }
       if (y % 61 == 0 || y == h - 1) expect_same_counters(plan.counters(), ref.counters(), where);
     }
   }
@@ -431,6 +443,23 @@ TEST(FramePlan, SameBitsKindsAndCountersAsTheMachine) {
     cfg.height = 240;
     expect_plan_changes_nothing<3>(cfg);
   }
+}
+
+TEST(FramePlan, TwoRowCacheSameBitsCountersAndScheduleAsTheMachine) {
+  for (double k : {0.0, 0.3, 0.95}) {
+    CorrectionConfig cfg;
+    cfg.k = k;
+    expect_plan_changes_nothing<1>(cfg, false, InterpVariant::cache2);
+    cfg.width = 320;
+    cfg.height = 240;
+    expect_plan_changes_nothing<3>(cfg, false, InterpVariant::cache2);
+  }
+  CorrectionConfig cfg;
+  cfg.k = 0.4;
+  cfg.centre_x = 250;
+  cfg.centre_y = 300;
+  cfg.norm = Normalisation::edge;
+  expect_plan_changes_nothing<3>(cfg, false, InterpVariant::cache2);
 }
 
 TEST(FramePlan, SameBitsWithTheCoordinateFrameGivenByPlace) {
