@@ -166,9 +166,15 @@ void draw_frame_marker(cv::Mat& img, int frame_index) {
   // middle three quarters of the width: inside any centred capture window (rc100 keeps the
   // centre 640x480 of PAL's 720x576), so every input frame looks different and a torn frame
   // shows the bar broken where the bank changed.
-  const int w = std::max(4, img.cols / 40), span = std::max(1, img.cols * 3 / 4 - w);
-  const int mx = img.cols / 8 + (frame_index * 7) % span;
-  cv::rectangle(img, {mx, img.rows / 4}, {mx + w - 1, img.rows * 3 / 4}, cv::Scalar(0, 0, 255), cv::FILLED);
+  const cv::Rect r = frame_marker_rect(img.size(), frame_index);
+  cv::rectangle(img, r.tl(), r.br() - cv::Point(1, 1), cv::Scalar(0, 0, 255), cv::FILLED);
+}
+
+cv::Rect frame_marker_rect(cv::Size image, int frame_index) {
+  const int w = std::max(4, image.width / 40), span = std::max(1, image.width * 3 / 4 - w);
+  const int mx = image.width / 8 + (frame_index * 7) % span;
+  return cv::Rect(cv::Point(mx, image.height / 4), cv::Point(mx + w, image.height * 3 / 4 + 1)) &
+         cv::Rect(0, 0, image.width, image.height);
 }
 
 }  // namespace lensvp::core

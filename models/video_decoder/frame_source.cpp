@@ -67,10 +67,19 @@ cv::Mat FrameSource::fit_to_raster(const cv::Mat& picture) const {
 cv::Mat FrameSource::frame(int n) {
   if (!still_.empty()) return still_;
   if (!video_) {  // the pattern: the still part drawn once, the marker per frame
-    if (pattern_.empty()) pattern_ = core::test_pattern_still(raster_.width, raster_.height);
-    cv::Mat f = pattern_.clone();
-    core::draw_frame_marker(f, n);
-    return f;
+    // One frame kept with the last marker and the still pixels under it: the marker moves
+    // there (the pixels put back, the new ones kept, the marker drawn), unless the last frame
+    // handed out is still held, which is then left as it was (copied first).
+    if (pattern_.empty()) {
+      pattern_ = core::test_pattern_still(raster_.width, raster_.height);
+    } else {
+      if (pattern_.u && pattern_.u->refcount > 1) pattern_ = pattern_.clone();
+      under_marker_.copyTo(pattern_(marker_));
+    }
+    marker_ = core::frame_marker_rect(pattern_.size(), n);
+    pattern_(marker_).copyTo(under_marker_);
+    core::draw_frame_marker(pattern_, n);
+    return pattern_;
   }
   cv::Mat f;
   if (!video_->read(f) || f.empty()) {  // loop at the end

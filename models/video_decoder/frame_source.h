@@ -26,7 +26,8 @@ class FrameSource {
   explicit FrameSource(const std::string& spec, cv::Size raster = {kPalActiveWidth, kPalActiveHeight},
                        double display_aspect = 4.0 / 3.0);
 
-  // Input frame n as the camera delivers it: raster-sized (720x576 by default), 8-bit BGR.
+  // Input frame n as the camera delivers it: raster-sized (720x576 by default), 8-bit BGR (read
+  // only: the pattern and a still image hand out the frame they keep).
   cv::Mat frame(int n);
   cv::Mat pal_frame(int n) { return frame(n); }
   cv::Size raster() const { return raster_; }
@@ -39,7 +40,9 @@ class FrameSource {
   cv::Size raster_;
   double display_aspect_;
   cv::Mat still_;    // image file, fitted once
-  cv::Mat pattern_;  // the test pattern's still part
+  cv::Mat pattern_;  // the test pattern with the last frame's marker
+  cv::Rect marker_;
+  cv::Mat under_marker_;  // the still pixels under it
   std::unique_ptr<media::VideoReader> video_;  // loads the media plugin (videoio) only for a video
   int video_frames_read_ = 0;
 };
