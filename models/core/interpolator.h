@@ -225,12 +225,19 @@ class Interpolator {
   // the plan then keeps no copy of the coordinates and knows a row by its place and the id
   // instead of comparing it.  Given before prime; id 0: not given (rows are compared).
   void set_coordinate_frame(const Coord* frame, std::uint64_t id) {
+    if (la_) la_->set_coordinate_frame(frame, id);
     ext_frame_ = id ? frame : nullptr;
     ext_id_ = id;
   }
-  const PlanStats& plan_stats() const { return ps_; }
+  PlanStats plan_stats() const {
+    if (!la_) return ps_;
+    PlanStats s;  // cache2 counts its replayed lines only
+    s.lines_replayed = la_->lines_replayed();
+    return s;
+  }
   // Frees the plan and its coordinates (a run that ends; the next frames build them again).
   void release_plan() {
+    if (la_) la_->release_plan();
     plan_.reset();
     std::vector<Coord>().swap(coords_);
     std::vector<Word>().swap(captured_);

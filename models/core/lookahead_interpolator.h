@@ -127,6 +127,18 @@ class LookaheadInterpolator {
   // frame's lines so far on the same data (its counters not counted again), and the rest of the
   // frame runs the machine.
   void set_plan(bool on) { plan_on_ = on; }
+  // As Interpolator::set_coordinate_frame: the rows known by place and id, not compared.
+  void set_coordinate_frame(const Coord* frame, std::uint64_t id) {
+    ext_frame_ = id ? frame : nullptr;
+    ext_id_ = id;
+  }
+  std::uint64_t lines_replayed() const { return lines_replayed_; }
+  void release_plan() {
+    plan_.reset();
+    std::vector<Coord>().swap(coords_);
+    coords_full_ = false;
+    begin_frame();
+  }
   void source_will_change(const std::uint8_t* base) {
     if (mode_ == Mode::replay && base == frame_base_) leave_plan(line_no_);
   }
@@ -323,9 +335,18 @@ class LookaheadInterpolator {
       return nullptr;
     return base;
   }
-  Coord* coord_row(int line) { return coords_.data() + std::size_t(line + 1) * std::size_t(w_); }
+  const Coord* coord_row(int line) const {
+    if (plan_ext_) return ext_frame_ + std::size_t(std::max(line, 0)) * std::size_t(w_);
+    return coords_.data() + std::size_t(line + 1) * std::size_t(w_);
+  }
   bool same_row(int line, const Coord* coords) {
-    Coord* mine = coord_row(line);
+    if (plan_ext_) {  // by place and id
+      if (frame_same_ && coords == coord_row(line)) return true;
+      frame_same_ = false;
+      if (plan_) plan_->complete = false;
+      return false;
+    }
+    Coord* mine = coords_.data() + std::size_t(line + 1) * std::size_t(w_);
     if (frame_same_ && std::memcmp(mine, coords, std::size_t(w_) * sizeof(Coord)) == 0) return true;
     frame_same_ = false;
     if (plan_) plan_->complete = false;
@@ -353,7 +374,13 @@ class LookaheadInterpolator {
       mode_ = Mode::general;
       return false;
     }
-    if (coords_.size() != std::size_t(h_ + 1) * std::size_t(w_)) coords_.assign(std::size_t(h_ + 1) * std::size_t(w_), {});
+    const bool ext = ext_frame_ != nullptr;
+    if (ext != plan_ext_ || (ext && ext_id_ != last_ext_id_)) coords_full_ = false;  // other coordinates
+    plan_ext_ = ext;
+    last_ext_id_ = ext_id_;
+    if (ext) std::vector<Coord>().swap(coords_);
+    else if (coords_.size() != std::size_t(h_ + 1) * std::size_t(w_))
+      coords_.assign(std::size_t(h_ + 1) * std::size_t(w_), {});
     frame_rows_ok_ = true;
     frame_same_ = coords_full_;
     const bool same = same_row(-1, coords);
@@ -393,13 +420,15 @@ class LookaheadInterpolator {
     const int line = line_no_ >= 0 ? line_no_++ : line_no_;
     const bool whole = plan_on_ && frame_rows_ok_ && n == w_ && line >= 0 && line < h_;
     const std::uint8_t* base = whole ? flat_base(read) : nullptr;
-    if (!base || base != frame_base_) {
+    if (!base) {  // no plan for the rest of this frame, nor from it
       leave_plan(line);
       frame_rows_ok_ = false;
       coords_full_ = false;
       if (plan_) plan_->complete = false;
       return false;
     }
+    // Other data (a bank swap): the plan still holds, but this frame's replay ends here.
+    if (base != frame_base_ && mode_ == Mode::replay) leave_plan(line);
     if (mode_ == Mode::replay) {
       if (replay_line(line, coords, out, base)) return true;
       same_row(line, coords);
@@ -450,7 +479,9 @@ class LookaheadInterpolator {
     const Plan& p = *plan_;
     if (p.pace != pace_) return false;
     const PlanLine& pl = p.lines[std::size_t(line)];
-    if (!four_point_row(base, w_, h_, C, f_, coords, w_, out, coord_row(line))) return false;
+    if (plan_ext_ ? !same_row(line, coords) : !four_point_row(base, w_, h_, C, f_, coords, w_, out, coord_row(line)))
+      return false;
+    if (plan_ext_) four_point_row(base, w_, h_, C, f_, coords, w_, out);
     const int half = 1 << (2 * f_ - 1), shift = 2 * f_;
     for (std::uint32_t i = pl.exc_begin; i < pl.exc_end; ++i) {
       const PlanException& e = p.exc[i];
@@ -470,6 +501,7 @@ class LookaheadInterpolator {
       std::copy(p.go.begin() + pl.go_at, p.go.begin() + pl.go_at + w_, go_.begin());
     line_ = {lead, pl.cycles, pl.delta.stalls, pace_, go_.data()};
     need_line_ = line;  // need_ made from the plan's counts only if asked for (timing_at)
+    ++lines_replayed_;
     return true;
   }
   void rebuild_need(int line) {
@@ -517,13 +549,17 @@ class LookaheadInterpolator {
 
   bool plan_on_ = true;
   std::unique_ptr<Plan> plan_;
-  std::vector<Coord> coords_;  // the priming row and every line of the last frame
+  std::vector<Coord> coords_;  // the priming row and every line of the last frame (unless given)
+  const Coord* ext_frame_ = nullptr;  // the caller's frame of coordinates (set_coordinate_frame)
+  std::uint64_t ext_id_ = 0, last_ext_id_ = 0;
+  bool plan_ext_ = false;
   bool coords_full_ = false;
   Mode mode_ = Mode::general;
   int line_no_ = -1;
   bool frame_rows_ok_ = false, frame_same_ = false;
   const std::uint8_t* frame_base_ = nullptr;  // the data this frame reads
   int need_line_ = -1;                        // need_ is that plan line's (not yet made)
+  std::uint64_t lines_replayed_ = 0;
 };
 
 }  // namespace lensvp::core

@@ -42,8 +42,11 @@ Setup make(int w, int h, int channels) {
   return s;
 }
 
+// by_place: the frame of coordinates given to the plan by place and id (set_coordinate_frame),
+// as the rc100 board does (its distortion unit keeps the mapping's coordinates); else every row
+// is compared with the plan's copy.
 template <int C>
-void interp_frame(benchmark::State& state, InterpVariant v, int w, int h, bool plan = true) {
+void interp_frame(benchmark::State& state, InterpVariant v, int w, int h, bool plan = true, bool by_place = true) {
   const Setup s = make(w, h, C);
   Interpolator<C> it(v, w, h, s.cfg.frac_bits);
   it.set_plan(plan);
@@ -51,6 +54,7 @@ void interp_frame(benchmark::State& state, InterpVariant v, int w, int h, bool p
   cv::Mat out(h, w, s.img.type());
   for (auto _ : state) {
     it.begin_frame();
+    if (by_place) it.set_coordinate_frame(s.coords.data(), 1);
     it.prime(s.coords.data(), w, rd);
     for (int y = 0; y < h; ++y) it.scanline(s.coords.data() + std::size_t(y) * w, w, out.ptr<std::uint8_t>(y), rd);
     benchmark::DoNotOptimize(out.data);
@@ -95,6 +99,10 @@ void opencv_remap(benchmark::State& state, int w, int h, int channels) {
 void interp_grey(benchmark::State& st, InterpVariant v, int w, int h) { interp_frame<1>(st, v, w, h); }
 void interp_rgb(benchmark::State& st, InterpVariant v, int w, int h) { interp_frame<3>(st, v, w, h); }
 void interp_grey_machine(benchmark::State& st, InterpVariant v, int w, int h) { interp_frame<1>(st, v, w, h, false); }
+void interp_grey_compared(benchmark::State& st, InterpVariant v, int w, int h) {
+  interp_frame<1>(st, v, w, h, true, false);
+}
+void interp_rgb_compared(benchmark::State& st, InterpVariant v, int w, int h) { interp_frame<3>(st, v, w, h, true, false); }
 void interp_rgb_machine(benchmark::State& st, InterpVariant v, int w, int h) { interp_frame<3>(st, v, w, h, false); }
 void core_grey(benchmark::State& st, InterpVariant v, int w, int h) { core_frame<1>(st, v, w, h); }
 void core_rgb(benchmark::State& st, InterpVariant v, int w, int h) { core_frame<3>(st, v, w, h); }
@@ -103,6 +111,7 @@ void core_rgb(benchmark::State& st, InterpVariant v, int w, int h) { core_frame<
 
 BENCHMARK_CAPTURE(opencv_remap, vga_grey, 640, 480, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_grey, cache1_vga_grey, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interp_grey_compared, cache1_vga_grey, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_grey_machine, cache1_vga_grey, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_grey, cache2_vga_grey, InterpVariant::cache2, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_grey, four_vga_grey, InterpVariant::four, 640, 480)->Unit(benchmark::kMillisecond);
@@ -111,12 +120,14 @@ BENCHMARK_CAPTURE(pipeline_frame, vga, 640, 480)->Unit(benchmark::kMillisecond);
 // The RC100 board's own frames (VGA, colour): what the platform's speed is set against.
 BENCHMARK_CAPTURE(opencv_remap, vga_rgb, 640, 480, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache1_vga_rgb, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interp_rgb_compared, cache1_vga_rgb, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb_machine, cache1_vga_rgb, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache2_vga_rgb, InterpVariant::cache2, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_rgb, pipeline_cache1_vga_rgb, InterpVariant::cache1, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_rgb, pipeline_cache2_vga_rgb, InterpVariant::cache2, 640, 480)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(opencv_remap, hd720_rgb, 1280, 720, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(interp_rgb_compared, cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb_machine, cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(interp_rgb, cache2_hd720_rgb, InterpVariant::cache2, 1280, 720)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(core_rgb, pipeline_cache1_hd720_rgb, InterpVariant::cache1, 1280, 720)->Unit(benchmark::kMillisecond);

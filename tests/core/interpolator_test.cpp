@@ -421,8 +421,10 @@ void expect_plan_changes_nothing(CorrectionConfig cfg, bool frame_given = false,
     }
   }
   expect_same_counters(plan.counters(), ref.counters(), "end");
+  if (v == InterpVariant::cache2)
+    EXPECT_GE(plan.plan_stats().lines_replayed, std::uint64_t(3 * h)) << "frames 2, 9 and 11 whole; k=" << cfg.k;
   if (v == InterpVariant::cache1) {
-    const PlanStats& s = plan.plan_stats();
+    const PlanStats s = plan.plan_stats();
     EXPECT_EQ(s.frames_built, 2u) << "frames 1 and 8, k=" << cfg.k << " C=" << C;
     EXPECT_EQ(s.frames_replayed, 8u) << "frames 2..6 (6 leaves the plan mid-way) and 9..11";
     EXPECT_GT(s.lines_replayed, std::uint64_t(5 * h));
@@ -453,6 +455,7 @@ TEST(FramePlan, TwoRowCacheSameBitsCountersAndScheduleAsTheMachine) {
     cfg.width = 320;
     cfg.height = 240;
     expect_plan_changes_nothing<3>(cfg, false, InterpVariant::cache2);
+    expect_plan_changes_nothing<1>(cfg, true, InterpVariant::cache2);
   }
   CorrectionConfig cfg;
   cfg.k = 0.4;
