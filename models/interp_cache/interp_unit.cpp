@@ -28,9 +28,8 @@ InterpolationUnit::InterpolationUnit(sc_core::sc_module_name name, Clock core_cl
   demand_.width = store.width();
   set_variant(variant);
   // A bank about to be written may still hold values the plan reads later in this frame.
-  store.before_write = [this](int bank) {
-    if (dmi_[bank]) interp_->source_will_change(dmi_[bank]);
-  };
+  // (By the bank's data, which is what its DMI grant points at, whether or not a grant is held.)
+  store.before_write = [this](int bank) { interp_->source_will_change(store_.bank_data(bank)); };
 }
 
 void InterpolationUnit::make_rams(const BramDevice& device) {
