@@ -41,7 +41,8 @@ class FrameSource {
               double display_aspect, int ahead);
   ~FrameSource();  // stops and joins the worker, if one runs
 
-  // Input frame n as the camera delivers it: raster-sized (720x576 by default), 8-bit BGR.
+  // Input frame n as the camera delivers it: raster-sized (720x576 by default), 8-bit BGR (read
+  // only: the pattern and a still image hand out the frame they keep).
   // A video ignores n: each call returns the clip's next frame (looping at its end), so a
   // dropped input frame (never asked for) does not advance the clip.  A clip that stops
   // decoding is an SC_REPORT_ERROR here, in the caller's thread.
@@ -69,7 +70,9 @@ class FrameSource {
   cv::Size raster_;
   double display_aspect_;
   cv::Mat still_;    // image file, fitted once
-  cv::Mat pattern_;  // the test pattern's still part
+  cv::Mat pattern_;  // the test pattern with the last frame's marker
+  cv::Rect marker_;
+  cv::Mat under_marker_;  // the still pixels under it
   std::unique_ptr<media::VideoReader> video_;  // loads the media plugin (videoio) only for a video
   int video_frames_read_ = 0;
   cv::Mat decoded_;  // the decoder's output, before fitting (the worker's, once it runs)
