@@ -6,6 +6,7 @@
 //   DIR/mjpg_pal_corrupt.avi   mjpg_pal.avi with 4 KiB of its middle overwritten
 //   DIR/xvid_pal_truncated.avi  xvid_pal.avi cut at 60 % of its bytes
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -72,6 +73,12 @@ int main(int argc, char** argv) {
   if (frames < 2) {
     std::cerr << "make_clips: FRAMES must be 2 or more\n";
     return 2;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);  // a fresh build tree has no such directory yet
+  if (ec) {
+    std::cerr << "make_clips: cannot create " << dir << ": " << ec.message() << "\n";
+    return 1;
   }
   const cv::Size pal(720, 576), vga(640, 480);
   bool ok = write_clip(dir + "/mjpg_pal.avi", "MJPG", pal, frames) && write_clip(dir + "/mjpg_vga.avi", "MJPG", vga, frames) &&
