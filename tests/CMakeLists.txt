@@ -115,6 +115,7 @@ add_executable(resampler_core_tests
   resampler_core/mesh_test.cpp
   resampler_core/fir_bank_test.cpp
   resampler_core/fine_resampler_test.cpp
+  resampler_core/fine_resampler_simd_test.cpp
   resampler_core/spectral_test.cpp)
 target_link_libraries(resampler_core_tests PRIVATE lensvp_resampler_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(resampler_core_tests DISCOVERY_TIMEOUT 60)

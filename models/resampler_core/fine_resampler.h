@@ -20,6 +20,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "resampler_core/fine_resampler_simd.h"
 #include "resampler_core/fir_bank.h"
 #include "resampler_core/mesh.h"
 
@@ -30,11 +31,14 @@ struct ResamplerConfig {
 };
 
 // 8-bit video in the 16-bit datapath (the paper's pixel format): in as v << 8, out rounded,
-// min(255, (s + 128) >> 8).  n samples; plain loops the compiler vectorises.
-inline void widen_8_to_16(const std::uint8_t* in, std::uint16_t* out, std::size_t n) {
+// min(255, (s + 128) >> 8).  n samples, in SIMD (fine_resampler_simd.h); the _reference forms
+// are the same arithmetic one sample at a time.
+void widen_8_to_16(const std::uint8_t* in, std::uint16_t* out, std::size_t n);
+void narrow_16_to_8(const std::uint16_t* in, std::uint8_t* out, std::size_t n);
+inline void widen_8_to_16_reference(const std::uint8_t* in, std::uint16_t* out, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint16_t>(in[i] << 8);
 }
-inline void narrow_16_to_8(const std::uint16_t* in, std::uint8_t* out, std::size_t n) {
+inline void narrow_16_to_8_reference(const std::uint16_t* in, std::uint8_t* out, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint8_t>(std::min(255, (int(in[i]) + 128) >> 8));
 }
 
@@ -66,17 +70,20 @@ class FineResampler {
   // Horizontal unit: output row y from the intermediate row.
   void horizontal_row(int y, const std::uint16_t* vert, std::uint16_t* out) const;
   void horizontal_row(int y, const std::uint16_t* vert, std::uint16_t* out, int channels) const;
+  // The same units one sample at a time in 32-bit arithmetic: the reference the SIMD paths
+  // (taken when simd()) must equal bit for bit.
+  void vertical_row_reference(int y, const std::uint16_t* const* rows, std::uint16_t* vert, int channels = 1) const;
+  void horizontal_row_reference(int y, const std::uint16_t* vert, std::uint16_t* out, int channels = 1) const;
+  // Whether the row units run in SIMD: the bank's 16-bit form exists (taps <= 16, every
+  // coefficient an int16, no partial sum beyond int32).
+  bool simd() const { return simd_; }
 
   // Whole frame, per channel: CV_8UC1/CV_8UC3 or CV_16UC1/CV_16UC3 in, same type out.  8-bit
   // samples enter the datapath by widen_8_to_16 and leave by narrow_16_to_8.
   cv::Mat process(const cv::Mat& in) const;
 
  private:
-  struct VerticalRun {     // columns [begin, end) share one row offset and phase
-    int begin, end;
-    int first_row;         // first input row of the window, unclamped, absolute
-    int phase;
-  };
+  using VerticalRun = simd::VerticalRun;  // columns [begin, end) share one row offset and phase
   DisplacementMesh mesh_;
   FirBank bank_;
   ResamplerConfig cfg_;
@@ -88,9 +95,10 @@ class FineResampler {
   std::vector<std::pair<int, int>> rows_;         // per row: input_rows
   // The 16-bit form of the bank for the SIMD paths (same bits as the 32-bit loops).
   bool simd_ = false;
-  std::vector<std::int16_t> coef8_;               // phases x 8, zero-padded
-  std::vector<std::int16_t> coef24_;              // phases x 3 channels x 24: RGB-interleaved windows
+  std::vector<std::int16_t> coef16_;              // phases x 8 or 16, zero-padded
   std::vector<std::int32_t> bias_;                // per phase: 32768 * sum(c) + rounding
+  bool uniform_bias_ = false;
+  simd::Bank16 bank16() const;  // views of the vectors above (built per call: copies stay valid)
   void prepare_simd();
 };
 
