@@ -44,10 +44,14 @@ inline LatePixels late_pixels(const sc_core::sc_time& first_ready, const double*
   l.slack0 = (shown_0.to_seconds() - first_ready.to_seconds()) * 1e12;
   l.step = pixel_ps;
   l.ready_ps = ready_ps;
-  for (int x = 0; x < width; ++x)
+  // Counted in a loop without branches (vectorised), then the first found: late() per pixel.
+  std::uint64_t count = 0;
+  for (int x = 0; x < width; ++x) count += l.slack0 + l.step * x - ready_ps[x] < -LatePixels::kTolerancePs;
+  l.count = count;
+  for (int x = 0; count && x < width; ++x)
     if (l.late(x)) {
-      if (l.first < 0) l.first = x;
-      ++l.count;
+      l.first = x;
+      break;
     }
   return l;
 }

@@ -42,7 +42,33 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
   double hold = 0;  // M: the producer's accumulated stall on this line
   std::int64_t rd = std::max(read_, p - depth_);
   int fill = max_fill_;
-  for (int x = 0; x < n; ++x, ++p) {
+  int x = 0;
+  while (x < n) {
+    // kBlock pixels at once where none of them is held up (nothing waits on another pixel of
+    // the block: depth >= kBlock), the occupancy is known (the FIFO has been full once) and
+    // their ring slots do not wrap: the same arithmetic per pixel as below, in a loop the
+    // compiler vectorises.
+    if (fill >= depth_ && depth_ >= kBlock && x + kBlock <= n && p - depth_ >= first_) {
+      const std::int64_t q = (p - depth_) & mask, w = p & mask;
+      if (q + kBlock <= mask + 1 && w + kBlock <= mask + 1) {
+        const double* free_at = read_at + q;
+        const double* exit = exit_ps + x;
+        const double sync = write_sync_ps_;
+        int held = 0;
+        for (int j = 0; j < kBlock; ++j) held |= int(free_at[j] + sync > exit[j] + hold);
+        if (!held) {
+          for (int j = 0; j < kBlock; ++j) {
+            const double ready = (exit_ps[x + j] + hold) + sync_read;
+            ready_ps[x + j] = ready;
+            const double shown = row_shown + double(x + j) * raster_.pixel_ps;
+            read_at[w + j] = shown > ready ? shown : ready;
+          }
+          x += kBlock;
+          p += kBlock;
+          continue;
+        }
+      }
+    }
     double write = exit_ps[x] + hold;
     if (p - depth_ >= first_) {  // full until pixel p-depth has left
       const double free = read_at[(p - depth_) & mask] + write_sync_ps_;
@@ -61,6 +87,8 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
       while (rd < p && read_at[rd & mask] <= write) ++rd;
       fill = std::max(fill, int(p + 1 - rd));
     }
+    ++x;
+    ++p;
   }
   read_ = rd;
   max_fill_ = fill;

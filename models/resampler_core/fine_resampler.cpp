@@ -143,6 +143,9 @@ void FineResampler::prepare_simd() {
     if (std::abs(bias) + 32768 * abs_sum > INT32_MAX) return;
     bias_[std::size_t(p)] = static_cast<std::int32_t>(bias);
   }
+  pairs_.resize(coef16_.size() / 2);
+  for (std::size_t j = 0; j < pairs_.size(); ++j)
+    pairs_[j] = std::int32_t((std::uint32_t(std::uint16_t(coef16_[2 * j + 1])) << 16) | std::uint16_t(coef16_[2 * j]));
   uniform_bias_ = std::all_of(bias_.begin(), bias_.end(), [&](std::int32_t b) { return b == bias_[0]; });
   simd_ = true;
 }
@@ -153,6 +156,7 @@ simd::Bank16 FineResampler::bank16() const {
   b.width = bank_.taps <= 8 ? 8 : 16;
   b.frac_bits = bank_.frac_bits;
   b.coef = coef16_.data();
+  b.pairs = pairs_.data();
   b.bias = bias_.data();
   b.uniform_bias = uniform_bias_;
   b.coef32 = bank_.coeffs.data();
@@ -166,8 +170,9 @@ std::pair<int, int> FineResampler::input_rows(int y) const { return rows_.at(std
 
 void FineResampler::vertical_row(int y, const std::uint16_t* const* rows, std::uint16_t* vert, int channels) const {
   const auto& runs = vruns_.at(std::size_t(y));
-  if (!simd_ || !simd::vertical_row(runs.data(), runs.size(), rows, rows_[std::size_t(y)].first, mesh_.height - 1,
-                                    channels, mesh_.width * channels, bank16(), vert))
+  const auto [first, last] = rows_[std::size_t(y)];
+  if (!simd_ || !simd::vertical_row(runs.data(), runs.size(), rows, first, last, mesh_.height - 1, channels,
+                                    mesh_.width * channels, bank16(), vert))
     vertical_row_reference(y, rows, vert, channels);
 }
 

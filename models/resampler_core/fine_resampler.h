@@ -96,6 +96,7 @@ class FineResampler {
   // The 16-bit form of the bank for the SIMD paths (same bits as the 32-bit loops).
   bool simd_ = false;
   std::vector<std::int16_t> coef16_;              // phases x 8 or 16, zero-padded
+  std::vector<std::int32_t> pairs_;               // the same, two taps to an int32 (low half: the even tap)
   std::vector<std::int32_t> bias_;                // per phase: 32768 * sum(c) + rounding
   bool uniform_bias_ = false;
   simd::Bank16 bank16() const;  // views of the vectors above (built per call: copies stay valid)

@@ -39,83 +39,107 @@ HWY_INLINE hn::Vec<D32> Finish(D32 d32, hn::Vec<D32> acc, int frac_bits) {
   return hn::Sub(hn::ShiftRightSame(acc, frac_bits), hn::Set(d32, 32768));
 }
 
-// Samples [c, c + Lanes) of a vertical run: rows[0..2·NP) the window rows (those beyond the
-// bank's taps have coefficient 0), pairs[j] the coefficients of rows 2j and 2j+1 in each lane pair.
-template <int NP, class D16>
-HWY_INLINE void VerticalVector(D16 d16, const std::uint16_t* const* rows, const std::int32_t* pairs,
-                               std::int32_t bias, int frac_bits, std::size_t c, std::uint16_t* out) {
+// Samples [off, off + Lanes) of a vertical run: win[0..2·NP) the window rows (those beyond the
+// bank's taps have coefficient 0; with ODD taps the last row is paired with itself under a zero
+// coefficient, so it is loaded once), pairs[j] the coefficients of rows 2j and 2j+1 in each lane pair.
+template <int NP, bool ODD, class D16>
+HWY_INLINE void VerticalVector(D16 d16, const std::uint16_t* const* win, std::ptrdiff_t off,
+                               const std::int32_t* pairs, std::int32_t bias, int frac_bits, std::uint16_t* out) {
   const hn::Repartition<std::int32_t, D16> d32;
   const hn::RebindToUnsigned<D16> du;
   const auto flip = hn::Set(d16, std::int16_t(-32768));
   auto lo = hn::Set(d32, bias), hi = lo;
   for (int j = 0; j < NP; ++j) {
-    const auto a = hn::Xor(hn::BitCast(d16, hn::LoadU(du, rows[2 * j] + c)), flip);
-    const auto b = hn::Xor(hn::BitCast(d16, hn::LoadU(du, rows[2 * j + 1] + c)), flip);
+    const auto a = hn::Xor(hn::BitCast(d16, hn::LoadU(du, win[2 * j] + off)), flip);
+    const auto b = (ODD && j == NP - 1) ? a : hn::Xor(hn::BitCast(d16, hn::LoadU(du, win[2 * j + 1] + off)), flip);
     const auto cp = hn::BitCast(d16, hn::Set(d32, pairs[j]));
     lo = MulPairs(d32, hn::InterleaveLower(d16, a, b), cp, lo);
     hi = MulPairs(d32, hn::InterleaveUpper(d16, a, b), cp, hi);
   }
   // The pack works per 128-bit block, as the interleaves did: samples come out in order.
   const auto v = hn::ReorderDemote2To(d16, Finish(d32, lo, frac_bits), Finish(d32, hi, frac_bits));
-  hn::StoreU(hn::BitCast(du, hn::Xor(v, flip)), du, out + c);
+  hn::StoreU(hn::BitCast(du, hn::Xor(v, flip)), du, out + off);
 }
 
-// n samples of a run; may write up to `room` samples (columns of later runs, which rewrite
-// them).  Returns the samples done; the caller does the rest one by one.
-template <int NP>
-std::size_t VerticalSamples(const std::uint16_t* const* rows, const std::int16_t* coef, std::int32_t bias,
-                            int frac_bits, std::size_t n, std::size_t room, std::uint16_t* out) {
-  std::int32_t pairs[NP];
-  for (int j = 0; j < NP; ++j)
-    pairs[j] = std::int32_t((std::uint32_t(std::uint16_t(coef[2 * j + 1])) << 16) | std::uint16_t(coef[2 * j]));
-  const hn::ScalableTag<std::int16_t> d;
+// Vectors of descriptor D over samples [c, n) while a whole one fits the run, or the run's
+// rest is more than half of one and it may write past the run's end (up to `room`).
+template <int NP, bool ODD, class D>
+HWY_INLINE std::size_t VerticalTier(D d, bool last_tier, const std::uint16_t* const* win, std::ptrdiff_t begin,
+                                    const std::int32_t* pairs, std::int32_t bias, int frac_bits, std::size_t c,
+                                    std::size_t n, std::size_t room, std::uint16_t* vert) {
   const std::size_t L = hn::Lanes(d);
-  std::size_t c = 0;
-  // Whole vectors, the last one past the run's end when that saves more than half a vector.
-  while (c + L <= n || (c < n && n - c > L / 2 && c + L <= room)) {
-    VerticalVector<NP>(d, rows, pairs, bias, frac_bits, c, out);
+  while (c < n && c + L <= room && (last_tier || n - c > L / 2)) {
+    VerticalVector<NP, ODD>(d, win, begin + std::ptrdiff_t(c), pairs, bias, frac_bits, vert);
     c += L;
   }
-  const hn::CappedTag<std::int16_t, 8> d8;  // then 8 at a time
-  while (c < n && c + 8 <= room) {
-    VerticalVector<NP>(d8, rows, pairs, bias, frac_bits, c, out);
-    c += 8;
-  }
+  return c;
+}
+
+// n samples of a run from column `begin` (samples); may write up to `room` samples (columns
+// of later runs, which rewrite them).  Returns the samples done; the caller does the rest one
+// by one.  Narrower vectors for the ends: most runs are 9..24 samples.
+template <int NP, bool ODD>
+std::size_t VerticalSamples(const std::uint16_t* const* win, std::ptrdiff_t begin, const std::int32_t* pairs,
+                            std::int32_t bias, int frac_bits, std::size_t n, std::size_t room, std::uint16_t* vert) {
+  std::size_t c = 0;
+  c = VerticalTier<NP, ODD>(hn::ScalableTag<std::int16_t>(), false, win, begin, pairs, bias, frac_bits, c, n, room,
+                            vert);
+#if HWY_MAX_BYTES >= 64
+  c = VerticalTier<NP, ODD>(hn::CappedTag<std::int16_t, 16>(), false, win, begin, pairs, bias, frac_bits, c, n, room,
+                            vert);
+#endif
+  c = VerticalTier<NP, ODD>(hn::CappedTag<std::int16_t, 8>(), true, win, begin, pairs, bias, frac_bits, c, n, room,
+                            vert);
   return std::min(c, n);
 }
 
 #endif  // HWY_TARGET != HWY_SCALAR
 
-bool VerticalRow(const VerticalRun* runs, std::size_t nruns, const std::uint16_t* const* rows, int first,
+bool VerticalRow(const VerticalRun* runs, std::size_t nruns, const std::uint16_t* const* rows, int first, int last,
                  int last_row, int channels, int total, const Bank16& bank, std::uint16_t* vert) {
 #if HWY_TARGET == HWY_SCALAR
+  (void)runs, (void)nruns, (void)rows, (void)first, (void)last, (void)last_row, (void)channels, (void)total, (void)bank,
+      (void)vert;
   return false;  // one lane: the caller's scalar loops are the faster form
-#endif
+#else
   const int T = bank.taps, K = bank.width;
-  const std::uint16_t* win[16];
+  if (nruns == 0) return true;
+  // The rows every run's window reads, the clamp to the image done once: ext[i] is input row
+  // clamp(lo + i); a run's window is ext + (first_row - lo).
+  int lo = runs[0].first_row, hi = lo;
+  for (std::size_t i = 1; i < nruns; ++i) {
+    lo = std::min(lo, runs[i].first_row);
+    hi = std::max(hi, runs[i].first_row);
+  }
+  thread_local std::vector<const std::uint16_t*> ext;
+  ext.resize(std::size_t(hi - lo + K));
+  // Rows past the taps (coefficient 0) may lie beyond the caller's table: any of its rows will do.
+  for (int i = 0; i < hi - lo + K; ++i)
+    ext[std::size_t(i)] = rows[std::clamp(std::clamp(lo + i, 0, last_row), first, last) - first];
+  const bool odd = T % 2 == 1 && T + 1 == K;
   for (std::size_t i = 0; i < nruns; ++i) {
     const VerticalRun& r = runs[i];
+    const std::uint16_t* const* win = ext.data() + (r.first_row - lo);
     const std::ptrdiff_t begin = std::ptrdiff_t(r.begin) * channels;
-    for (int k = 0; k < T; ++k) win[k] = rows[std::clamp(r.first_row + k, 0, last_row) - first] + begin;
-    for (int k = T; k < K; ++k) win[k] = win[0];
-    const std::size_t n = std::size_t(r.end - r.begin) * std::size_t(channels);
-    std::uint16_t* out = vert + begin;
-    std::size_t done = 0;
-#if HWY_TARGET != HWY_SCALAR
-    const std::int16_t* c = bank.coef + std::size_t(r.phase) * std::size_t(K);
-    const std::size_t room = std::size_t(total - begin);
-    done = K == 8 ? VerticalSamples<4>(win, c, bank.bias[r.phase], bank.frac_bits, n, room, out)
-                  : VerticalSamples<8>(win, c, bank.bias[r.phase], bank.frac_bits, n, room, out);
-#else
-    (void)total;
-#endif
+    const std::size_t n = std::size_t(r.end - r.begin) * std::size_t(channels), room = std::size_t(total - begin);
+    const std::int32_t* pairs = bank.pairs + std::size_t(r.phase) * std::size_t(K / 2);
+    const std::int32_t bias = bank.bias[r.phase];
+    std::size_t done;
+    if (K == 8)
+      done = odd ? VerticalSamples<4, true>(win, begin, pairs, bias, bank.frac_bits, n, room, vert)
+                 : VerticalSamples<4, false>(win, begin, pairs, bias, bank.frac_bits, n, room, vert);
+    else
+      done = odd ? VerticalSamples<8, true>(win, begin, pairs, bias, bank.frac_bits, n, room, vert)
+                 : VerticalSamples<8, false>(win, begin, pairs, bias, bank.frac_bits, n, room, vert);
     if (done < n) {
-      for (int k = 0; k < T; ++k) win[k] += done;
-      scalar::vertical_samples(win, bank.coef32 + std::size_t(r.phase) * std::size_t(T), T, bank.frac_bits,
-                               int(n - done), out + done);
+      const std::uint16_t* w[16];
+      for (int k = 0; k < T; ++k) w[k] = win[k] + begin + std::ptrdiff_t(done);
+      scalar::vertical_samples(w, bank.coef32 + std::size_t(r.phase) * std::size_t(T), T, bank.frac_bits,
+                               int(n - done), vert + begin + std::ptrdiff_t(done));
     }
   }
   return true;
+#endif
 }
 
 #if HWY_TARGET != HWY_SCALAR
@@ -294,9 +318,9 @@ HWY_EXPORT(Widen8To16);
 HWY_EXPORT(Narrow16To8);
 HWY_EXPORT(TargetName);
 
-bool vertical_row(const VerticalRun* runs, std::size_t nruns, const std::uint16_t* const* rows, int first,
+bool vertical_row(const VerticalRun* runs, std::size_t nruns, const std::uint16_t* const* rows, int first, int last,
                   int last_row, int channels, int total, const Bank16& bank, std::uint16_t* vert) {
-  return HWY_DYNAMIC_DISPATCH(VerticalRow)(runs, nruns, rows, first, last_row, channels, total, bank, vert);
+  return HWY_DYNAMIC_DISPATCH(VerticalRow)(runs, nruns, rows, first, last, last_row, channels, total, bank, vert);
 }
 bool horizontal_row(const std::uint16_t* vert, int width, int channels, const std::int32_t* start,
                     const std::uint8_t* phase, const Bank16& bank, std::uint16_t* out) {

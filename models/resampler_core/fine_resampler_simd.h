@@ -26,16 +26,18 @@ struct Bank16 {
   int width = 0;                     // taps padded to 8 or 16: one or two 8-sample blocks
   int frac_bits = 14;
   const std::int16_t* coef = nullptr;    // phases x width, zero-padded
+  const std::int32_t* pairs = nullptr;   // phases x width/2: coefficients 2j, 2j+1 as int16 pairs
   const std::int32_t* bias = nullptr;    // per phase: 32768 * sum(c) + rounding
   bool uniform_bias = false;             // every phase's bias equal (every phase sums alike)
   const std::int32_t* coef32 = nullptr;  // the bank itself (phases x taps), for the scalar pixels
 };
 
-// The vertical unit's output row: runs left to right, rows[r - first] input row r (clamped to
-// [0, last_row]), `total` samples a row (width x channels).  Both units return false, having
+// The vertical unit's output row: runs left to right, rows[r - first] input row r for r in
+// [first, last] (the rows the windows read, clamped to [0, last_row]), `total` samples a row
+// (width x channels).  Both units return false, having
 // done nothing, where the scalar loops are the better form (the one-lane SCALAR target; the
 // horizontal unit on other than 1 or 3 channels).
-bool vertical_row(const VerticalRun* runs, std::size_t nruns, const std::uint16_t* const* rows, int first,
+bool vertical_row(const VerticalRun* runs, std::size_t nruns, const std::uint16_t* const* rows, int first, int last,
                   int last_row, int channels, int total, const Bank16& bank, std::uint16_t* vert);
 // The horizontal unit's output row of `width` pixels of `channels` (1 or 3) interleaved samples:
 // start[x] the first tap column (unclamped), phase[x] its phase.

@@ -68,9 +68,11 @@ cv::Mat FrameSource::frame(int n) {
   if (!still_.empty()) return still_;
   if (!video_) {  // the pattern: the still part drawn once, the marker per frame
     if (pattern_.empty()) pattern_ = core::test_pattern_still(raster_.width, raster_.height);
-    cv::Mat f = pattern_.clone();
-    core::draw_frame_marker(f, n);
-    return f;
+    // The last frame's buffer again once nobody holds it (no new pages to fault in a frame).
+    if (frame_.empty() || frame_.u->refcount > 1) frame_ = pattern_.clone();
+    else pattern_.copyTo(frame_);
+    core::draw_frame_marker(frame_, n);
+    return frame_;
   }
   cv::Mat f;
   if (!video_->read(f) || f.empty()) {  // loop at the end

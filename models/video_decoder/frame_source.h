@@ -40,6 +40,7 @@ class FrameSource {
   double display_aspect_;
   cv::Mat still_;    // image file, fitted once
   cv::Mat pattern_;  // the test pattern's still part
+  cv::Mat frame_;    // the pattern's last frame (reused when the caller has let it go)
   std::unique_ptr<media::VideoReader> video_;  // loads the media plugin (videoio) only for a video
   int video_frames_read_ = 0;
 };

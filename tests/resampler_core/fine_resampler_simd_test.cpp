@@ -66,9 +66,13 @@ void expect_rows_identical(const FineResampler& r, int channels, unsigned seed) 
   for (int y = 0; y < h; ++y) rows[std::size_t(y)] = image[std::size_t(y)].data();
   std::vector<std::uint16_t> v1(len), v2(len), o1(len), o2(len);
   for (int y = 0; y < h; ++y) {
-    const int first = r.input_rows(y).first;
-    r.vertical_row(y, rows.data() + first, v1.data(), channels);
-    r.vertical_row_reference(y, rows.data() + first, v2.data(), channels);
+    // Only the rows the row reads, as the platform's line buffer gives them: null pointers
+    // either side, so a read of any other row fails.
+    const auto [first, last] = r.input_rows(y);
+    std::vector<const std::uint16_t*> table(std::size_t(last - first + 1) + 64, nullptr);
+    std::copy(rows.begin() + first, rows.begin() + last + 1, table.begin() + 32);
+    r.vertical_row(y, table.data() + 32, v1.data(), channels);
+    r.vertical_row_reference(y, table.data() + 32, v2.data(), channels);
     ASSERT_EQ(v1, v2) << "vertical row " << y;
     const std::vector<std::uint16_t> vert = (y % 2) ? v1 : random_samples(len, rng);
     r.horizontal_row(y, vert.data(), o1.data(), channels);

@@ -2,6 +2,9 @@
 // underflow, occupancy) and the SystemC module between a producer and the VGA DAC.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "output_fifo/display_path.h"
@@ -79,6 +82,84 @@ TEST(FifoTiming, ALatePixelFreesItsSlotWhenItArrivesAndTheNextRowSeesThePrevious
   f.begin_frame();
   const Line fresh = push(f, 1, 0, 0);
   EXPECT_DOUBLE_EQ(fresh.ready[0], 200) << "a new frame starts empty";
+}
+
+// The timing written out one pixel at a time (fifo_timing.h's definition), with nothing done
+// in blocks: FifoTiming must give the same bits whatever the producer does.
+class PixelByPixel {
+ public:
+  PixelByPixel(int depth, double write_clock_ps, DisplayRaster raster)
+      : depth_(depth), write_sync_(FifoTiming::kSyncClocks * write_clock_ps), raster_(raster) {
+    std::size_t ring = 1;
+    while (ring < std::size_t(depth) + 1) ring <<= 1;
+    read_at_.assign(ring, 0.0);
+  }
+  void begin_frame() { first_ = -1; }
+  double push_line(int row, const double* exit, int n, double* ready_ps) {
+    const std::int64_t mask = std::int64_t(read_at_.size()) - 1;
+    const double sync_read = double(FifoTiming::kSyncClocks) * raster_.pixel_ps;
+    std::int64_t p = std::int64_t(row) * raster_.width;
+    if (first_ < 0) first_ = p;
+    double hold = 0;
+    for (int x = 0; x < n; ++x, ++p) {
+      double write = exit[x] + hold;
+      if (p - depth_ >= first_) {
+        const double free = read_at_[std::size_t((p - depth_) & mask)] + write_sync_;
+        if (free > write) {
+          hold += free - write;
+          write = free;
+        }
+      }
+      const double ready = write + sync_read;
+      ready_ps[x] = ready;
+      const double shown = raster_.row0_ps + double(row) * raster_.line_ps + double(x) * raster_.pixel_ps;
+      read_at_[std::size_t(p & mask)] = shown > ready ? shown : ready;
+    }
+    return hold;
+  }
+
+ private:
+  int depth_;
+  double write_sync_;
+  DisplayRaster raster_;
+  std::vector<double> read_at_;
+  std::int64_t first_ = -1;
+};
+
+TEST(FifoTiming, BlocksOfPixelsTimeExactlyAsOneByOne) {
+  // A 720p-like line (1280 active of 1650 pixel periods), producers faster and slower than
+  // the display, with jitter (pixels bunched and spread), FIFOs shallower and deeper than a line.
+  DisplayRaster r;
+  r.row0_ps = 5000;
+  r.pixel_ps = 13468.0;
+  r.line_ps = 1650 * r.pixel_ps;
+  r.width = 1280;
+  r.height = 24;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(0.0, 1.0);
+  for (int depth : {1, 7, 8, 13, 64, 512, 2000})
+    for (double interval : {9523.8, 12000.0, 19047.6}) {
+      SCOPED_TRACE("depth " + std::to_string(depth) + " interval " + std::to_string(interval));
+      FifoTiming fast(depth, 9523.8, r);
+      PixelByPixel slow(depth, 9523.8, r);
+      std::vector<double> exit(std::size_t(r.width)), a(exit.size()), b(exit.size());
+      for (int frame = 0; frame < 2; ++frame) {
+        fast.begin_frame();
+        slow.begin_frame();
+        double t = 1000;
+        for (int row = 0; row < r.height; ++row) {
+          for (int x = 0; x < r.width; ++x) {
+            t += interval * (row % 5 == 3 ? 2 * jitter(rng) : 1.0);
+            exit[std::size_t(x)] = t;
+          }
+          const double ha = fast.push_line(row, exit.data(), r.width, a.data());
+          const double hb = slow.push_line(row, exit.data(), r.width, b.data());
+          ASSERT_EQ(ha, hb) << "frame " << frame << " row " << row;
+          ASSERT_EQ(a, b) << "frame " << frame << " row " << row;
+          t = std::max(t, r.row0_ps + (row + 1) * r.line_ps - 400 * interval) + ha;
+        }
+      }
+    }
 }
 
 TEST(DisplayPath, LockStepNeedsAWholeMultipleOfThePixelClock) {
