@@ -26,6 +26,7 @@ target_include_directories(lensvp_rv32 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # SystemC models: one folder each, one library for the lot (they are small).
 add_library(lensvp_models STATIC
   common/display_frames.cpp
+  common/pixel_times.cpp
   block_ram/bram_geometry.cpp
   block_ram/block_ram.cpp
   router/router.cpp
@@ -52,7 +53,8 @@ add_library(lensvp_models STATIC
   run_trace/trace_events.cpp
   run_trace/signal_trace.cpp)
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
-target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC nlohmann_json::nlohmann_json)
+target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC nlohmann_json::nlohmann_json
+                      hwy::hwy)
 # Checked build: the boards bind every socket through a TlmChecker (tlm_check/bind_checked.h).
 target_compile_definitions(lensvp_models PUBLIC $<$<BOOL:${LENSVP_TLM_CHECK}>:LENSVP_TLM_CHECK=1>)
 

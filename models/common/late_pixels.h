@@ -11,6 +11,7 @@
 #include <systemc>
 
 #include "common/on_time.h"
+#include "common/pixel_times.h"
 
 namespace lensvp::models {
 
@@ -44,9 +45,8 @@ inline LatePixels late_pixels(const sc_core::sc_time& first_ready, const double*
   l.slack0 = (shown_0.to_seconds() - first_ready.to_seconds()) * 1e12;
   l.step = pixel_ps;
   l.ready_ps = ready_ps;
-  // Counted in a loop without branches (vectorised), then the first found: late() per pixel.
-  std::uint64_t count = 0;
-  for (int x = 0; x < width; ++x) count += l.slack0 + l.step * x - ready_ps[x] < -LatePixels::kTolerancePs;
+  // Counted in SIMD (the same arithmetic as late()), then the first found by late() itself.
+  const std::uint64_t count = pixel_times::count_late(l.slack0, l.step, ready_ps, width, LatePixels::kTolerancePs);
   l.count = count;
   for (int x = 0; count && x < width; ++x)
     if (l.late(x)) {

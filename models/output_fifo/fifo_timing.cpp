@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/on_time.h"
+#include "common/pixel_times.h"
 
 namespace lensvp::models {
 
@@ -43,31 +44,20 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
   std::int64_t rd = std::max(read_, p - depth_);
   int fill = max_fill_;
   int x = 0;
+  int scalar_until = 0;  // after a pixel held up, the next few one by one (held ones come in runs)
   while (x < n) {
-    // kBlock pixels at once where none of them is held up (nothing waits on another pixel of
-    // the block: depth >= kBlock), the occupancy is known (the FIFO has been full once) and
-    // their ring slots do not wrap: the same arithmetic per pixel as below, in a loop the
-    // compiler vectorises.
-    if (fill >= depth_ && depth_ >= kBlock && x + kBlock <= n && p - depth_ >= first_) {
-      const std::int64_t q = (p - depth_) & mask, w = p & mask;
-      if (q + kBlock <= mask + 1 && w + kBlock <= mask + 1) {
-        const double* free_at = read_at + q;
-        const double* exit = exit_ps + x;
-        const double sync = write_sync_ps_;
-        int held = 0;
-        for (int j = 0; j < kBlock; ++j) held |= int(free_at[j] + sync > exit[j] + hold);
-        if (!held) {
-          for (int j = 0; j < kBlock; ++j) {
-            const double ready = (exit_ps[x + j] + hold) + sync_read;
-            ready_ps[x + j] = ready;
-            const double shown = row_shown + double(x + j) * raster_.pixel_ps;
-            read_at[w + j] = shown > ready ? shown : ready;
-          }
-          x += kBlock;
-          p += kBlock;
-          continue;
-        }
-      }
+    // Where no pixel is held up, nothing waits on another pixel within `depth` of it and the
+    // occupancy is known (the FIFO has been full once): a run of pixels at once, the same
+    // arithmetic per pixel as below, up to the end of the ring's slots.
+    if (x >= scalar_until && fill >= depth_ && p - depth_ >= first_) {
+      const std::int64_t q = (p - depth_) & mask, w = p & mask, ring = mask + 1;
+      const int m = int(std::min<std::int64_t>({n - x, depth_, ring - q, ring - w}));
+      const int done = pixel_times::time_unheld(read_at + q, exit_ps + x, m, write_sync_ps_, hold, sync_read,
+                                                row_shown, raster_.pixel_ps, x, ready_ps + x, read_at + w);
+      x += done;
+      p += done;
+      if (done == m) continue;
+      scalar_until = x + kBlock;
     }
     double write = exit_ps[x] + hold;
     if (p - depth_ >= first_) {  // full until pixel p-depth has left

@@ -36,7 +36,7 @@ struct DisplayRaster {
 class FifoTiming {
  public:
   static constexpr int kSyncClocks = 2;  // two-flip-flop synchronisers, each way
-  static constexpr int kBlock = 8;       // pixels push_line times at once where none is held up
+  static constexpr int kBlock = 8;       // pixels push_line times one by one after one held up
 
   // depth >= 1 pixels; write_clock_ps: the producer's clock period.
   FifoTiming(int depth, double write_clock_ps, DisplayRaster raster);

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <hwy/highway.h>
+
+#include "common/late_pixels.h"
 #include "output_fifo/display_path.h"
 #include "output_fifo/output_fifo.h"
 #include "support/test_initiator.h"
@@ -126,6 +129,41 @@ class PixelByPixel {
   std::int64_t first_ = -1;
 };
 
+// Every SIMD target this build compiled and this CPU runs (pixel_times.cpp), then the best again.
+template <class F>
+void on_every_target(F&& check) {
+  for (std::int64_t t : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(t);
+    SCOPED_TRACE(std::string("target ") + hwy::TargetName(t));
+    check();
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+TEST(LatePixels, CountedInSimdAsPixelByPixel) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-40.0, 40.0);
+  on_every_target([&] {
+    for (int width : {1, 3, 8, 17, 640, 1280}) {
+      std::vector<double> ready(static_cast<std::size_t>(width));
+      for (int x = 0; x < width; ++x) ready[std::size_t(x)] = 13468.0 * x + u(rng) + (x % 97 == 5 ? 1e4 : 0.0);
+      // Around the tolerance: some pixels exactly at -1.5 ps of slack.
+      ready[std::size_t(width / 2)] = 13468.0 * (width / 2) + 1.5;
+      const sc_core::sc_time first = sc_core::sc_time(1000, sc_core::SC_PS);
+      const LatePixels l = late_pixels(first, ready.data(), first, 13468.0, width);
+      std::uint64_t count = 0;
+      int first_late = -1;
+      for (int x = 0; x < width; ++x)
+        if (0.0 + 13468.0 * x - ready[std::size_t(x)] < -LatePixels::kTolerancePs) {
+          if (first_late < 0) first_late = x;
+          ++count;
+        }
+      EXPECT_EQ(l.count, count) << "width " << width;
+      EXPECT_EQ(l.first, first_late) << "width " << width;
+    }
+  });
+}
+
 TEST(FifoTiming, BlocksOfPixelsTimeExactlyAsOneByOne) {
   // A 720p-like line (1280 active of 1650 pixel periods), producers faster and slower than
   // the display, with jitter (pixels bunched and spread), FIFOs shallower and deeper than a line.
@@ -137,6 +175,7 @@ TEST(FifoTiming, BlocksOfPixelsTimeExactlyAsOneByOne) {
   r.height = 24;
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> jitter(0.0, 1.0);
+  on_every_target([&] {
   for (int depth : {1, 7, 8, 13, 64, 512, 2000})
     for (double interval : {9523.8, 12000.0, 19047.6}) {
       SCOPED_TRACE("depth " + std::to_string(depth) + " interval " + std::to_string(interval));
@@ -160,6 +199,7 @@ TEST(FifoTiming, BlocksOfPixelsTimeExactlyAsOneByOne) {
         }
       }
     }
+  });
 }
 
 TEST(DisplayPath, LockStepNeedsAWholeMultipleOfThePixelClock) {
