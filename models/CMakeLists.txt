@@ -55,6 +55,9 @@ add_library(lensvp_models STATIC
 target_include_directories(lensvp_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/sw/include)
 target_link_libraries(lensvp_models PUBLIC lensvp_core lensvp_media lensvp_rv32 PkgConfig::SYSTEMC nlohmann_json::nlohmann_json
                       hwy::hwy)
+# The SIMD timing loops must round as the one-at-a-time loops: no fused multiply-add on the
+# targets that have it (GCC contracts a·b + c in C++ by default).
+set_source_files_properties(common/pixel_times.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Checked build: the boards bind every socket through a TlmChecker (tlm_check/bind_checked.h).
 target_compile_definitions(lensvp_models PUBLIC $<$<BOOL:${LENSVP_TLM_CHECK}>:LENSVP_TLM_CHECK=1>)
 

@@ -57,6 +57,31 @@ std::uint64_t CountLate(double slack0, double step, const double* ready, int wid
   return n;
 }
 
+void LineTimes(double first, double step, const double* offsets, int n, double* out) {
+  const hn::ScalableTag<double> d;
+  const int L = int(hn::Lanes(d));
+  const auto vfirst = hn::Set(d, first);
+  int x = 0;
+  if (offsets) {
+    for (; x + L <= n; x += L) hn::StoreU(hn::Add(vfirst, hn::LoadU(d, offsets + x)), d, out + x);
+    for (; x < n; ++x) out[x] = first + offsets[x];
+    return;
+  }
+  const auto vstep = hn::Set(d, step), inc = hn::Set(d, double(L));
+  auto xs = hn::Iota(d, 0.0);
+  for (; x + L <= n; x += L, xs = hn::Add(xs, inc)) hn::StoreU(hn::Add(vfirst, hn::Mul(vstep, xs)), d, out + x);
+  for (; x < n; ++x) out[x] = first + step * x;
+}
+
+void Subtract(double* v, double c, int n) {
+  const hn::ScalableTag<double> d;
+  const int L = int(hn::Lanes(d));
+  const auto vc = hn::Set(d, c);
+  int x = 0;
+  for (; x + L <= n; x += L) hn::StoreU(hn::Sub(hn::LoadU(d, v + x), vc), d, v + x);
+  for (; x < n; ++x) v[x] -= c;
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace lensvp::models::pixel_times
 HWY_AFTER_NAMESPACE();
@@ -66,6 +91,13 @@ namespace lensvp::models::pixel_times {
 
 HWY_EXPORT(TimeUnheld);
 HWY_EXPORT(CountLate);
+HWY_EXPORT(LineTimes);
+HWY_EXPORT(Subtract);
+
+void line_times(double first, double step, const double* offsets, int n, double* out) {
+  HWY_DYNAMIC_DISPATCH(LineTimes)(first, step, offsets, n, out);
+}
+void subtract(double* v, double c, int n) { HWY_DYNAMIC_DISPATCH(Subtract)(v, c, n); }
 
 int time_unheld(const double* free_at, const double* exit, int n, double write_sync, double hold, double sync_read,
                 double row_shown, double pixel_ps, int x0, double* ready, double* read_at) {

@@ -19,4 +19,9 @@ int time_unheld(const double* free_at, const double* exit, int n, double write_s
 // Pixels x < width with slack0 + step·x - ready[x] < -tolerance (late_pixels.h).
 std::uint64_t count_late(double slack0, double step, const double* ready, int width, double tolerance);
 
+// out[x] = first + step·x, or first + offsets[x] (offsets non-null), for x < n.
+void line_times(double first, double step, const double* offsets, int n, double* out);
+// v[x] -= c for x < n.
+void subtract(double* v, double c, int n);
+
 }  // namespace lensvp::models::pixel_times

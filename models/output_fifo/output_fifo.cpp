@@ -1,5 +1,6 @@
 #include "output_fifo/output_fifo.h"
 
+#include "common/pixel_times.h"
 #include "common/scanline_target.h"
 
 namespace lensvp::models {
@@ -32,12 +33,12 @@ void OutputFifo::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& del
   const sc_core::sc_time vsync = frame_period_ * double(ext->frame);
   const double first = (ext->first_ready - vsync).to_seconds() * 1e12;
   const double step = ext->pixel_interval_ps;
-  for (int x = 0; x < w; ++x) exit_[std::size_t(x)] = first + (ext->ready_ps ? ext->ready_ps[x] : step * x);
+  pixel_times::line_times(first, step, ext->ready_ps, w, exit_.data());  // first + (ready_ps[x] or step·x)
   const double hold = timing_.push_line(ext->row, exit_.data(), w, ready_.data());
 
   // Downstream: the same pixels, with when the display can have each.
   const double ready0 = ready_[0];
-  for (int x = 0; x < w; ++x) ready_[std::size_t(x)] -= ready0;
+  pixel_times::subtract(ready_.data(), ready0, w);
   ScanlineExt down = *ext;
   down.first_ready = vsync + sc_core::sc_time(ready0, sc_core::SC_PS);
   down.ready_ps = ready_.data();

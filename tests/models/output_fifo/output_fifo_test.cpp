@@ -10,6 +10,7 @@
 #include <hwy/highway.h>
 
 #include "common/late_pixels.h"
+#include "common/pixel_times.h"
 #include "output_fifo/display_path.h"
 #include "output_fifo/output_fifo.h"
 #include "support/test_initiator.h"
@@ -146,15 +147,16 @@ TEST(LatePixels, CountedInSimdAsPixelByPixel) {
   on_every_target([&] {
     for (int width : {1, 3, 8, 17, 640, 1280}) {
       std::vector<double> ready(static_cast<std::size_t>(width));
-      for (int x = 0; x < width; ++x) ready[std::size_t(x)] = 13468.0 * x + u(rng) + (x % 97 == 5 ? 1e4 : 0.0);
+      const double pixel = 1e6 / 74.25;  // inexact products: a fused multiply-add would round differently
+      for (int x = 0; x < width; ++x) ready[std::size_t(x)] = pixel * x + u(rng) + (x % 97 == 5 ? 1e4 : 0.0);
       // Around the tolerance: some pixels exactly at -1.5 ps of slack.
-      ready[std::size_t(width / 2)] = 13468.0 * (width / 2) + 1.5;
+      ready[std::size_t(width / 2)] = pixel * (width / 2) + 1.5;
       const sc_core::sc_time first = sc_core::sc_time(1000, sc_core::SC_PS);
-      const LatePixels l = late_pixels(first, ready.data(), first, 13468.0, width);
+      const LatePixels l = late_pixels(first, ready.data(), first, pixel, width);
       std::uint64_t count = 0;
       int first_late = -1;
       for (int x = 0; x < width; ++x)
-        if (0.0 + 13468.0 * x - ready[std::size_t(x)] < -LatePixels::kTolerancePs) {
+        if (0.0 + pixel * x - ready[std::size_t(x)] < -LatePixels::kTolerancePs) {
           if (first_late < 0) first_late = x;
           ++count;
         }
@@ -164,12 +166,33 @@ TEST(LatePixels, CountedInSimdAsPixelByPixel) {
   });
 }
 
+TEST(PixelTimes, LineTimesAndShiftsAsPixelByPixel) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1e7);
+  on_every_target([&] {
+    for (int n : {1, 5, 8, 13, 1280}) {
+      std::vector<double> offsets(static_cast<std::size_t>(n)), a(offsets.size()), b(offsets.size());
+      for (double& o : offsets) o = u(rng);
+      const double first = u(rng), step = 19047.619047619;
+      pixel_times::line_times(first, step, nullptr, n, a.data());
+      for (int x = 0; x < n; ++x) b[std::size_t(x)] = first + step * x;
+      EXPECT_EQ(a, b);
+      pixel_times::line_times(first, step, offsets.data(), n, a.data());
+      for (int x = 0; x < n; ++x) b[std::size_t(x)] = first + offsets[std::size_t(x)];
+      EXPECT_EQ(a, b);
+      pixel_times::subtract(a.data(), first / 3, n);
+      for (double& v : b) v -= first / 3;
+      EXPECT_EQ(a, b);
+    }
+  });
+}
+
 TEST(FifoTiming, BlocksOfPixelsTimeExactlyAsOneByOne) {
   // A 720p-like line (1280 active of 1650 pixel periods), producers faster and slower than
   // the display, with jitter (pixels bunched and spread), FIFOs shallower and deeper than a line.
   DisplayRaster r;
   r.row0_ps = 5000;
-  r.pixel_ps = 13468.0;
+  r.pixel_ps = 1e6 / 74.25;  // inexact products: a fused multiply-add would round differently
   r.line_ps = 1650 * r.pixel_ps;
   r.width = 1280;
   r.height = 24;
