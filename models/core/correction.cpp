@@ -143,14 +143,20 @@ cv::Mat test_pattern(int width, int height, int channels, int frame_index) {
   return img;
 }
 
-void draw_frame_marker(cv::Mat& img, int frame_index) {
+cv::Rect frame_marker_rect(cv::Size size, int frame_index) {
   // A red bar through the middle half of the rows, 7 px further right each frame across the
   // middle three quarters of the width: inside any centred capture window (rc100 keeps the
   // centre 640x480 of PAL's 720x576), so every input frame looks different and a torn frame
   // shows the bar broken where the bank changed.
-  const int w = std::max(4, img.cols / 40), span = std::max(1, img.cols * 3 / 4 - w);
-  const int mx = img.cols / 8 + (frame_index * 7) % span;
-  cv::rectangle(img, {mx, img.rows / 4}, {mx + w - 1, img.rows * 3 / 4}, cv::Scalar(0, 0, 255), cv::FILLED);
+  const int w = std::max(4, size.width / 40), span = std::max(1, size.width * 3 / 4 - w);
+  const int mx = size.width / 8 + (frame_index * 7) % span;
+  return cv::Rect(cv::Point(mx, size.height / 4), cv::Point(mx + w, size.height * 3 / 4 + 1)) &
+         cv::Rect(cv::Point(0, 0), size);
+}
+
+void draw_frame_marker(cv::Mat& img, int frame_index) {
+  const cv::Rect r = frame_marker_rect(img.size(), frame_index);
+  img(r).setTo(cv::Scalar(0, 0, 255));
 }
 
 }  // namespace lensvp::core

@@ -46,5 +46,7 @@ cv::Mat test_pattern(int width, int height, int channels, int frame_index = 0);
 // middle rows, moving right 7 px a frame, always inside a centred capture window).
 cv::Mat test_pattern_still(int width, int height);
 void draw_frame_marker(cv::Mat& img, int frame_index);
+// The pixels draw_frame_marker paints (clipped to the image).
+cv::Rect frame_marker_rect(cv::Size size, int frame_index);
 
 }  // namespace lensvp::core

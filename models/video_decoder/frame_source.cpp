@@ -68,10 +68,12 @@ cv::Mat FrameSource::frame(int n) {
   if (!still_.empty()) return still_;
   if (!video_) {  // the pattern: the still part drawn once, the marker per frame
     if (pattern_.empty()) pattern_ = core::test_pattern_still(raster_.width, raster_.height);
-    // The last frame's buffer again once nobody holds it (no new pages to fault in a frame).
+    // The last frame's buffer again once nobody holds it (no new pages to fault in, no copy
+    // of the frame): only the last marker is painted back from the still.
     if (frame_.empty() || frame_.u->refcount > 1) frame_ = pattern_.clone();
-    else pattern_.copyTo(frame_);
+    else pattern_(marked_).copyTo(frame_(marked_));
     core::draw_frame_marker(frame_, n);
+    marked_ = core::frame_marker_rect(frame_.size(), n);
     return frame_;
   }
   cv::Mat f;

@@ -27,6 +27,8 @@ class FrameSource {
                        double display_aspect = 4.0 / 3.0);
 
   // Input frame n as the camera delivers it: raster-sized (720x576 by default), 8-bit BGR.
+  // Read it only: the test pattern's buffer is reused for the next frame once the caller
+  // lets it go (a caller that keeps it gets a new buffer next time).
   cv::Mat frame(int n);
   cv::Mat pal_frame(int n) { return frame(n); }
   cv::Size raster() const { return raster_; }
@@ -41,6 +43,7 @@ class FrameSource {
   cv::Mat still_;    // image file, fitted once
   cv::Mat pattern_;  // the test pattern's still part
   cv::Mat frame_;    // the pattern's last frame (reused when the caller has let it go)
+  cv::Rect marked_;  // its marker
   std::unique_ptr<media::VideoReader> video_;  // loads the media plugin (videoio) only for a video
   int video_frames_read_ = 0;
 };

@@ -3,6 +3,8 @@
 // swap policy makes it drop frames.
 #include <gtest/gtest.h>
 
+#include "core/correction.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,6 +37,20 @@ using sc_core::sc_time;
 using Initiator = test::TestInitiator;
 
 // ---- FrameSource / capture_window ---------------------------------------------------------
+
+TEST(FrameSource, ThePatternsFramesAreTheTestPatternFrameAfterFrame) {
+  // The buffer is reused from frame to frame (only the marker painted back): each frame still
+  // equals the pattern drawn afresh, and a frame the caller keeps is left alone.
+  FrameSource source("@pattern", {1280, 720}, 16.0 / 9.0);
+  for (int n = 0; n < 140; n += (n < 5 ? 1 : 9)) {
+    const cv::Mat f = source.frame(n);
+    ASSERT_EQ(cv::norm(f, core::test_pattern(1280, 720, 3, n), cv::NORM_INF), 0.0) << "frame " << n;
+  }
+  const cv::Mat kept = source.frame(3);
+  const cv::Mat next = source.frame(4);
+  EXPECT_EQ(cv::norm(kept, core::test_pattern(1280, 720, 3, 3), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(next, core::test_pattern(1280, 720, 3, 4), cv::NORM_INF), 0.0);
+}
 
 // A scratch directory per test, removed afterwards.
 class FrameSourceFiles : public ::testing::Test {
