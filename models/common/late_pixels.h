@@ -11,6 +11,7 @@
 #include <systemc>
 
 #include "common/on_time.h"
+#include "common/pixel_times.h"
 
 namespace lensvp::models {
 
@@ -44,10 +45,13 @@ inline LatePixels late_pixels(const sc_core::sc_time& first_ready, const double*
   l.slack0 = (shown_0.to_seconds() - first_ready.to_seconds()) * 1e12;
   l.step = pixel_ps;
   l.ready_ps = ready_ps;
-  for (int x = 0; x < width; ++x)
+  // Counted in SIMD (the same arithmetic as late()), then the first found by late() itself.
+  const std::uint64_t count = pixel_times::count_late(l.slack0, l.step, ready_ps, width, LatePixels::kTolerancePs);
+  l.count = count;
+  for (int x = 0; count && x < width; ++x)
     if (l.late(x)) {
-      if (l.first < 0) l.first = x;
-      ++l.count;
+      l.first = x;
+      break;
     }
   return l;
 }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/on_time.h"
+#include "common/pixel_times.h"
 
 namespace lensvp::models {
 
@@ -42,7 +43,22 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
   double hold = 0;  // M: the producer's accumulated stall on this line
   std::int64_t rd = std::max(read_, p - depth_);
   int fill = max_fill_;
-  for (int x = 0; x < n; ++x, ++p) {
+  int x = 0;
+  int scalar_until = 0;  // after a pixel held up, the next few one by one (held ones come in runs)
+  while (x < n) {
+    // Where no pixel is held up, nothing waits on another pixel within `depth` of it and the
+    // occupancy is known (the FIFO has been full once): a run of pixels at once, the same
+    // arithmetic per pixel as below, up to the end of the ring's slots.
+    if (x >= scalar_until && fill >= depth_ && p - depth_ >= first_) {
+      const std::int64_t q = (p - depth_) & mask, w = p & mask, ring = mask + 1;
+      const int m = int(std::min<std::int64_t>({n - x, depth_, ring - q, ring - w}));
+      const int done = pixel_times::time_unheld(read_at + q, exit_ps + x, m, write_sync_ps_, hold, sync_read,
+                                                row_shown, raster_.pixel_ps, x, ready_ps + x, read_at + w);
+      x += done;
+      p += done;
+      if (done == m) continue;
+      scalar_until = x + kBlock;
+    }
     double write = exit_ps[x] + hold;
     if (p - depth_ >= first_) {  // full until pixel p-depth has left
       const double free = read_at[(p - depth_) & mask] + write_sync_ps_;
@@ -61,6 +77,8 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
       while (rd < p && read_at[rd & mask] <= write) ++rd;
       fill = std::max(fill, int(p + 1 - rd));
     }
+    ++x;
+    ++p;
   }
   read_ = rd;
   max_fill_ = fill;
