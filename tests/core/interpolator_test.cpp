@@ -504,7 +504,7 @@ TEST(FramePlan, VectorRowEqualsTheScalarFourPoint) {
       std::vector<Coord> q = mapping(cfg);
       cv::RNG rng(7);
       for (int i = 0; i < 3000; ++i)
-        q.push_back({rng.uniform(-3 << f, (cfg.width + 3) << f), rng.uniform(-3 << f, (cfg.height + 3) << f)});
+        q.push_back({rng.uniform(-(3 << f), (cfg.width + 3) << f), rng.uniform(-(3 << f), (cfg.height + 3) << f)});
       for (int i = 0; i < 64; ++i)
         q.push_back({(cfg.width - 1 - i % 3) << f | (i & ((1 << f) - 1)), (cfg.height - 1 - i / 3 % 3) << f});
       const cv::Mat img = noise(cfg.width, cfg.height, c == 1 ? CV_8UC1 : CV_8UC3);
