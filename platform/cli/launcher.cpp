@@ -44,12 +44,16 @@ int main(int argc, char** argv) {
     for (const CommandHelp& c : kCommandHelp)
       if (std::strcmp(argv[1], c.command) == 0) return print(c.text, argv[0]);
   // Large blocks (frame-store banks, frames, libsystemc's 3 MB scratch heap) on transparent huge
-  // pages: about 600 fewer page faults a run, which are dear on a virtual machine.  A user's own
-  // glibc tunables are kept.
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (!tunables) setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
-  else if (!std::strstr(tunables, "glibc.malloc.hugetlb"))
-    setenv("GLIBC_TUNABLES", (std::string(tunables) + ":glibc.malloc.hugetlb=1").c_str(), 1);
+  // pages, and the heap grown 8 MB at a time so that it has whole huge pages to give: about 2,000
+  // fewer page faults a run, which are dear on a virtual machine (a 10-frame rc100 run: 88 -> 69 ms,
+  // peak RSS no higher).  A user's own glibc tunables are kept and win.
+  std::string tunables = std::getenv("GLIBC_TUNABLES") ? std::getenv("GLIBC_TUNABLES") : "";
+  for (const char* tunable : {"glibc.malloc.hugetlb=1", "glibc.malloc.top_pad=8388608"}) {
+    const std::string name(tunable, std::strchr(tunable, '=') + 1);
+    if (tunables.find(name) != std::string::npos) continue;
+    tunables += (tunables.empty() ? "" : ":") + std::string(tunable);
+  }
+  setenv("GLIBC_TUNABLES", tunables.c_str(), 1);
   const std::string main_path = beside_this_executable("lensvp-main");
   execv(main_path.c_str(), argv);
   std::fprintf(stderr, "lensvp: cannot run %s: %s\n", main_path.c_str(), std::strerror(errno));

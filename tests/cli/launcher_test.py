@@ -4,7 +4,8 @@
   launcher_test.py LENSVP
 --help, every CMD --help and --version: the same bytes as lensvp-main prints (each under its
 own program name); any other command line goes to lensvp-main unchanged (output and exit
-status); without lensvp-main beside it the launcher says so in one line, exit 2.
+status); without lensvp-main beside it the launcher says so in one line, exit 2; lensvp-main runs
+with the launcher's glibc malloc tunables added to GLIBC_TUNABLES, a user's own kept and winning.
 """
 import os
 import shutil
@@ -46,6 +47,21 @@ def main():
         rc, out, err = run(alone, "--help")
         if rc != 0 or "Subcommands:" not in out:
             bad.append(f"launcher without lensvp-main, --help: exit {rc}, {out[:100]!r}")
+        # A stand-in lensvp-main that shows the environment and arguments it was given.
+        with open(os.path.join(tmp, "lensvp-main"), "w") as f:
+            f.write('#!/bin/sh\necho "$GLIBC_TUNABLES"\necho "$@"\nexit 7\n')
+        os.chmod(os.path.join(tmp, "lensvp-main"), 0o755)
+        ours = "glibc.malloc.hugetlb=1:glibc.malloc.top_pad=8388608"
+        for given, want in [(None, ours), ("glibc.rtld.nns=2", "glibc.rtld.nns=2:" + ours),
+                            ("glibc.malloc.top_pad=0", "glibc.malloc.top_pad=0:glibc.malloc.hugetlb=1"),
+                            ("glibc.malloc.hugetlb=0:glibc.malloc.top_pad=1", "glibc.malloc.hugetlb=0:glibc.malloc.top_pad=1")]:
+            env = {k: v for k, v in os.environ.items() if k != "GLIBC_TUNABLES"}
+            if given is not None:
+                env["GLIBC_TUNABLES"] = given
+            p = subprocess.run([alone, "run", "--frames", "1"], capture_output=True, text=True, env=env)
+            if (p.returncode, p.stdout) != (7, f"{want}\nrun --frames 1\n"):
+                bad.append(f"GLIBC_TUNABLES={given!r}: lensvp-main got {p.stdout!r}, exit {p.returncode} "
+                           f"(want {want!r}, the arguments unchanged and its exit 7)")
     if bad:
         sys.exit("\n".join(bad))
     print(f"{len(answered)} answers as lensvp-main's, {len(passed)} command lines passed through")
