@@ -697,8 +697,8 @@ class Interpolator {
   // ---- The frame plan (cache1) ----------------------------------------------------------
   //
   // Which read supplies each corner, whether a slot aliases, whether a corner is missing,
-  // and every counter depend on the coordinates alone.  A frame whose coordinates equal the
-  // last frame's runs the symbolic machine beside the real one and records, per line, the
+  // and every counter depend on the coordinates alone.  A mapping's first frame (build_now)
+  // runs the symbolic machine beside the real one and records, per line, the
   // pixels that are not a plain four-point blend of their clamped 2×2 neighbourhood (the
   // exceptions: aliased, estimated, or a corner from another address), the line's counters,
   // and the oldest read any of its pixels uses.  Every later frame with those coordinates is
@@ -806,7 +806,7 @@ class Interpolator {
       ++ps_.frames_replayed;
       return;
     }
-    mode_ = same ? Mode::build : Mode::general;
+    mode_ = build_now(same) ? Mode::build : Mode::general;
     cache_line<true>(slot_.data(), n_, coords, n, nullptr, read, nullptr);
     if (mode_ == Mode::build) {
       if (!plan_) plan_ = std::make_unique<Plan>();
@@ -859,11 +859,18 @@ class Interpolator {
       mode_ = Mode::general;
       return cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
     }
-    const bool same = same_row(line, coords);
-    if (!same && mode_ == Mode::build) mode_ = Mode::general;
+    same_row(line, coords);  // (a plan records the rows it ran, whatever the last frame's were)
     cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
     if (mode_ == Mode::build) build_line(line, coords);
     if (line == h_ - 1 && frame_rows_ok_) coords_full_ = true;
+  }
+
+  // A mapping's plan is built on its first frame, so that a short run (a sweep's point) replays
+  // from its second; but after a plan that was never replayed (coordinates that change every
+  // frame) only on a frame whose coordinates are the last frame's: such a stream pays for the
+  // symbolic machine once, not every frame.
+  bool build_now(bool same) const {
+    return same || ps_.frames_built == 0 || ps_.frames_replayed > replayed_at_build_;
   }
 
   // The first line from `from` on whose pixels use no read older than `from` (nor does any
@@ -934,6 +941,7 @@ class Interpolator {
       }
       p.complete = true;
       ++ps_.frames_built;
+      replayed_at_build_ = ps_.frames_replayed;
     }
   }
 
@@ -1056,6 +1064,7 @@ class Interpolator {
   // The frame plan (cache1).
   bool plan_on_ = true;
   std::unique_ptr<Plan> plan_;
+  std::uint64_t replayed_at_build_ = 0;  // ps_.frames_replayed when the last plan was complete
   std::vector<Coord> coords_;  // the priming row and every line of the last frame (unless given)
   const Coord* ext_frame_ = nullptr;  // the caller's frame of coordinates (set_coordinate_frame)
   std::uint64_t ext_id_ = 0, last_ext_id_ = 0;

@@ -388,9 +388,12 @@ class LookaheadInterpolator {
       mode_ = Mode::replay;
       add(st_, plan_->prime_delta, 1);
       fetched_ += plan_->prime_fetched;
+      ++replayed_;
       return true;
     }
-    mode_ = same ? Mode::build : Mode::general;
+    // As cache1's (Interpolator::build_now): a mapping's first frame builds, unless the last
+    // plan was never replayed.
+    mode_ = same || !built_ || replayed_ > replayed_at_build_ ? Mode::build : Mode::general;
     const Stats st = st_;
     const std::uint64_t fetched = fetched_;
     prime_machine(coords, n, read);
@@ -435,7 +438,7 @@ class LookaheadInterpolator {
       leave_plan(line);
       return false;
     }
-    if (!same_row(line, coords) && mode_ == Mode::build) mode_ = Mode::general;
+    same_row(line, coords);  // (a plan records the rows it ran, whatever the last frame's were)
     if (line == h_ - 1 && frame_rows_ok_) coords_full_ = true;
     return false;  // (build: the caller runs the machine, then build_line)
   }
@@ -472,7 +475,10 @@ class LookaheadInterpolator {
                        {r[0].off, r[1].off, r[2].off, r[3].off}});
     }
     pl.exc_end = std::uint32_t(p.exc.size());
-    if (line == h_ - 1) p.complete = true;
+    if (line == h_ - 1) {
+      p.complete = built_ = true;
+      replayed_at_build_ = replayed_;
+    }
   }
 
   bool replay_line(int line, const Coord* coords, std::uint8_t* out, const std::uint8_t* base) {
@@ -560,6 +566,8 @@ class LookaheadInterpolator {
   const std::uint8_t* frame_base_ = nullptr;  // the data this frame reads
   int need_line_ = -1;                        // need_ is that plan line's (not yet made)
   std::uint64_t lines_replayed_ = 0;
+  std::uint64_t replayed_ = 0, replayed_at_build_ = 0;  // frames started from a plan: all, and when the last was built
+  bool built_ = false;                                   // a plan has been completed
 };
 
 }  // namespace lensvp::core

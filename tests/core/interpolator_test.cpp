@@ -422,11 +422,11 @@ void expect_plan_changes_nothing(CorrectionConfig cfg, bool frame_given = false,
   }
   expect_same_counters(plan.counters(), ref.counters(), "end");
   if (v == InterpVariant::cache2)
-    EXPECT_GE(plan.plan_stats().lines_replayed, std::uint64_t(3 * h)) << "frames 2, 9 and 11 whole; k=" << cfg.k;
+    EXPECT_GE(plan.plan_stats().lines_replayed, std::uint64_t(4 * h)) << "frames 1, 2, 8, 9 and 11 whole; k=" << cfg.k;
   if (v == InterpVariant::cache1) {
     const PlanStats s = plan.plan_stats();
-    EXPECT_EQ(s.frames_built, 2u) << "frames 1 and 8, k=" << cfg.k << " C=" << C;
-    EXPECT_EQ(s.frames_replayed, 8u) << "frames 2..6 (6 leaves the plan mid-way) and 9..11";
+    EXPECT_EQ(s.frames_built, 2u) << "frames 0 and 7 (each mapping's first), k=" << cfg.k << " C=" << C;
+    EXPECT_EQ(s.frames_replayed, 10u) << "frames 1..6 (6 leaves the plan mid-way) and 8..11";
     EXPECT_GT(s.lines_replayed, std::uint64_t(5 * h));
     EXPECT_GE(s.epochs, 5u);
     EXPECT_GE(s.materialised, 5u);
@@ -514,4 +514,39 @@ TEST(FramePlan, VectorRowEqualsTheScalarFourPoint) {
       ASSERT_EQ(vec, ref) << "channels " << c << " F " << f;
     }
   }
+}
+
+// A short run (a sweep's point of a few frames) gains from a plan built on its first frame; a
+// stream whose coordinates change every frame must not pay for a plan every frame.
+TEST(FramePlan, BuiltOnAMappingsFirstFrameButNotOnEveryFrameOfAChangingMapping) {
+  CorrectionConfig cfg;
+  cfg.width = 320;
+  cfg.height = 240;
+  const int w = cfg.width, h = cfg.height;
+  const cv::Mat img = noise(w, h, CV_8UC1);
+  MatReader<1> read{&img};
+  Interpolator<1> plan(InterpVariant::cache1, w, h, cfg.frac_bits), ref(InterpVariant::cache1, w, h, cfg.frac_bits);
+  ref.set_plan(false);
+  std::vector<std::uint8_t> out[2];
+  for (auto& o : out) o.resize(std::size_t(w));
+  // Frames 0-1 one mapping, 2-6 a new one each, 7-9 one again.
+  const double ks[] = {0.2, 0.2, 0.3, 0.35, 0.4, 0.45, 0.5, 0.6, 0.6, 0.6};
+  for (int frame = 0; frame < 10; ++frame) {
+    cfg.k = ks[frame];
+    const auto map = mapping(cfg);
+    for (auto* it : {&plan, &ref}) {
+      it->begin_frame();
+      it->prime(map.data(), w, read);
+    }
+    for (int y = 0; y < h; ++y) {
+      const Coord* row = map.data() + std::size_t(y) * std::size_t(w);
+      plan.scanline(row, w, out[0].data(), read, nullptr);
+      ref.scanline(row, w, out[1].data(), read, nullptr);
+      ASSERT_EQ(out[0], out[1]) << "frame " << frame << " line " << y;
+    }
+    expect_same_counters(plan.counters(), ref.counters(), "frame " + std::to_string(frame));
+  }
+  const PlanStats s = plan.plan_stats();
+  EXPECT_EQ(s.frames_built, 3u) << "frame 0 (the first mapping's first), 2 (the last plan was replayed), 8 (a repeat)";
+  EXPECT_EQ(s.frames_replayed, 2u) << "frames 1 and 9";
 }
