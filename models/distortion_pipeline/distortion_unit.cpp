@@ -68,20 +68,24 @@ bool same_params(const core::PipelineParams& a, const core::PipelineParams& b) {
 }  // namespace
 
 void DistortionUnit::key_mapping(const core::PipelineParams& p) {
-  if (!mapping_.empty() && same_params(p, mapping_params_) && lut_latch_ == mapping_lut_) return;
+  if (mapping_ && same_params(p, mapping_params_) && lut_latch_ == mapping_lut_) return;
   mapping_params_ = p;
   mapping_lut_ = lut_latch_;
-  mapping_.resize(std::size_t(p.width) * std::size_t(p.height));
+  const std::size_t size = std::size_t(p.width) * std::size_t(p.height);
+  if (!mapping_ || size != mapping_size_) {
+    mapping_.reset(new core::Coord[size]);
+    mapping_size_ = size;
+  }
   mapping_made_.assign(std::size_t(p.height), false);
   ++mapping_id_;
 }
 
 void DistortionUnit::end_of_simulation() {
-  std::vector<core::Coord>().swap(mapping_);  // (a new mapping id if the run goes on)
+  mapping_.reset();  // (a new mapping id if the run goes on)
 }
 
 core::Coord* DistortionUnit::mapping_row(const core::DistortionPipeline& pipe, int y) {
-  core::Coord* row = mapping_.data() + std::size_t(y) * std::size_t(store_.width());
+  core::Coord* row = mapping_.get() + std::size_t(y) * std::size_t(store_.width());
   if (!mapping_made_[std::size_t(y)]) {
     pipe.scanline(y, row);
     mapping_made_[std::size_t(y)] = true;
@@ -134,7 +138,7 @@ void DistortionUnit::scan() {
 
     ScanlineExt ext;
     ext.frame = f;
-    ext.coord_frame = p ? mapping_.data() : nullptr;
+    ext.coord_frame = p ? mapping_.get() : nullptr;
     ext.mapping = p ? mapping_id_ : 0;
     ext.bank = p ? bank : -1;  // -1: disabled, the interpolator sends black
     sc_time next = vga.line_start(f, 0) - vga.line_period() * 2.0;  // decoupled: when the unit is free

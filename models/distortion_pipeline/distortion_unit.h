@@ -12,6 +12,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
@@ -75,7 +76,10 @@ class DistortionUnit : public sc_core::sc_module {
   tlm_utils::tlm_quantumkeeper qk_;
   std::vector<std::uint16_t> lut_latch_;
   // The latched mapping's coordinates: W·H, row y valid once made; keyed on the registers and LUT.
-  std::vector<core::Coord> mapping_;
+  // The latched mapping's coordinates, each row made when first sent (mapping_made_).  Not
+  // zeroed first (2.4 MB at VGA, 3 % of a 10-frame run): no row is read before it is made.
+  std::unique_ptr<core::Coord[]> mapping_;
+  std::size_t mapping_size_ = 0;
   std::vector<bool> mapping_made_;
   core::PipelineParams mapping_params_;
   std::vector<std::uint16_t> mapping_lut_;
