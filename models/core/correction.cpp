@@ -141,10 +141,13 @@ cv::Mat test_pattern_still(int width, int height) {
   // Colour bars (75 % BT.601-style), a horizontal ramp in the bottom eighth.
   static const cv::Vec3b bars[8] = {{191, 191, 191}, {0, 191, 191}, {191, 191, 0}, {0, 191, 0},
                                     {191, 0, 191},   {0, 0, 191},   {191, 0, 0},   {16, 16, 16}};
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      img.at<cv::Vec3b>(y, x) = y < height * 7 / 8 ? bars[x * 8 / width]
-                                                   : cv::Vec3b::all(static_cast<std::uint8_t>(x * 255 / (width - 1)));
+  // (One row of each, copied down.)
+  cv::Mat bar_row(1, width, CV_8UC3), ramp_row(1, width, CV_8UC3);
+  for (int x = 0; x < width; ++x) {
+    bar_row.at<cv::Vec3b>(0, x) = bars[x * 8 / width];
+    ramp_row.at<cv::Vec3b>(0, x) = cv::Vec3b::all(static_cast<std::uint8_t>(x * 255 / (width - 1)));
+  }
+  for (int y = 0; y < height; ++y) (y < height * 7 / 8 ? bar_row : ramp_row).copyTo(img.row(y));
   // A grid of white lines every 1/16 of the width (square cells), which barrel distortion bends.
   const int step = std::max(4, width / 16);
   const int ox = (width / 2) % step, oy = (height / 2) % step;
