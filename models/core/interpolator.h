@@ -46,6 +46,7 @@
 #include "four_point_row.h"
 #include "lookahead_interpolator.h"
 #include "mapping.h"
+#include "plan_coordinates.h"
 
 namespace lensvp::core {
 
@@ -116,7 +117,7 @@ class Interpolator {
   static_assert(C >= 1 && C <= 4, "1..4 channels of 8 bits");
 
   Interpolator(InterpVariant variant, int width, int height, int frac_bits)
-      : variant_(variant), w_(width), h_(height), f_(frac_bits) {
+      : variant_(variant), w_(width), h_(height), f_(frac_bits), plan_coords_(width, height) {
     if (width < 2 || height < 2) throw std::invalid_argument("interpolator needs an image of at least 2x2");
     if (frac_bits < 1 || frac_bits > 10) throw std::invalid_argument("fraction bits must be 1..10");
     if (variant == InterpVariant::cache1) slot_.resize(std::size_t(width));
@@ -139,7 +140,6 @@ class Interpolator {
     mode_ = Mode::general;
     line_no_ = -1;
     frame_rows_ok_ = false;
-    frame_same_ = false;
   }
 
   // First row of coordinates sent once more before the frame (outputs dropped).
@@ -226,8 +226,7 @@ class Interpolator {
   // instead of comparing it.  Given before prime; id 0: not given (rows are compared).
   void set_coordinate_frame(const Coord* frame, std::uint64_t id) {
     if (la_) la_->set_coordinate_frame(frame, id);
-    ext_frame_ = id ? frame : nullptr;
-    ext_id_ = id;
+    plan_coords_.set_frame(frame, id);
   }
   PlanStats plan_stats() const {
     if (!la_) return ps_;
@@ -239,10 +238,9 @@ class Interpolator {
   void release_plan() {
     if (la_) la_->release_plan();
     plan_.reset();
-    std::vector<Coord>().swap(coords_);
+    plan_coords_.release();
     std::vector<Word>().swap(captured_);
     std::vector<std::int32_t>().swap(captured_rowv_);
-    coords_full_ = false;
     begin_frame();
   }
   // The plan's contract: while a frame is made from the plan, the pixels behind a reader it
@@ -741,38 +739,20 @@ class Interpolator {
     const std::uint8_t* base;
   };
 
-  // Row 0 of a reader whose rows are contiguous and W·C bytes apart, else null (no plan).
   template <class Reader>
   const std::uint8_t* flat_base(Reader& read) const {
-    const std::uint8_t* base = read(0, 0);
-    const std::size_t row = std::size_t(w_) * C;
-    if (read(0, 1) != base + row || read(w_ - 1, h_ - 1) != base + (std::size_t(h_) - 1) * row + std::size_t(w_ - 1) * C)
-      return nullptr;
-    return base;
+    return core::flat_base<C>(read, w_, h_);
   }
-  const Coord* coord_row(int line) const {
-    if (plan_ext_) return ext_frame_ + std::size_t(std::max(line, 0)) * std::size_t(w_);
-    return coords_.data() + std::size_t(line + 1) * std::size_t(w_);
-  }
-  // Compares a row with the last frame's (copying it there when it differs).
+  const Coord* coord_row(int line) const { return plan_coords_.row(line); }
+  // Whether a row is the plan's (PlanCoordinates::same_row); the plan is incomplete if not.
   bool same_row(int line, const Coord* coords) {
-    if (plan_ext_) {  // by place and id
-      if (frame_same_ && coords == coord_row(line)) return true;
-      frame_same_ = false;
-      if (plan_) plan_->complete = false;
-      return false;
-    }
-    Coord* mine = coords_.data() + std::size_t(line + 1) * std::size_t(w_);
-    if (frame_same_ && std::memcmp(mine, coords, std::size_t(w_) * sizeof(Coord)) == 0) return true;
-    frame_same_ = false;
+    if (plan_coords_.same_row(line, coords)) return true;
     if (plan_) plan_->complete = false;
-    std::memcpy(mine, coords, std::size_t(w_) * sizeof(Coord));
     return false;
   }
   void drop_frame_plan() {
     frame_rows_ok_ = false;
-    frame_same_ = false;
-    coords_full_ = false;
+    plan_coords_.forget_frame();
     if (plan_) plan_->complete = false;
   }
 
@@ -789,15 +769,8 @@ class Interpolator {
       mode_ = Mode::general;
       return cache_line<true>(slot_.data(), n_, coords, n, nullptr, read, nullptr);
     }
-    const bool ext = ext_frame_ != nullptr;
-    if (ext != plan_ext_ || (ext && ext_id_ != last_ext_id_)) coords_full_ = false;  // other coordinates
-    plan_ext_ = ext;
-    last_ext_id_ = ext_id_;
-    if (ext) std::vector<Coord>().swap(coords_);
-    else if (coords_.size() != std::size_t(h_ + 1) * std::size_t(w_))
-      coords_.assign(std::size_t(h_ + 1) * std::size_t(w_), {});
+    plan_coords_.begin_frame();
     frame_rows_ok_ = true;
-    frame_same_ = coords_full_;
     const bool same = same_row(-1, coords);
     if (same && plan_ && plan_->complete) {
       mode_ = Mode::replay;
@@ -862,7 +835,7 @@ class Interpolator {
     same_row(line, coords);  // (a plan records the rows it ran, whatever the last frame's were)
     cache_line<false>(slot_.data(), n_, coords, n, out, read, kinds);
     if (mode_ == Mode::build) build_line(line, coords);
-    if (line == h_ - 1 && frame_rows_ok_) coords_full_ = true;
+    if (line == h_ - 1 && frame_rows_ok_) plan_coords_.end_frame();
   }
 
   // A mapping's plan is built on its first frame, so that a short run (a sweep's point) replays
@@ -951,9 +924,7 @@ class Interpolator {
   bool replay_line(int line, const Coord* coords, std::uint8_t* out, const std::uint8_t* base, std::uint8_t* kinds) {
     const Plan& p = *plan_;
     const PlanLine& pl = p.lines[std::size_t(line)];
-    if (plan_ext_ ? !same_row(line, coords) : !four_point_row(base, w_, h_, C, f_, coords, w_, out, coord_row(line)))
-      return false;
-    if (plan_ext_) four_point_row(base, w_, h_, C, f_, coords, w_, out);
+    if (!plan_coords_.four_point_if_same(line, coords, base, C, f_, out)) return false;
     if (kinds) std::memset(kinds, std::uint8_t(PixelKind::exact), std::size_t(w_));
     const int half = 1 << (2 * f_ - 1), shift = 2 * f_;
     for (std::uint32_t i = pl.exc_begin; i < pl.exc_end; ++i) {
@@ -1065,15 +1036,10 @@ class Interpolator {
   bool plan_on_ = true;
   std::unique_ptr<Plan> plan_;
   std::uint64_t replayed_at_build_ = 0;  // ps_.frames_replayed when the last plan was complete
-  std::vector<Coord> coords_;  // the priming row and every line of the last frame (unless given)
-  const Coord* ext_frame_ = nullptr;  // the caller's frame of coordinates (set_coordinate_frame)
-  std::uint64_t ext_id_ = 0, last_ext_id_ = 0;
-  bool plan_ext_ = false;  // the plan's coordinates are the caller's frame
-  bool coords_full_ = false;   // coords_ holds a whole frame
+  PlanCoordinates plan_coords_;  // the rows the plan was made for
   Mode mode_ = Mode::general;
   int line_no_ = -1;           // the next line of this frame
   bool frame_rows_ok_ = false;  // every row of this frame so far was a whole row of a flat reader
-  bool frame_same_ = false;     // every row of this frame so far equals the last frame's
   int general_until_ = 0;       // replayed frame: lines before this run the machine
   std::vector<Epoch> epochs_;   // replayed frame: the data its reads came from, in order
   static constexpr int kNoCapture = -1000, kCapturedLine = -2;

@@ -34,6 +34,7 @@
 #include "bilinear.h"
 #include "four_point_row.h"
 #include "mapping.h"
+#include "plan_coordinates.h"
 
 namespace lensvp::core {
 
@@ -67,7 +68,7 @@ class LookaheadInterpolator {
 
   LookaheadInterpolator(int width, int height, int frac_bits, LookaheadSchedule s = {})
       : w_(width), h_(height), f_(frac_bits), s_(s), slots_(std::size_t(width) * 2), need_(std::size_t(width)),
-        go_(std::size_t(width)) {}
+        go_(std::size_t(width)), plan_coords_(width, height) {}
 
   // Clocks per pixel slot: 1 runs as fast as the fetches allow; N > 1 paces the interpolator
   // to one pixel per N clocks (the fetch unit keeps one read a clock).
@@ -129,14 +130,12 @@ class LookaheadInterpolator {
   void set_plan(bool on) { plan_on_ = on; }
   // As Interpolator::set_coordinate_frame: the rows known by place and id, not compared.
   void set_coordinate_frame(const Coord* frame, std::uint64_t id) {
-    ext_frame_ = id ? frame : nullptr;
-    ext_id_ = id;
+    plan_coords_.set_frame(frame, id);
   }
   std::uint64_t lines_replayed() const { return lines_replayed_; }
   void release_plan() {
     plan_.reset();
-    std::vector<Coord>().swap(coords_);
-    coords_full_ = false;
+    plan_coords_.release();
     begin_frame();
   }
   void source_will_change(const std::uint8_t* base) {
@@ -329,28 +328,12 @@ class LookaheadInterpolator {
 
   template <class Reader>
   const std::uint8_t* flat_base(Reader& read) const {
-    const std::uint8_t* base = read(0, 0);
-    const std::size_t row = std::size_t(w_) * C;
-    if (read(0, 1) != base + row || read(w_ - 1, h_ - 1) != base + (std::size_t(h_) - 1) * row + std::size_t(w_ - 1) * C)
-      return nullptr;
-    return base;
+    return core::flat_base<C>(read, w_, h_);
   }
-  const Coord* coord_row(int line) const {
-    if (plan_ext_) return ext_frame_ + std::size_t(std::max(line, 0)) * std::size_t(w_);
-    return coords_.data() + std::size_t(line + 1) * std::size_t(w_);
-  }
+  const Coord* coord_row(int line) const { return plan_coords_.row(line); }
   bool same_row(int line, const Coord* coords) {
-    if (plan_ext_) {  // by place and id
-      if (frame_same_ && coords == coord_row(line)) return true;
-      frame_same_ = false;
-      if (plan_) plan_->complete = false;
-      return false;
-    }
-    Coord* mine = coords_.data() + std::size_t(line + 1) * std::size_t(w_);
-    if (frame_same_ && std::memcmp(mine, coords, std::size_t(w_) * sizeof(Coord)) == 0) return true;
-    frame_same_ = false;
+    if (plan_coords_.same_row(line, coords)) return true;
     if (plan_) plan_->complete = false;
-    std::memcpy(mine, coords, std::size_t(w_) * sizeof(Coord));
     return false;
   }
   static void add(Stats& a, const Stats& b, int sign) {
@@ -369,20 +352,13 @@ class LookaheadInterpolator {
     frame_base_ = base;
     if (!base) {
       frame_rows_ok_ = false;
-      coords_full_ = false;
+      plan_coords_.forget_frame();
       if (plan_) plan_->complete = false;
       mode_ = Mode::general;
       return false;
     }
-    const bool ext = ext_frame_ != nullptr;
-    if (ext != plan_ext_ || (ext && ext_id_ != last_ext_id_)) coords_full_ = false;  // other coordinates
-    plan_ext_ = ext;
-    last_ext_id_ = ext_id_;
-    if (ext) std::vector<Coord>().swap(coords_);
-    else if (coords_.size() != std::size_t(h_ + 1) * std::size_t(w_))
-      coords_.assign(std::size_t(h_ + 1) * std::size_t(w_), {});
+    plan_coords_.begin_frame();
     frame_rows_ok_ = true;
-    frame_same_ = coords_full_;
     const bool same = same_row(-1, coords);
     if (same && plan_ && plan_->complete) {
       mode_ = Mode::replay;
@@ -426,7 +402,7 @@ class LookaheadInterpolator {
     if (!base) {  // no plan for the rest of this frame, nor from it
       leave_plan(line);
       frame_rows_ok_ = false;
-      coords_full_ = false;
+      plan_coords_.forget_frame();
       if (plan_) plan_->complete = false;
       return false;
     }
@@ -439,7 +415,7 @@ class LookaheadInterpolator {
       return false;
     }
     same_row(line, coords);  // (a plan records the rows it ran, whatever the last frame's were)
-    if (line == h_ - 1 && frame_rows_ok_) coords_full_ = true;
+    if (line == h_ - 1 && frame_rows_ok_) plan_coords_.end_frame();
     return false;  // (build: the caller runs the machine, then build_line)
   }
 
@@ -485,9 +461,7 @@ class LookaheadInterpolator {
     const Plan& p = *plan_;
     if (p.pace != pace_) return false;
     const PlanLine& pl = p.lines[std::size_t(line)];
-    if (plan_ext_ ? !same_row(line, coords) : !four_point_row(base, w_, h_, C, f_, coords, w_, out, coord_row(line)))
-      return false;
-    if (plan_ext_) four_point_row(base, w_, h_, C, f_, coords, w_, out);
+    if (!plan_coords_.four_point_if_same(line, coords, base, C, f_, out)) return false;
     const int half = 1 << (2 * f_ - 1), shift = 2 * f_;
     for (std::uint32_t i = pl.exc_begin; i < pl.exc_end; ++i) {
       const PlanException& e = p.exc[i];
@@ -555,14 +529,10 @@ class LookaheadInterpolator {
 
   bool plan_on_ = true;
   std::unique_ptr<Plan> plan_;
-  std::vector<Coord> coords_;  // the priming row and every line of the last frame (unless given)
-  const Coord* ext_frame_ = nullptr;  // the caller's frame of coordinates (set_coordinate_frame)
-  std::uint64_t ext_id_ = 0, last_ext_id_ = 0;
-  bool plan_ext_ = false;
-  bool coords_full_ = false;
+  PlanCoordinates plan_coords_;  // the rows the plan was made for
   Mode mode_ = Mode::general;
   int line_no_ = -1;
-  bool frame_rows_ok_ = false, frame_same_ = false;
+  bool frame_rows_ok_ = false;
   const std::uint8_t* frame_base_ = nullptr;  // the data this frame reads
   int need_line_ = -1;                        // need_ is that plan line's (not yet made)
   std::uint64_t lines_replayed_ = 0;

@@ -421,8 +421,9 @@ void expect_plan_changes_nothing(CorrectionConfig cfg, bool frame_given = false,
     }
   }
   expect_same_counters(plan.counters(), ref.counters(), "end");
-  if (v == InterpVariant::cache2)
+  if (v == InterpVariant::cache2) {
     EXPECT_GE(plan.plan_stats().lines_replayed, std::uint64_t(4 * h)) << "frames 1, 2, 8, 9 and 11 whole; k=" << cfg.k;
+  }
   if (v == InterpVariant::cache1) {
     const PlanStats s = plan.plan_stats();
     EXPECT_EQ(s.frames_built, 2u) << "frames 0 and 7 (each mapping's first), k=" << cfg.k << " C=" << C;
