@@ -47,30 +47,31 @@ const Quantum kOneFrame = [](sc_time line) { return line * 525.0; };
 
 int quantum_warnings() { return int(sc_core::sc_report_handler::get_count(models::kQuantumMsgId)); }
 
-Shown rc100(platform::Rc100Config c, const Quantum& q) {
+// A board made from `c` run to its end at quantum q(line period): what its display showed.
+template <class Board, class Config, class LinePeriod, class Frames>
+Shown run_board(Config c, const Quantum& q, LinePeriod line_period, Frames frames) {
   return in_child([=] {
     sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
-    platform::Rc100 b("rc100", c);
-    tlm::tlm_global_quantum::instance().set(q(b.vga.line_period()));
+    Board b("board", c);
+    tlm::tlm_global_quantum::instance().set(q(line_period(b)));
     sc_core::sc_start();
-    Shown s = shown(b.dac.frames());
+    Shown s = shown(frames(b));
     s.quantum_warnings = quantum_warnings();
     return s;
   });
 }
 
+Shown rc100(platform::Rc100Config c, const Quantum& q) {
+  return run_board<platform::Rc100>(
+      c, q, [](platform::Rc100& b) { return b.vga.line_period(); },
+      [](platform::Rc100& b) -> const std::vector<models::DisplayedFrame>& { return b.dac.frames(); });
+}
+
 Shown hd720(platform::Hd720Config c, const Quantum& q) {
-  return in_child([=] {
-    sc_core::sc_report_handler::set_actions(sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
-    sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
-    platform::Hd720 b("hd720", c);
-    tlm::tlm_global_quantum::instance().set(q(b.video.line_period()));
-    sc_core::sc_start();
-    Shown s = shown(b.sink.frames());
-    s.quantum_warnings = quantum_warnings();
-    return s;
-  });
+  return run_board<platform::Hd720>(
+      c, q, [](platform::Hd720& b) { return b.video.line_period(); },
+      [](platform::Hd720& b) -> const std::vector<models::DisplayedFrame>& { return b.sink.frames(); });
 }
 
 void expect_same(const Shown& want, const Shown& got, const char* quantum) {
