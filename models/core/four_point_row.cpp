@@ -1,18 +1,20 @@
-#include "four_point_row.h"
+// The four-point row of four_point_row.h, compiled once per Highway target (foreach_target.h
+// re-includes this file) and dispatched at run time (HWY_DYNAMIC_DISPATCH).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "core/four_point_row.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
 
 #include <algorithm>
 #include <cstring>
 
-#include "bilinear.h"
+#include "core/bilinear.h"
+#include "core/four_point_row.h"
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define LENSVP_FOUR_POINT_AVX2 1
-#endif
-
-namespace lensvp::core {
-
-namespace {
+// The scalar code, once (outside every target's pragmas: it is what a plain x86-64 runs).
+#ifndef LENSVP_FOUR_POINT_ROW_SCALAR
+#define LENSVP_FOUR_POINT_ROW_SCALAR
+namespace lensvp::core::four_point {
 
 template <int C>
 std::uint32_t load_px(const std::uint8_t* p) {
@@ -23,7 +25,7 @@ std::uint32_t load_px(const std::uint8_t* p) {
   return v;
 }
 
-bool same_coords(const Coord* a, const Coord* b, int n) {
+inline bool same_coords(const Coord* a, const Coord* b, int n) {
   return n <= 0 || std::memcmp(a, b, std::size_t(n) * sizeof(Coord)) == 0;
 }
 
@@ -43,8 +45,14 @@ void scalar_span(const std::uint8_t* frame, int w, int h, int f, const Coord* q,
                            q[i].x & fmask, q[i].y & fmask, f, out + std::size_t(i) * C);
   }
 }
+// Instantiated here, so the vector code's calls reach baseline code.
+template void scalar_span<1>(const std::uint8_t*, int, int, int, const Coord*, int, int, std::uint8_t*);
+template void scalar_span<2>(const std::uint8_t*, int, int, int, const Coord*, int, int, std::uint8_t*);
+template void scalar_span<3>(const std::uint8_t*, int, int, int, const Coord*, int, int, std::uint8_t*);
+template void scalar_span<4>(const std::uint8_t*, int, int, int, const Coord*, int, int, std::uint8_t*);
 
-void scalar_row(const std::uint8_t* frame, int w, int h, int c, int f, const Coord* q, int n, std::uint8_t* out) {
+inline void scalar_row(const std::uint8_t* frame, int w, int h, int c, int f, const Coord* q, int n,
+                       std::uint8_t* out) {
   switch (c) {
     case 1: return scalar_span<1>(frame, w, h, f, q, 0, n, out);
     case 2: return scalar_span<2>(frame, w, h, f, q, 0, n, out);
@@ -53,214 +61,235 @@ void scalar_row(const std::uint8_t* frame, int w, int h, int c, int f, const Coo
   }
 }
 
-#if LENSVP_FOUR_POINT_AVX2
+}  // namespace lensvp::core::four_point
+#endif  // LENSVP_FOUR_POINT_ROW_SCALAR
 
-inline long long load64(const std::uint8_t* p) {
-  long long v;
-  std::memcpy(&v, p, 8);
-  return v;
-}
+HWY_BEFORE_NAMESPACE();
+namespace lensvp::core::four_point {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
 
-// Eight coordinates split: integer parts clamped (x0, y0), fractions, and whether all eight
-// neighbourhoods are inside the image (x0 + 1 <= W-1 and y0 + 1 <= H-1, so x1 = x0 + 1 and
-// y1 = y0 + 1: no clamping changes a corner).
-struct Lanes {
-  __m256i x0, y0, xf, yf;
+// One lane (SCALAR) or its emulation (EMU128) gains nothing over the scalar code.
+#if HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128
+#define LENSVP_FOUR_POINT_VECTOR 1
+
+using D32 = hn::ScalableTag<std::int32_t>;
+using V32 = hn::Vec<D32>;
+
+// A group of Lanes(D32) pixels: integer parts, fractions, and whether every neighbourhood lies
+// inside the image (0 <= x0 < W-1 and 0 <= y0 < H-1: x1 = x0 + 1 and y1 = y0 + 1, no clamp
+// changes a corner).  The coordinates are loaded as they lie (x, y pairs) and compared with
+// `expect` on those loads.
+struct Group {
+  V32 x0, y0, xf, yf;
   bool inside;
 };
 
-__attribute__((target("avx2"))) inline Lanes split8(const Coord* q, const Coord* expect, __m256i& diff,
-                                                    __m128i fcount, __m256i fmask, __m256i wlim, __m256i hlim) {
-  const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q));
-  const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + 4));
+HWY_INLINE Group split_group(D32 d, const Coord* q, const Coord* expect, V32& diff, int f, V32 fmask, V32 wlim,
+                             V32 hlim) {
+  const std::size_t N = hn::Lanes(d);
+  const std::int32_t* p = &q->x;
+  const V32 lo = hn::LoadU(d, p), hi = hn::LoadU(d, p + N);
   if (expect) {
-    const __m256i elo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(expect));
-    const __m256i ehi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(expect + 4));
-    diff = _mm256_or_si256(diff, _mm256_or_si256(_mm256_xor_si256(lo, elo), _mm256_xor_si256(hi, ehi)));
+    const std::int32_t* e = &expect->x;
+    diff = hn::Or(diff, hn::Or(hn::Xor(lo, hn::LoadU(d, e)), hn::Xor(hi, hn::LoadU(d, e + N))));
   }
-  const __m256i even_odd = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
-  const __m256i a = _mm256_permutevar8x32_epi32(lo, even_odd);  // x0..x3 | y0..y3
-  const __m256i b = _mm256_permutevar8x32_epi32(hi, even_odd);  // x4..x7 | y4..y7
-  const __m256i x = _mm256_permute2x128_si256(a, b, 0x20);
-  const __m256i y = _mm256_permute2x128_si256(a, b, 0x31);
-  Lanes l;
-  const __m256i xi = _mm256_sra_epi32(x, fcount), yi = _mm256_sra_epi32(y, fcount);
-  l.xf = _mm256_and_si256(x, fmask);
-  l.yf = _mm256_and_si256(y, fmask);
-  const __m256i zero = _mm256_setzero_si256();
-  // Inside: 0 <= xi < W-1 and 0 <= yi < H-1 (then clamping is the identity on all four).
-  const __m256i out_x = _mm256_or_si256(_mm256_cmpgt_epi32(zero, xi), _mm256_cmpgt_epi32(xi, wlim));
-  const __m256i out_y = _mm256_or_si256(_mm256_cmpgt_epi32(zero, yi), _mm256_cmpgt_epi32(yi, hlim));
-  l.inside = _mm256_testz_si256(_mm256_or_si256(out_x, out_y), _mm256_or_si256(out_x, out_y));
-  l.x0 = xi;
-  l.y0 = yi;
-  return l;
+  const V32 x = hn::ConcatEven(d, hi, lo), y = hn::ConcatOdd(d, hi, lo);
+  Group g;
+  g.x0 = hn::ShiftRightSame(x, f);
+  g.y0 = hn::ShiftRightSame(y, f);
+  g.xf = hn::And(x, fmask);
+  g.yf = hn::And(y, fmask);
+  const auto outside = hn::Or(hn::Lt(hn::Or(g.x0, g.y0), hn::Zero(d)), hn::Or(hn::Gt(g.x0, wlim), hn::Gt(g.y0, hlim)));
+  g.inside = hn::AllFalse(d, outside);
+  return g;
 }
 
-// Per lane (one pixel a 32-bit lane): top = A(2^F - xf) + B xf from a word holding A in bits
-// 0..15 and B in 16..31 (pmaddwd), then v = top (2^F - yf) + bottom yf, rounded, >> 2F.
-__attribute__((target("avx2"))) inline __m256i blend8(__m256i ab, __m256i cd, __m256i xf, __m256i yf, __m256i one,
-                                                      __m256i half, __m128i f2count) {
-  const __m256i wx = _mm256_or_si256(_mm256_sub_epi32(one, xf), _mm256_slli_epi32(xf, 16));
-  const __m256i top = _mm256_madd_epi16(ab, wx);
-  const __m256i bottom = _mm256_madd_epi16(cd, wx);
-  const __m256i v = _mm256_add_epi32(_mm256_mullo_epi32(top, _mm256_sub_epi32(one, yf)), _mm256_mullo_epi32(bottom, yf));
-  return _mm256_srl_epi32(_mm256_add_epi32(v, half), f2count);
+// Per pixel (a 32-bit lane) of one channel: ab holds A in bits 0..15 and B in 16..31, cd C and
+// D, wx (2^F - xf, xf) likewise.  top = A(2^F - xf) + B xf by a pairwise multiply-add, then
+// v = top·2^F + (bottom - top)·yf (= top(2^F - yf) + bottom yf), rounded half up, >> 2F: the
+// integers of bilinear_genuine_px.
+HWY_INLINE V32 blend(D32 d, V32 ab, V32 cd, V32 wx, V32 yf, int f, V32 half) {
+  const hn::Repartition<std::int16_t, D32> d16;
+  V32 unused = hn::Zero(d);
+  const V32 top = hn::ReorderWidenMulAccumulate(d, hn::BitCast(d16, ab), hn::BitCast(d16, wx), hn::Zero(d), unused);
+  const V32 bottom = hn::ReorderWidenMulAccumulate(d, hn::BitCast(d16, cd), hn::BitCast(d16, wx), hn::Zero(d), unused);
+  const V32 v = hn::Add(hn::ShiftLeftSame(top, f), hn::Mul(hn::Sub(bottom, top), yf));
+  return hn::ShiftRightSame(hn::Add(v, half), 2 * f);
 }
 
-__attribute__((target("avx2"))) bool avx2_row_c1(const std::uint8_t* frame, int w, int h, int f, const Coord* q, int n,
-                                                 std::uint8_t* out, const Coord* expect) {
-  __m256i diff = _mm256_setzero_si256();
-  const __m128i fcount = _mm_cvtsi32_si128(f), f2count = _mm_cvtsi32_si128(2 * f);
-  const __m256i fmask = _mm256_set1_epi32((1 << f) - 1), one = _mm256_set1_epi32(1 << f);
-  const __m256i half = _mm256_set1_epi32(1 << (2 * f - 1));
-  const __m256i wlim = _mm256_set1_epi32(w - 2), hlim = _mm256_set1_epi32(h - 2);
-  const __m256i wv = _mm256_set1_epi32(w);
-  // A 32-bit gather at A (or C) brings A, B (C, D) in its low bytes: it must stay inside the
-  // frame, 4 bytes from the offset.
-  const int last = w * h - 4;
-  const __m256i lastv = _mm256_set1_epi32(last);
-  // Bytes 0 and 1 of each lane to 16-bit halves: A | B << 16.
-  const __m256i pairs = _mm256_setr_epi8(0, -1, 1, -1, 4, -1, 5, -1, 8, -1, 9, -1, 12, -1, 13, -1, 0, -1, 1, -1, 4, -1,
-                                         5, -1, 8, -1, 9, -1, 12, -1, 13, -1);
-  const __m256i low_bytes = _mm256_setr_epi8(0, 4, 8, 12, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 4, 8, 12,
-                                             -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1);
-  const int* base = reinterpret_cast<const int*>(frame);
+// Bytes (lo, hi) of each 32-bit lane to its 16-bit halves: a table for TableLookupBytesOr0.
+HWY_INLINE hn::Vec<hn::Repartition<std::uint8_t, D32>> pair_table(int lo, int hi) {
+  const hn::Repartition<std::uint8_t, D32> d8;
+  alignas(16) std::uint8_t t[16];
+  for (int k = 0; k < 4; ++k) {
+    t[4 * k] = std::uint8_t(lo < 0 ? 0x80 : 4 * k + lo);
+    t[4 * k + 1] = 0x80;
+    t[4 * k + 2] = std::uint8_t(hi < 0 ? 0x80 : 4 * k + hi);
+    t[4 * k + 3] = 0x80;
+  }
+  return hn::LoadDup128(d8, t);
+}
+
+template <class VT>
+HWY_INLINE V32 pairs(D32 d, V32 g, VT table) {
+  const hn::Repartition<std::uint8_t, D32> d8;
+  return hn::BitCast(d, hn::TableLookupBytesOr0(hn::BitCast(d8, g), table));
+}
+
+// The loads stay inside the frame by construction, for inside groups: with x0 <= W-2 and
+// y0 <= H-2, corner D's last byte, the furthest any load reaches, is at most the frame's last.
+//   C = 1: a 32-bit gather at A's offset o brings A, B in bytes 0, 1 (reads o..o+3 <= (H-1)W+1);
+//          one at C's offset minus 2 brings C, D in bytes 2, 3 (reads up to D).
+//   C = 3: see RowC3.
+bool RowC1(const std::uint8_t* frame, int w, int h, int f, const Coord* q, int n, std::uint8_t* out,
+           const Coord* expect) {
+  const D32 d;
+  const hn::Rebind<std::uint8_t, D32> d8;
+  const int N = int(hn::Lanes(d));
+  const V32 fmask = hn::Set(d, (1 << f) - 1), one = hn::Set(d, 1 << f), half = hn::Set(d, 1 << (2 * f - 1));
+  const V32 wlim = hn::Set(d, w - 2), hlim = hn::Set(d, h - 2), wv = hn::Set(d, w), wv2 = hn::Set(d, w - 2);
+  const auto ab_table = pair_table(0, 1), cd_table = pair_table(2, 3);
+  const std::int32_t* base = reinterpret_cast<const std::int32_t*>(frame);
+  V32 diff = hn::Zero(d);
   int i = 0;
-  for (; i + 8 <= n; i += 8) {
-    const Lanes l = split8(q + i, expect ? expect + i : nullptr, diff, fcount, fmask, wlim, hlim);
-    if (!l.inside) {
-      scalar_span<1>(frame, w, h, f, q, i, i + 8, out);
+  for (; i + N <= n; i += N) {
+    const Group g = split_group(d, q + i, expect ? expect + i : nullptr, diff, f, fmask, wlim, hlim);
+    if (!g.inside) {
+      scalar_span<1>(frame, w, h, f, q, i, i + N, out);
       continue;
     }
-    const __m256i oa = _mm256_add_epi32(_mm256_mullo_epi32(l.y0, wv), l.x0);
-    const __m256i oc = _mm256_add_epi32(oa, wv);
-    if (!_mm256_testz_si256(_mm256_cmpgt_epi32(oc, lastv), _mm256_cmpgt_epi32(oc, lastv))) {
-      scalar_span<1>(frame, w, h, f, q, i, i + 8, out);
-      continue;
-    }
-    const __m256i ga = _mm256_i32gather_epi32(base, oa, 1);
-    const __m256i gc = _mm256_i32gather_epi32(base, oc, 1);
-    const __m256i v = blend8(_mm256_shuffle_epi8(ga, pairs), _mm256_shuffle_epi8(gc, pairs), l.xf, l.yf, one, half,
-                             f2count);
-    const __m256i b = _mm256_shuffle_epi8(v, low_bytes);  // 4 bytes a 128-bit lane
-    const __m256i packed = _mm256_permutevar8x32_epi32(b, _mm256_setr_epi32(0, 4, 1, 1, 1, 1, 1, 1));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + i), _mm256_castsi256_si128(packed));
+    const V32 oa = hn::Add(hn::Mul(g.y0, wv), g.x0);
+    const V32 ab = pairs(d, hn::GatherOffset(d, base, oa), ab_table);
+    const V32 cd = pairs(d, hn::GatherOffset(d, base, hn::Add(oa, wv2)), cd_table);
+    const V32 wx = hn::Or(hn::Sub(one, g.xf), hn::ShiftLeft<16>(g.xf));
+    hn::StoreU(hn::DemoteTo(d8, blend(d, ab, cd, wx, g.yf, f, half)), d8, out + i);
   }
   scalar_span<1>(frame, w, h, f, q, i, n, out);
-  return _mm256_testz_si256(diff, diff) && (!expect || same_coords(q + i, expect + i, n - i));
+  return hn::AllTrue(d, hn::Eq(diff, hn::Zero(d))) && (!expect || same_coords(q + i, expect + i, n - i));
 }
 
-// Eight pixels' corner pairs (A, B or C, D) by 8-byte loads at byte offsets o, as each
-// channel's (ch_first, ch_second) 16-bit halves, pixels in order.
-__attribute__((target("avx2"))) inline void rgb_pairs(const std::uint8_t* frame, const std::int32_t* o, __m256i rg,
-                                                      __m256i bb, __m256i (&ch)[3]) {
-  const __m256i lo = _mm256_setr_epi64x(load64(frame + o[0]), load64(frame + o[1]), load64(frame + o[4]),
-                                        load64(frame + o[5]));
-  const __m256i hi = _mm256_setr_epi64x(load64(frame + o[2]), load64(frame + o[3]), load64(frame + o[6]),
-                                        load64(frame + o[7]));
-  const __m256i rg_lo = _mm256_shuffle_epi8(lo, rg), rg_hi = _mm256_shuffle_epi8(hi, rg);
-  ch[0] = _mm256_unpacklo_epi64(rg_lo, rg_hi);
-  ch[1] = _mm256_unpackhi_epi64(rg_lo, rg_hi);
-  ch[2] = _mm256_unpacklo_epi64(_mm256_shuffle_epi8(lo, bb), _mm256_shuffle_epi8(hi, bb));
+// Bytes of each 64-bit lane to 16-bit pairs in its two 32-bit words: word 0 (lo0, hi0),
+// word 1 (lo1, hi1) (a negative byte: zero).
+HWY_INLINE hn::Vec<hn::Repartition<std::uint8_t, D32>> pair_table64(int lo0, int hi0, int lo1, int hi1) {
+  const hn::Repartition<std::uint8_t, D32> d8;
+  alignas(16) std::uint8_t t[16];
+  const int src[4] = {lo0, hi0, lo1, hi1};
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 4; ++j) {
+      t[8 * k + 2 * j] = std::uint8_t(src[j] < 0 ? 0x80 : 8 * k + src[j]);
+      t[8 * k + 2 * j + 1] = 0x80;
+    }
+  return hn::LoadDup128(d8, t);
 }
 
-// RGB: an 8-byte load at A (C) brings A and B (C and D), 3 bytes each.  Eight pixels a
-// step, loaded two to a 128-bit lane as (0, 1 | 4, 5) and (2, 3 | 6, 7); pshufb spreads each
-// lane to one 32-bit word a pixel and channel, (ch_A, ch_B) as 16-bit halves, and unpacking
-// the two vectors' 64-bit halves puts each channel's eight pixels in order.  Each channel then
-// blends as the grey pixels do (blend8).
-__attribute__((target("avx2"))) bool avx2_row_c3(const std::uint8_t* frame, int w, int h, int f, const Coord* q, int n,
-                                                 std::uint8_t* out, const Coord* expect) {
-  __m256i diff = _mm256_setzero_si256();
-  const __m128i fcount = _mm_cvtsi32_si128(f), f2count = _mm_cvtsi32_si128(2 * f);
-  const __m256i fmask = _mm256_set1_epi32((1 << f) - 1), one = _mm256_set1_epi32(1 << f);
-  const __m256i half = _mm256_set1_epi32(1 << (2 * f - 1));
-  const __m256i wlim = _mm256_set1_epi32(w - 2), hlim = _mm256_set1_epi32(h - 2);
-  const __m256i w3 = _mm256_set1_epi32(3 * w);
-  const int last = 3 * w * h - 8;  // an 8-byte load stays inside the frame
-  const __m256i lastv = _mm256_set1_epi32(last);
-  // Per 128-bit lane (pixels p, q at bytes 0..7, 8..15): words R_p, R_q, G_p, G_q and B_p, B_q.
-  const __m256i rg = _mm256_setr_epi8(0, -1, 3, -1, 8, -1, 11, -1, 1, -1, 4, -1, 9, -1, 12, -1, 0, -1, 3, -1, 8, -1, 11,
-                                      -1, 1, -1, 4, -1, 9, -1, 12, -1);
-  const __m256i bb = _mm256_setr_epi8(2, -1, 5, -1, 10, -1, 13, -1, -1, -1, -1, -1, -1, -1, -1, -1, 2, -1, 5, -1, 10,
-                                      -1, 13, -1, -1, -1, -1, -1, -1, -1, -1, -1);
-  // Bytes R0..R3 G0..G3 B0..B3 of a lane -> R0 G0 B0 R1 G1 B1 ...
-  const __m256i interleave = _mm256_setr_epi8(0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11, -1, -1, -1, -1, 0, 4, 8, 1, 5, 9, 2,
-                                              6, 10, 3, 7, 11, -1, -1, -1, -1);
+// One row's corner pairs (A, B or C, D) of a group, as each channel's 16-bit pairs a pixel,
+// from 8-byte loads at byte offsets o (the tables pick the six bytes of the two pixels).
+struct Channels {
+  V32 r, g, b;
+};
+template <class VT>
+HWY_INLINE Channels row_pairs(D32 d, const std::uint8_t* frame, V32 o, VT rg_table, VT b_table) {
+  const hn::Repartition<std::int64_t, D32> d64;
+  // Loads a lane rather than hardware gathers: the faster form on the CPUs measured (Zen 4).
+  constexpr std::size_t kMax = hn::MaxLanes(D32());
+  const std::size_t N = hn::Lanes(d);
+  alignas(64) std::int32_t off[kMax];
+  alignas(64) std::int64_t v[kMax];
+  hn::Store(o, d, off);
+  for (std::size_t k = 0; k < N; ++k) std::memcpy(&v[k], frame + off[k], 8);
+  const auto lo = hn::Load(d64, v), hi = hn::Load(d64, v + N / 2);
+  const V32 rg_lo = pairs(d, hn::BitCast(d, lo), rg_table), rg_hi = pairs(d, hn::BitCast(d, hi), rg_table);
+  Channels c;
+  c.r = hn::ConcatEven(d, rg_hi, rg_lo);
+  c.g = hn::ConcatOdd(d, rg_hi, rg_lo);
+  c.b = hn::ConcatEven(d, pairs(d, hn::BitCast(d, hi), b_table), pairs(d, hn::BitCast(d, lo), b_table));
+  return c;
+}
+
+// RGB: an 8-byte load at A's offset brings A and B in bytes 0..5 (reads up to (H-1)·3W + 1);
+// one at C's offset minus 2 brings C and D in bytes 2..7 (ending at D's last byte).
+bool RowC3(const std::uint8_t* frame, int w, int h, int f, const Coord* q, int n, std::uint8_t* out,
+           const Coord* expect) {
+  const D32 d;
+  const hn::Rebind<std::uint8_t, D32> d8;
+  const int N = int(hn::Lanes(d));
+  const V32 fmask = hn::Set(d, (1 << f) - 1), one = hn::Set(d, 1 << f), half = hn::Set(d, 1 << (2 * f - 1));
+  const V32 wlim = hn::Set(d, w - 2), hlim = hn::Set(d, h - 2), w3 = hn::Set(d, 3 * w), w3m2 = hn::Set(d, 3 * w - 2);
+  const auto ab_rg = pair_table64(0, 3, 1, 4), ab_b = pair_table64(2, 5, -1, -1);
+  const auto cd_rg = pair_table64(2, 5, 3, 6), cd_b = pair_table64(4, 7, -1, -1);
+  V32 diff = hn::Zero(d);
   int i = 0;
-  for (; i + 8 <= n; i += 8) {
-    const Lanes l = split8(q + i, expect ? expect + i : nullptr, diff, fcount, fmask, wlim, hlim);
-    if (!l.inside) {
-      scalar_span<3>(frame, w, h, f, q, i, i + 8, out);
+  for (; i + N <= n; i += N) {
+    const Group g = split_group(d, q + i, expect ? expect + i : nullptr, diff, f, fmask, wlim, hlim);
+    if (!g.inside) {
+      scalar_span<3>(frame, w, h, f, q, i, i + N, out);
       continue;
     }
-    const __m256i oa = _mm256_add_epi32(_mm256_mullo_epi32(l.y0, w3), _mm256_add_epi32(l.x0, _mm256_add_epi32(l.x0, l.x0)));
-    const __m256i oc = _mm256_add_epi32(oa, w3);
-    if (!_mm256_testz_si256(_mm256_cmpgt_epi32(oc, lastv), _mm256_cmpgt_epi32(oc, lastv))) {
-      scalar_span<3>(frame, w, h, f, q, i, i + 8, out);
-      continue;
-    }
-    alignas(32) std::int32_t pa[8], pc[8];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(pa), oa);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(pc), oc);
-    __m256i ab[3], cd[3];
-    rgb_pairs(frame, pa, rg, bb, ab);
-    rgb_pairs(frame, pc, rg, bb, cd);
-    const __m256i r = blend8(ab[0], cd[0], l.xf, l.yf, one, half, f2count);
-    const __m256i g = blend8(ab[1], cd[1], l.xf, l.yf, one, half, f2count);
-    const __m256i b = blend8(ab[2], cd[2], l.xf, l.yf, one, half, f2count);
-    // Words R0..3 G0..3 | R4..7 G4..7 and B0..3 0 | B4..7 0, bytes, then interleaved.
-    const __m256i bytes = _mm256_packus_epi16(_mm256_packus_epi32(r, g), _mm256_packus_epi32(b, _mm256_setzero_si256()));
-    const __m256i px = _mm256_shuffle_epi8(bytes, interleave);  // pixels 0..3 | 4..7, 12 bytes each
-    std::uint8_t* o = out + std::size_t(i) * 3;
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(o), _mm256_castsi256_si128(px));  // (4 bytes past: the next pixels')
-    const __m128i upper = _mm256_extracti128_si256(px, 1);
-    if (i + 10 <= n) {
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(o + 12), upper);
-    } else {
-      alignas(16) std::uint8_t tail[16];
-      _mm_store_si128(reinterpret_cast<__m128i*>(tail), upper);
-      std::memcpy(o + 12, tail, 12);
-    }
+    const V32 oa = hn::Add(hn::Mul(g.y0, w3), hn::Add(g.x0, hn::Add(g.x0, g.x0)));
+    const Channels ab = row_pairs(d, frame, oa, ab_rg, ab_b);
+    const Channels cd = row_pairs(d, frame, hn::Add(oa, w3m2), cd_rg, cd_b);
+    const V32 wx = hn::Or(hn::Sub(one, g.xf), hn::ShiftLeft<16>(g.xf));
+    const V32 r = blend(d, ab.r, cd.r, wx, g.yf, f, half);
+    const V32 gr = blend(d, ab.g, cd.g, wx, g.yf, f, half);
+    const V32 b = blend(d, ab.b, cd.b, wx, g.yf, f, half);
+    hn::StoreInterleaved3(hn::DemoteTo(d8, r), hn::DemoteTo(d8, gr), hn::DemoteTo(d8, b), d8,
+                          out + std::size_t(i) * 3);
   }
   scalar_span<3>(frame, w, h, f, q, i, n, out);
-  return _mm256_testz_si256(diff, diff) && (!expect || same_coords(q + i, expect + i, n - i));
+  return hn::AllTrue(d, hn::Eq(diff, hn::Zero(d))) && (!expect || same_coords(q + i, expect + i, n - i));
 }
 
-bool have_avx2() {
-  static const bool yes = __builtin_cpu_supports("avx2");
-  return yes;
-}
+#endif  // vector target
 
-#endif
-
-}  // namespace
-
-void four_point_row_scalar(const std::uint8_t* frame, int w, int h, int channels, int f, const Coord* q, int n,
-                           std::uint8_t* out) {
-  scalar_row(frame, w, h, channels, f, q, n, out);
-}
-
-bool four_point_row_vectorised() {
-#if LENSVP_FOUR_POINT_AVX2
-  return have_avx2();
-#else
-  return false;
-#endif
-}
-
-bool four_point_row(const std::uint8_t* frame, int w, int h, int channels, int f, const Coord* q, int n,
-                    std::uint8_t* out, const Coord* expect) {
-#if LENSVP_FOUR_POINT_AVX2
-  // (3·W·H must fit the vector code's 32-bit offsets.)
-  if (have_avx2() && std::uint64_t(w) * std::uint64_t(h) * 3u < (std::uint64_t(1) << 31)) {
-    if (channels == 1) return avx2_row_c1(frame, w, h, f, q, n, out, expect);
-    if (channels == 3) return avx2_row_c3(frame, w, h, f, q, n, out, expect);
+bool Row(const std::uint8_t* frame, int w, int h, int c, int f, const Coord* q, int n, std::uint8_t* out,
+         const Coord* expect) {
+#ifdef LENSVP_FOUR_POINT_VECTOR
+  // (3·W·H must fit the 32-bit gather offsets.)
+  if (std::uint64_t(w) * std::uint64_t(h) * 3u < (std::uint64_t(1) << 31)) {
+    if (c == 1) return RowC1(frame, w, h, f, q, n, out, expect);
+    if (c == 3) return RowC3(frame, w, h, f, q, n, out, expect);
   }
 #endif
-  scalar_row(frame, w, h, channels, f, q, n, out);
+  scalar_row(frame, w, h, c, f, q, n, out);
   return !expect || same_coords(q, expect, n);
 }
 
+#ifdef LENSVP_FOUR_POINT_VECTOR
+bool Vectorised() { return true; }
+#undef LENSVP_FOUR_POINT_VECTOR
+#else
+bool Vectorised() { return false; }
+#endif
+
+const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace lensvp::core::four_point
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace lensvp::core {
+namespace four_point {
+HWY_EXPORT(Row);
+HWY_EXPORT(Vectorised);
+HWY_EXPORT(TargetName);
+}  // namespace four_point
+
+bool four_point_row(const std::uint8_t* frame, int w, int h, int channels, int f, const Coord* q, int n,
+                    std::uint8_t* out, const Coord* expect) {
+  return HWY_DYNAMIC_DISPATCH(four_point::Row)(frame, w, h, channels, f, q, n, out, expect);
+}
+
+void four_point_row_scalar(const std::uint8_t* frame, int w, int h, int channels, int f, const Coord* q, int n,
+                           std::uint8_t* out) {
+  four_point::scalar_row(frame, w, h, channels, f, q, n, out);
+}
+
+bool four_point_row_vectorised() { return HWY_DYNAMIC_DISPATCH(four_point::Vectorised)(); }
+
+std::vector<std::int64_t> four_point_row_targets() { return hwy::SupportedAndGeneratedTargets(); }
+std::string four_point_row_target() { return HWY_DYNAMIC_DISPATCH(four_point::TargetName)(); }
+
 }  // namespace lensvp::core
+#endif  // HWY_ONCE

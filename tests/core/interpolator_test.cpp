@@ -1,7 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <string>
+#include <utility>
 #include <vector>
+
+#include "hwy/targets.h"
 
 #include "core/correction.h"
 
@@ -492,28 +499,168 @@ TEST(FramePlan, SameBitsOffCentreEdgeNormalisationAndOtherFractionBits) {
   expect_plan_changes_nothing<1>(cfg);
 }
 
-TEST(FramePlan, VectorRowEqualsTheScalarFourPoint) {
-  // Every pixel of a strongly distorted frame, and coordinates past every edge of the image.
-  for (int c : {1, 3}) {
-    for (int f : {8, 3, 10}) {
-      CorrectionConfig cfg;
-      cfg.width = 200;
-      cfg.height = 150;
-      cfg.k = 0.9;
-      cfg.frac_bits = f;
-      std::vector<Coord> q = mapping(cfg);
-      cv::RNG rng(7);
-      for (int i = 0; i < 3000; ++i)
-        q.push_back({rng.uniform(-(3 << f), (cfg.width + 3) << f), rng.uniform(-(3 << f), (cfg.height + 3) << f)});
-      for (int i = 0; i < 64; ++i)
-        q.push_back({(cfg.width - 1 - i % 3) << f | (i & ((1 << f) - 1)), (cfg.height - 1 - i / 3 % 3) << f});
-      const cv::Mat img = noise(cfg.width, cfg.height, c == 1 ? CV_8UC1 : CV_8UC3);
-      std::vector<std::uint8_t> vec(q.size() * std::size_t(c)), ref(vec.size());
-      four_point_row(img.data, cfg.width, cfg.height, c, f, q.data(), int(q.size()), vec.data());
-      four_point_row_scalar(img.data, cfg.width, cfg.height, c, f, q.data(), int(q.size()), ref.data());
-      ASSERT_EQ(vec, ref) << "channels " << c << " F " << f;
+namespace {
+
+// Each Highway target four_point_row was compiled for and this CPU runs, forced in turn, the
+// dispatch checked to run it; then the dispatch is given back every target.
+struct EveryFourPointTarget {
+  ~EveryFourPointTarget() { hwy::SetSupportedTargetsForTest(0); }
+  template <class F>
+  void each(F&& check) {
+    const std::vector<std::int64_t> targets = four_point_row_targets();
+    ASSERT_FALSE(targets.empty());
+    for (std::int64_t t : targets) {
+      hwy::SetSupportedTargetsForTest(t);
+      const std::string name = hwy::TargetName(t);
+      ASSERT_EQ(four_point_row_target(), name);
+      SCOPED_TRACE("target " + name);
+      // Vector code on every target but Highway's one-lane baseline (or its emulation).
+      EXPECT_EQ(four_point_row_vectorised(), name != "SCALAR" && name != "EMU128");
+      check();
+      if (::testing::Test::HasFatalFailure()) return;
     }
   }
+};
+
+// four_point_row against the scalar code on q[0..n): the same bytes, nothing written past
+// out[n·C), and with `expect` = q the comparison says equal.
+void expect_row_equals_scalar(const std::uint8_t* frame, int w, int h, int c, int f, const std::vector<Coord>& q,
+                              int n) {
+  std::vector<std::uint8_t> ref(std::size_t(n) * std::size_t(c));
+  four_point_row_scalar(frame, w, h, c, f, q.data(), n, ref.data());
+  std::vector<std::uint8_t> vec(ref.size() + 64, 0xA5);
+  ASSERT_TRUE(four_point_row(frame, w, h, c, f, q.data(), n, vec.data()));
+  ASSERT_TRUE(std::equal(ref.begin(), ref.end(), vec.begin())) << "n " << n;
+  ASSERT_TRUE(std::all_of(vec.begin() + std::ptrdiff_t(ref.size()), vec.end(), [](std::uint8_t b) { return b == 0xA5; }))
+      << "written past the row, n " << n;
+  std::fill(vec.begin(), vec.end(), 0xA5);
+  const std::vector<Coord> expect(q.begin(), q.begin() + n);
+  ASSERT_TRUE(four_point_row(frame, w, h, c, f, q.data(), n, vec.data(), expect.data())) << "n " << n;
+  ASSERT_TRUE(std::equal(ref.begin(), ref.end(), vec.begin())) << "n " << n;
+}
+
+// A frame of exactly W × H × C bytes between two inaccessible pages (one right after its last
+// byte; one right before its first, for a second copy): a read outside it faults, in any build.
+class GuardedFrame {
+ public:
+  GuardedFrame(const std::vector<std::uint8_t>& px, bool guard_end) {
+    const std::size_t page = std::size_t(sysconf(_SC_PAGESIZE));
+    const std::size_t pages = (px.size() + page - 1) / page;
+    size_ = (pages + 2) * page;
+    void* m = mmap(nullptr, size_, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    EXPECT_NE(m, MAP_FAILED);
+    base_ = static_cast<std::uint8_t*>(m);
+    EXPECT_EQ(mprotect(base_ + page, pages * page, PROT_READ | PROT_WRITE), 0);
+    frame_ = guard_end ? base_ + page + pages * page - px.size() : base_ + page;
+    std::copy(px.begin(), px.end(), frame_);
+  }
+  ~GuardedFrame() { munmap(base_, size_); }
+  GuardedFrame(const GuardedFrame&) = delete;
+  GuardedFrame& operator=(const GuardedFrame&) = delete;
+  const std::uint8_t* data() const { return frame_; }
+
+ private:
+  std::uint8_t* base_ = nullptr;
+  std::uint8_t* frame_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
+TEST(FramePlan, VectorRowEqualsTheScalarFourPointOnEveryTarget) {
+  // Every pixel of a strongly distorted frame, and coordinates past every edge of the image;
+  // whole rows and rows ending in every tail length (4, 8, 16 lanes).
+  EveryFourPointTarget().each([] {
+    for (int c : {1, 3}) {
+      for (int f : {8, 3, 10}) {
+        SCOPED_TRACE("channels " + std::to_string(c) + " F " + std::to_string(f));
+        CorrectionConfig cfg;
+        cfg.width = 200;
+        cfg.height = 150;
+        cfg.k = 0.9;
+        cfg.frac_bits = f;
+        std::vector<Coord> q = mapping(cfg);
+        cv::RNG rng(7);
+        for (int i = 0; i < 3000; ++i)
+          q.push_back({rng.uniform(-(3 << f), (cfg.width + 3) << f), rng.uniform(-(3 << f), (cfg.height + 3) << f)});
+        for (int i = 0; i < 64; ++i)
+          q.push_back({(cfg.width - 1 - i % 3) << f | (i & ((1 << f) - 1)), (cfg.height - 1 - i / 3 % 3) << f});
+        const cv::Mat img = noise(cfg.width, cfg.height, c == 1 ? CV_8UC1 : CV_8UC3);
+        const int n = int(q.size());
+        for (int m : {n, n - 1, n - 7, n - 15, 0, 1, 3, 5, 9, 17, 31})
+          expect_row_equals_scalar(img.data, cfg.width, cfg.height, c, f, q, m);
+        // A row of the mapping alone (every neighbourhood inside: the vector code throughout).
+        const std::vector<Coord> row(q.begin() + 75 * cfg.width, q.begin() + 76 * cfg.width);
+        expect_row_equals_scalar(img.data, cfg.width, cfg.height, c, f, row, cfg.width);
+      }
+    }
+  });
+}
+
+TEST(FramePlan, VectorRowComparesEveryCoordinateWithTheExpectedRow) {
+  // One coordinate differing from the expected row, at every position (first lane, group
+  // boundaries, a group that falls back to the scalar code, the tail): not equal, and the
+  // pixels are still those of q.
+  EveryFourPointTarget().each([] {
+    const int w = 64, h = 40, f = 8, n = 77;
+    std::vector<Coord> q;
+    cv::RNG rng(3);
+    for (int i = 0; i < n; ++i) {
+      const bool edge = i >= 32 && i < 36;  // past the left edge: that group is the scalar code's
+      q.push_back({edge ? -rng.uniform(1, 3 << f) : rng.uniform(0, (w - 1) << f), rng.uniform(0, (h - 1) << f)});
+    }
+    for (int c : {1, 3}) {
+      SCOPED_TRACE("channels " + std::to_string(c));
+      const cv::Mat img = noise(w, h, c == 1 ? CV_8UC1 : CV_8UC3);
+      std::vector<std::uint8_t> ref(std::size_t(n * c)), vec(ref.size());
+      four_point_row_scalar(img.data, w, h, c, f, q.data(), n, ref.data());
+      for (int len : {n, n - 1, 16, 15, 4, 1}) {
+        for (int p = 0; p < len; ++p) {
+          for (bool in_y : {false, true}) {
+            std::vector<Coord> expect = q;
+            (in_y ? expect[std::size_t(p)].y : expect[std::size_t(p)].x) ^= 1 << (p % 20);
+            std::fill(vec.begin(), vec.end(), 0);
+            ASSERT_FALSE(four_point_row(img.data, w, h, c, f, q.data(), len, vec.data(), expect.data()))
+                << "n " << len << " differing at " << p << (in_y ? " y" : " x");
+            ASSERT_TRUE(std::equal(ref.begin(), ref.begin() + len * c, vec.begin())) << "n " << len << " at " << p;
+          }
+        }
+        // A difference past n is none of the row's.
+        std::vector<Coord> expect = q;
+        if (len < n) expect[std::size_t(len)].x ^= 1;
+        EXPECT_TRUE(four_point_row(img.data, w, h, c, f, q.data(), len, vec.data(), expect.data())) << "n " << len;
+      }
+    }
+  });
+}
+
+TEST(FramePlan, VectorRowReadsNothingOutsideTheFrame) {
+  // Neighbourhoods touching the frame's first and last pixels, on frames down to 2 × 2, the
+  // frame of exactly W × H × C bytes with an inaccessible page either side.
+  EveryFourPointTarget().each([] {
+    for (const auto& [w, h] : {std::pair{2, 2}, {3, 2}, {2, 5}, {5, 3}, {37, 11}, {200, 150}}) {
+      for (int c : {1, 3}) {
+        SCOPED_TRACE("frame " + std::to_string(w) + "x" + std::to_string(h) + " channels " + std::to_string(c));
+        const int f = 6;
+        cv::RNG rng(unsigned(w * 100 + h * 10 + c));
+        std::vector<std::uint8_t> px(std::size_t(w) * std::size_t(h) * std::size_t(c));
+        for (auto& b : px) b = std::uint8_t(rng.uniform(0, 256));
+        // Groups of one corner each (all inside: the vector code), then mixed, then a tail.
+        std::vector<Coord> q;
+        auto at = [&](int x0, int y0) { q.push_back({x0 << f | rng.uniform(0, 1 << f), y0 << f | rng.uniform(0, 1 << f)}); };
+        for (int i = 0; i < 64; ++i) at(std::max(0, w - 2 - i % 3), h - 2);        // last rows, last columns
+        for (int i = 0; i < 64; ++i) at(std::min(w - 2, i % 3), 0);                // first rows, first columns
+        for (int i = 0; i < 64; ++i) at(std::min(w - 2, i % 2 ? w - 2 : i % 4), i % 3 ? h - 2 : 0);
+        for (int i = 0; i < 64; ++i) at(w - 1, h - 1);                              // past the last pixel: clamped
+        for (int i = 0; i < 13; ++i) at(w - 2, h - 2);
+        for (bool guard_end : {true, false}) {
+          const GuardedFrame frame(px, guard_end);
+          for (int n : {int(q.size()), 64, 63, 5})
+            expect_row_equals_scalar(frame.data(), w, h, c, f, q, n);
+        }
+      }
+    }
+  });
 }
 
 // A short run (a sweep's point of a few frames) gains from a plan built on its first frame; a
