@@ -63,7 +63,26 @@ ShownLine DisplayFrames::shown_line(const ScanlineExt& ext, const LatePixels& la
   return l;
 }
 
-const DisplayedFrame& DisplayFrames::end_frame(int f) {
+void DisplayFrames::set_checksum_behind(bool on) {
+  if (on == bool(behind_)) return;
+  if (!on) {
+    frames();  // the sums still on the worker
+    spare_pending_ = false;
+    spare_.release();
+    shown_.release();
+    behind_.reset();
+    return;
+  }
+  behind_ = std::make_unique<ChecksumBehind>();
+}
+
+const std::vector<DisplayedFrame>& DisplayFrames::frames() const {
+  for (const auto& [i, ticket] : pending_) frames_[i].checksum = behind_->result(ticket);
+  pending_.clear();
+  return frames_;
+}
+
+const DisplayedFrame& DisplayFrames::end_frame(int f, bool checksum_now) {
   current_.frame = f;
   for (int y = 0; y < image_.rows; ++y)
     if (!row_seen_[std::size_t(y)]) {  // never delivered: the whole row is an underrun
@@ -78,7 +97,14 @@ const DisplayedFrame& DisplayFrames::end_frame(int f) {
     current_.source_frame = s[s.size() / 2];
     if (s.front() != s.back()) current_.torn = true;
   }
-  current_.checksum = fnv1a64(image_.data, image_.total() * image_.elemSize());
+  const bool behind = behind_ && !checksum_now && !on_frame_shown && image_.isContinuous();
+  std::size_t ticket = 0;
+  if (behind) {
+    ticket = behind_->add(image_);
+    pending_.emplace_back(frames_.size(), ticket);
+  } else {
+    current_.checksum = fnv1a64(image_.data, image_.total() * image_.elemSize());
+  }
   if (!out_dir_.empty()) {
     std::ostringstream name;
     name << out_dir_ << "/frame_" << std::setw(5) << std::setfill('0') << f << ".png";
@@ -90,6 +116,16 @@ const DisplayedFrame& DisplayFrames::end_frame(int f) {
   }
   frames_.push_back(current_);
   if (on_frame_shown) on_frame_shown(frames_.back(), image_);
+  if (behind) {
+    // The next frame goes into the other buffer: each of its bytes is written anew (a row
+    // delivered, or magenta), so what that buffer held does not matter once its sum is done.
+    if (spare_.empty()) spare_.create(image_.size(), image_.type());
+    else if (spare_pending_) behind_->result(spare_ticket_);
+    shown_ = image_;
+    std::swap(image_, spare_);
+    spare_ticket_ = ticket;
+    spare_pending_ = true;
+  }
   current_ = DisplayedFrame{};
   sources_.clear();
   std::fill(row_seen_.begin(), row_seen_.end(), 0);

@@ -3,15 +3,20 @@
 // ones are underruns: counted, painted magenta, the first few reported with SC_REPORT_WARNING
 // under the display's id), and at the end of a frame counts rows that never came, notes the
 // input frame shown and whether it tore, checksums it (fnv1a64) and writes it as PNG.
+// With the checksum behind (set_checksum_behind), a frame nobody looks at when it ends is
+// checksummed on a worker thread (checksum_behind.h) while the next one is assembled in a
+// second buffer; frames() has every checksum filled in.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <tlm>
 #include <vector>
 
+#include "common/checksum_behind.h"
 #include "common/late_pixels.h"
 #include "common/scanline.h"
 #include "common/scanline_target.h"
@@ -74,11 +79,16 @@ class DisplayFrames {
   // Run traces: called with every frame ended (before the display model's on_frame), when set.
   std::function<void(const DisplayedFrame&, const cv::Mat& image)> on_frame_shown;
   // Ends frame f: rows that never arrived are underruns; checksum, source, PNG.  Returns it.
-  const DisplayedFrame& end_frame(int f);
+  // `checksum_now`: the frame returned carries its checksum (else, with the checksum behind
+  // and no on_frame_shown, it is 0 there and filled in frames()).
+  const DisplayedFrame& end_frame(int f, bool checksum_now = true);
+  // Frames' checksums on a worker thread (the same values, the simulation thread spared them).
+  void set_checksum_behind(bool on);
 
   void set_output_dir(const std::string& dir) { out_dir_ = dir; }
-  const std::vector<DisplayedFrame>& frames() const { return frames_; }
-  const cv::Mat& last_image() const { return image_; }
+  const std::vector<DisplayedFrame>& frames() const;
+  // The frame being shown, or the last one ended if no row of the next has come yet.
+  const cv::Mat& last_image() const { return behind_ && sources_.empty() && !shown_.empty() ? shown_ : image_; }
   std::uint64_t underruns() const { return underruns_; }
 
  private:
@@ -87,7 +97,15 @@ class DisplayFrames {
   std::vector<std::uint8_t> row_seen_;
   DisplayedFrame current_;
   std::vector<int> sources_;
-  std::vector<DisplayedFrame> frames_;
+  mutable std::vector<DisplayedFrame> frames_;
+  // Checksum behind: the worker, frames (index, ticket) whose sums are not yet in frames_, the
+  // second buffer (the last frame ended, or the one before: written again only once its sum
+  // is done) and its ticket.
+  std::unique_ptr<ChecksumBehind> behind_;
+  mutable std::vector<std::pair<std::size_t, std::size_t>> pending_;
+  cv::Mat spare_, shown_;
+  std::size_t spare_ticket_ = 0;
+  bool spare_pending_ = false;
   std::uint64_t underruns_ = 0;
   int reports_ = 0;
   std::string out_dir_;

@@ -122,6 +122,43 @@ TEST(HdSink, PixelsReadyInTimeAreNoUnderrunSlowerOnesRunLate) {
   EXPECT_EQ(f.source_frame, 4);
 }
 
+// The checksum behind (a worker, a second buffer) gives each frame the checksum the display
+// computes itself, whatever rows came, and the last image is the last frame ended.
+TEST(DisplayFrames, ChecksumBehindGivesTheSameChecksumsAndLastImage) {
+  sc_core::sc_report_handler::set_actions("lensvp/test_display", sc_core::SC_WARNING, sc_core::SC_DO_NOTHING);
+  const int w = 64, h = 24;
+  DisplayFrames now(w, h, 3, "lensvp/test_display"), behind(w, h, 3, "lensvp/test_display");
+  behind.set_checksum_behind(true);
+  std::vector<std::uint64_t> expected;
+  for (int f = 0; f < 5; ++f) {
+    for (int y = 0; y < h; ++y) {
+      if (f == 2 && y % 3 == 1) continue;  // rows that never came: magenta
+      std::vector<std::uint8_t> line(std::size_t(w) * 3);
+      for (std::size_t i = 0; i < line.size(); ++i) line[i] = std::uint8_t(f * 31 + y * 7 + int(i));
+      ScanlineExt ext;
+      ext.frame = f;
+      ext.row = y;
+      ext.source_frame = f;
+      LatePixels late;
+      if (f == 3 && y == 5) late.count = 10, late.first = w - 10, late.slack0 = 1e6, late.step = -1e6 / (w - 10.5);
+      now.show_row(ext, line.data(), late);
+      behind.show_row(ext, line.data(), late);
+    }
+    const DisplayedFrame& a = now.end_frame(f);
+    expected.push_back(a.checksum);
+    EXPECT_EQ(a.checksum, fnv1a64(now.last_image().data, now.last_image().total() * 3));
+    behind.end_frame(f, false);
+    EXPECT_EQ(cv::norm(now.last_image(), behind.last_image(), cv::NORM_INF), 0.0) << "frame " << f;
+  }
+  ASSERT_EQ(behind.frames().size(), expected.size());
+  for (std::size_t f = 0; f < expected.size(); ++f) {
+    EXPECT_EQ(behind.frames()[f].checksum, expected[f]) << "frame " << f;
+    EXPECT_EQ(behind.frames()[f].underruns, now.frames()[f].underruns) << "frame " << f;
+  }
+  EXPECT_NE(expected[2], expected[1]);
+  EXPECT_GT(now.frames()[3].underruns, 0u);
+}
+
 TEST(HdSink, RefusesALineThatIsNotOneRowOfPixels) {
   Bench b;
   b.init.body = [&](test::TestInitiator& init) {
