@@ -94,6 +94,9 @@ FineResampler::FineResampler(DisplacementMesh mesh, FirBank bank, ResamplerConfi
         runs.push_back({c, c + 1, y + first, p});
     }
     rows_[std::size_t(y)] = {std::clamp(y + lo, 0, h - 1), std::clamp(y + hi, 0, h - 1)};
+    vrun_rows_.emplace_back(y + lo, y + lo);
+    for (const VerticalRun& run : runs)
+      vrun_rows_.back() = {std::min(vrun_rows_.back().first, run.first_row), std::max(vrun_rows_.back().second, run.first_row)};
   }
   reach_ = reach;
   lines_needed_ = 2 * reach + T;
@@ -171,7 +174,8 @@ std::pair<int, int> FineResampler::input_rows(int y) const { return rows_.at(std
 void FineResampler::vertical_row(int y, const std::uint16_t* const* rows, std::uint16_t* vert, int channels) const {
   const auto& runs = vruns_.at(std::size_t(y));
   const auto [first, last] = rows_[std::size_t(y)];
-  if (!simd_ || !simd::vertical_row(runs.data(), runs.size(), rows, first, last, mesh_.height - 1, channels,
+  const auto [lo, hi] = vrun_rows_[std::size_t(y)];
+  if (!simd_ || !simd::vertical_row(runs.data(), runs.size(), lo, hi, rows, first, last, mesh_.height - 1, channels,
                                     mesh_.width * channels, bank16(), vert))
     vertical_row_reference(y, rows, vert, channels);
 }

@@ -90,6 +90,7 @@ class FineResampler {
   int reach_ = 0, lines_needed_ = 0;
   int min_hstep_ = 0, max_hstep_ = 0;
   std::vector<std::vector<VerticalRun>> vruns_;   // per output row
+  std::vector<std::pair<int, int>> vrun_rows_;    // per output row: least and greatest first_row of its runs
   std::vector<std::int32_t> hstart_;              // per output pixel: first tap column, unclamped
   std::vector<std::uint8_t> hphase_;              // per output pixel: phase (phases <= 256)
   std::vector<std::pair<int, int>> rows_;         // per row: input_rows

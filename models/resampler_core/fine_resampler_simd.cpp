@@ -95,10 +95,10 @@ std::size_t VerticalSamples(const std::uint16_t* const* win, std::ptrdiff_t begi
 
 #endif  // HWY_TARGET != HWY_SCALAR
 
-bool VerticalRow(const VerticalRun* runs, std::size_t nruns, const std::uint16_t* const* rows, int first, int last,
-                 int last_row, int channels, int total, const Bank16& bank, std::uint16_t* vert) {
+bool VerticalRow(const VerticalRun* runs, std::size_t nruns, int lo, int hi, const std::uint16_t* const* rows,
+                 int first, int last, int last_row, int channels, int total, const Bank16& bank, std::uint16_t* vert) {
 #if HWY_TARGET == HWY_SCALAR
-  (void)runs, (void)nruns, (void)rows, (void)first, (void)last, (void)last_row, (void)channels, (void)total, (void)bank,
+  (void)runs, (void)nruns, (void)lo, (void)hi, (void)rows, (void)first, (void)last, (void)last_row, (void)channels, (void)total, (void)bank,
       (void)vert;
   return false;  // one lane: the caller's scalar loops are the faster form
 #else
@@ -106,11 +106,6 @@ bool VerticalRow(const VerticalRun* runs, std::size_t nruns, const std::uint16_t
   if (nruns == 0) return true;
   // The rows every run's window reads, the clamp to the image done once: ext[i] is input row
   // clamp(lo + i); a run's window is ext + (first_row - lo).
-  int lo = runs[0].first_row, hi = lo;
-  for (std::size_t i = 1; i < nruns; ++i) {
-    lo = std::min(lo, runs[i].first_row);
-    hi = std::max(hi, runs[i].first_row);
-  }
   thread_local std::vector<const std::uint16_t*> ext;
   ext.resize(std::size_t(hi - lo + K));
   // Rows past the taps (coefficient 0) may lie beyond the caller's table: any of its rows will do.
@@ -318,9 +313,10 @@ HWY_EXPORT(Widen8To16);
 HWY_EXPORT(Narrow16To8);
 HWY_EXPORT(TargetName);
 
-bool vertical_row(const VerticalRun* runs, std::size_t nruns, const std::uint16_t* const* rows, int first, int last,
-                  int last_row, int channels, int total, const Bank16& bank, std::uint16_t* vert) {
-  return HWY_DYNAMIC_DISPATCH(VerticalRow)(runs, nruns, rows, first, last, last_row, channels, total, bank, vert);
+bool vertical_row(const VerticalRun* runs, std::size_t nruns, int lo, int hi, const std::uint16_t* const* rows,
+                  int first, int last, int last_row, int channels, int total, const Bank16& bank, std::uint16_t* vert) {
+  return HWY_DYNAMIC_DISPATCH(VerticalRow)(runs, nruns, lo, hi, rows, first, last, last_row, channels, total, bank,
+                                           vert);
 }
 bool horizontal_row(const std::uint16_t* vert, int width, int channels, const std::int32_t* start,
                     const std::uint8_t* phase, const Bank16& bank, std::uint16_t* out) {

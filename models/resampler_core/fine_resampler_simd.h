@@ -34,11 +34,12 @@ struct Bank16 {
 
 // The vertical unit's output row: runs left to right, rows[r - first] input row r for r in
 // [first, last] (the rows the windows read, clamped to [0, last_row]), `total` samples a row
-// (width x channels).  Both units return false, having
+// (width x channels); [lo, hi] the runs' first_row from least to greatest (the row's, found
+// once for every frame).  Both units return false, having
 // done nothing, where the scalar loops are the better form (the one-lane SCALAR target; the
 // horizontal unit on other than 1 or 3 channels).
-bool vertical_row(const VerticalRun* runs, std::size_t nruns, const std::uint16_t* const* rows, int first, int last,
-                  int last_row, int channels, int total, const Bank16& bank, std::uint16_t* vert);
+bool vertical_row(const VerticalRun* runs, std::size_t nruns, int lo, int hi, const std::uint16_t* const* rows,
+                  int first, int last, int last_row, int channels, int total, const Bank16& bank, std::uint16_t* vert);
 // The horizontal unit's output row of `width` pixels of `channels` (1 or 3) interleaved samples:
 // start[x] the first tap column (unclamped), phase[x] its phase.
 bool horizontal_row(const std::uint16_t* vert, int width, int channels, const std::int32_t* start,
