@@ -4,6 +4,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "hwy/cache_control.h"
+
 namespace lensvp::models {
 
 using sc_core::sc_time;
@@ -81,6 +83,13 @@ bool FrameStore::locate(std::uint64_t addr, int& bank, std::uint64_t& off) const
   return true;
 }
 
+// Writers and readers go through a bank in order (a line at a time): the next burst's bytes
+// asked for from memory now, while the initiator works on these (the host's cache only).
+void FrameStore::prefetch_next(const Bank& b, std::uint64_t off, std::uint64_t len) {
+  const std::uint64_t ahead = std::min<std::uint64_t>(len, b.data.size() - (off + len));
+  for (std::uint64_t a = 0; a < ahead; a += 64) hwy::Prefetch(b.data.data() + off + len + a);
+}
+
 void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& delay) {
   const std::uint64_t len = gp.get_data_length();
   int bank = 0;
@@ -110,6 +119,7 @@ void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& del
   if (gp.is_write()) {
     if (before_write) before_write(bank);
     std::memcpy(b.data.data() + off, gp.get_data_ptr(), len);
+    prefetch_next(b, off, len);
     b.pixels_written += pixels;
     // Rows written carry the input frame being written (tearing is judged from them).
     const int first_row = int(off / (std::uint64_t(w_) * c_));
@@ -117,6 +127,7 @@ void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& del
     for (int r = first_row; r <= last_row; ++r) b.row_frame[std::size_t(r)] = writing_frame_;
   } else {
     std::memcpy(gp.get_data_ptr(), b.data.data() + off, len);
+    prefetch_next(b, off, len);
   }
   delay = end - now;
   gp.set_response_status(tlm::TLM_OK_RESPONSE);

@@ -143,6 +143,7 @@ class FrameStore : public sc_core::sc_module {
   };
 
   bool locate(std::uint64_t addr, int& bank, std::uint64_t& off) const;
+  static void prefetch_next(const Bank& b, std::uint64_t off, std::uint64_t len);
   void b_transport(int who, tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
   void b_transport_write(tlm::tlm_generic_payload& gp, sc_core::sc_time& d) { b_transport(kDecoder, gp, d); }
   void b_transport_read(tlm::tlm_generic_payload& gp, sc_core::sc_time& d) { b_transport(kDisplay, gp, d); }
