@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "hwy/cache_control.h"
 #include "resampler_core/fine_resampler_simd.h"
 
 namespace lensvp::resampler {
@@ -208,11 +207,6 @@ void FineResampler::vertical_row(int y, const std::function<const std::uint16_t*
 void FineResampler::horizontal_row(int y, const std::uint16_t* vert, std::uint16_t* out, int channels) const {
   if (y < 0 || y >= mesh_.height) throw std::out_of_range("horizontal_row: row " + std::to_string(y));
   const std::size_t i = std::size_t(y) * std::size_t(mesh_.width);
-  if (y + 1 < mesh_.height) {  // the next row's window starts and phases (5 B a pixel: a frame's do not stay cached)
-    const std::size_t next = i + std::size_t(mesh_.width);
-    for (std::size_t x = 0; x < std::size_t(mesh_.width); x += 64 / sizeof(std::int32_t)) hwy::Prefetch(&hstart_[next + x]);
-    for (std::size_t x = 0; x < std::size_t(mesh_.width); x += 64) hwy::Prefetch(&hphase_[next + x]);
-  }
   if (!simd_ ||
       !simd::horizontal_row(vert, mesh_.width, channels, hstart_.data() + i, hphase_.data() + i, bank16(), out))
     horizontal_row_reference(y, vert, out, channels);
