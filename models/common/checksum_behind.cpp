@@ -1,26 +1,14 @@
 #include "common/checksum_behind.h"
 
-#include <csignal>
-#include <pthread.h>
 #include <stdexcept>
 
 #include "common/checksum.h"
+#include "common/worker_thread.h"
 
 namespace lensvp::models {
 
 ChecksumBehind::ChecksumBehind() {
-  // Every signal blocked on the worker: SIGINT / SIGTERM stay with the simulation thread.
-  sigset_t all, before;
-  sigfillset(&all);
-  pthread_sigmask(SIG_SETMASK, &all, &before);
-  try {
-    worker_ = std::thread(&ChecksumBehind::run, this);
-  } catch (...) {
-    pthread_sigmask(SIG_SETMASK, &before, nullptr);
-    throw;
-  }
-  pthread_sigmask(SIG_SETMASK, &before, nullptr);
-  pthread_setname_np(worker_.native_handle(), "lensvp-checksum");
+  worker_ = start_worker_thread("lensvp-checksum", [this] { run(); });
 }
 
 ChecksumBehind::~ChecksumBehind() {

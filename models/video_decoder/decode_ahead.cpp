@@ -1,28 +1,16 @@
 #include "video_decoder/decode_ahead.h"
 
 #include <chrono>
-#include <csignal>
-#include <pthread.h>
 #include <stdexcept>
+
+#include "common/worker_thread.h"
 
 namespace lensvp::models {
 
 DecodeAhead::DecodeAhead(std::function<DecodedFrame()> decode, int depth)
     : decode_(std::move(decode)), depth_(std::size_t(depth)) {
   if (depth < 1) throw std::invalid_argument("decode ahead: the queue must hold at least one frame");
-  // The worker starts with every signal blocked: SIGINT / SIGTERM stay with the simulation
-  // thread, whose handler stops the run at a frame boundary.
-  sigset_t all, before;
-  sigfillset(&all);
-  pthread_sigmask(SIG_SETMASK, &all, &before);
-  try {
-    worker_ = std::thread(&DecodeAhead::run, this);
-  } catch (...) {
-    pthread_sigmask(SIG_SETMASK, &before, nullptr);
-    throw;
-  }
-  pthread_sigmask(SIG_SETMASK, &before, nullptr);
-  pthread_setname_np(worker_.native_handle(), "lensvp-decode");  // as top and perf show it
+  worker_ = start_worker_thread("lensvp-decode", [this] { run(); });
 }
 
 DecodeAhead::~DecodeAhead() {
