@@ -53,6 +53,10 @@ inline std::uint8_t bilinear_genuine(int a, int b, int c, int d, int xf, int yf,
 // and C > 1 all channels go through the same integer steps in vector lanes, exactly:
 //   top, bottom = pmaddwd of the (A, B) and (C, D) byte pairs with (2^F - xf, xf)
 //   v = top (2^F - yf) + bottom yf, as pmaddwd of 15-bit halves (top < 2^18 for F <= 10)
+// (SSE2 itself, not Highway as four_point_row is: this is one pixel inline in the machine's
+// loop, where a dispatched call per pixel costs more than the lanes save, and Highway 1.0.3's
+// static target on plain x86-64 is its one-lane scalar one.  Plain C++ here makes the RGB
+// machine 25-30 % slower, bench_core interp_rgb_machine.)
 template <int C>
 inline void bilinear_genuine_px(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d, int xf, int yf,
                                 int frac_bits, std::uint8_t* out) {
