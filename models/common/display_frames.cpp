@@ -7,7 +7,7 @@
 #include <systemc>
 
 #include "common/checksum.h"
-#include "hwy/cache_control.h"
+#include "common/host_prefetch.h"
 #include "media/media.h"
 
 namespace lensvp::models {
@@ -28,10 +28,8 @@ void DisplayFrames::show_row(const ScanlineExt& ext, const std::uint8_t* data, c
   current_.frame = ext.frame;
   std::uint8_t* dst = image_.ptr<std::uint8_t>(y);
   std::memcpy(dst, data, std::size_t(w) * std::size_t(c));
-  if (y + 1 < image_.rows) {  // rows come in order: the next one's cache lines asked for now
-    const std::uint8_t* next = image_.ptr<std::uint8_t>(y + 1);
-    for (std::size_t a = 0; a < std::size_t(w) * std::size_t(c); a += 64) hwy::Prefetch(next + a);
-  }
+  if (y + 1 < image_.rows)  // rows come in order
+    prefetch_bytes(image_.ptr<std::uint8_t>(y + 1), std::size_t(w) * std::size_t(c));
   row_seen_[std::size_t(y)] = 1;
   sources_.push_back(ext.source_frame);
   if (ext.mixed_source) current_.torn = true;

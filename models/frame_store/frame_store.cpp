@@ -4,7 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "hwy/cache_control.h"
+#include "common/host_prefetch.h"
 
 namespace lensvp::models {
 
@@ -87,7 +87,7 @@ bool FrameStore::locate(std::uint64_t addr, int& bank, std::uint64_t& off) const
 // asked for from memory now, while the initiator works on these (the host's cache only).
 void FrameStore::prefetch_next(const Bank& b, std::uint64_t off, std::uint64_t len) {
   const std::uint64_t ahead = std::min<std::uint64_t>(len, b.data.size() - (off + len));
-  for (std::uint64_t a = 0; a < ahead; a += 64) hwy::Prefetch(b.data.data() + off + len + a);
+  prefetch_bytes(b.data.data() + off + len, std::size_t(ahead));
 }
 
 void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& delay) {

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "frame_store/row_writer.h"
-#include "hwy/cache_control.h"
+#include "common/host_prefetch.h"
 
 namespace lensvp::models {
 
@@ -41,7 +41,7 @@ void HdSource::capture() {
     sc_time last;
     for (int y = 0; y < h; ++y) {
       if (y + 1 < h)  // the next row's pixels asked for from memory while this one is written
-        for (std::size_t a = 0; a < row_bytes; a += 64) hwy::Prefetch(frame.ptr<std::uint8_t>(y + 1) + a);
+        prefetch_bytes(frame.ptr<std::uint8_t>(y + 1), row_bytes);
       last = write_row(out, qk_, store_.bank_base(bank) + std::uint64_t(y) * row_bytes, frame.ptr<std::uint8_t>(y),
                        unsigned(row_bytes), row_arrival(n, y), "lensvp/hd_source");
     }
