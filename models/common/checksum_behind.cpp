@@ -32,11 +32,6 @@ std::size_t ChecksumBehind::add(const cv::Mat& frame) {
   return ticket;
 }
 
-bool ChecksumBehind::done(std::size_t ticket) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return ticket < sums_.size();
-}
-
 std::uint64_t ChecksumBehind::result(std::size_t ticket) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (ticket >= added_) throw std::out_of_range("checksum behind: no frame with that ticket");

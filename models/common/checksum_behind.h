@@ -3,8 +3,7 @@
 // the next frame.  FNV-1a is one serial chain of multiplies (~0.4 ms a 720p frame whatever the
 // loop); on the machine's other core it costs the simulation nothing.  The value is the one
 // the display would have computed itself: same function, same bytes.
-// The frame handed over must not be written until its checksum has been asked for (result())
-// or found done (done()).
+// The frame handed over must not be written until its checksum has been asked for (result()).
 #pragma once
 
 #include <condition_variable>
@@ -27,8 +26,6 @@ class ChecksumBehind {
 
   // Hands a continuous frame over; returns its ticket (0, 1, 2, ... in order).
   std::size_t add(const cv::Mat& frame);
-  // Whether the frame of `ticket` has been checksummed (never waits).
-  bool done(std::size_t ticket);
   // The checksum of the frame of `ticket`; waits (wall-clock time only) until it is done.
   std::uint64_t result(std::size_t ticket);
 
