@@ -35,6 +35,11 @@ add_library(lensvp_models STATIC
   router/router.cpp
   control_regs/control_regs.cpp
   frame_store/frame_store.cpp
+  frame_store/dram_banks.cpp
+  dram/dram_config.cpp
+  dram/address_map.cpp
+  dram/dram_stats.cpp
+  dram/dram_scheduler.cpp
   video_decoder/decode_ahead.cpp
   video_decoder/frame_source.cpp
   video_decoder/video_decoder.cpp
@@ -71,6 +76,6 @@ target_link_libraries(lensvp_resampling_unit PUBLIC lensvp_models lensvp_resampl
 
 # External DRAM (models/dram): the JEDEC timing, address mapping and scheduling core (plain C++),
 # the access patterns of `lensvp memory`, and the TLM-2.0 controller that wraps the core.
-add_library(lensvp_dram STATIC dram/dram_config.cpp dram/address_map.cpp dram/dram_stats.cpp dram/dram_scheduler.cpp
-  dram/traffic.cpp dram/dram_controller.cpp)
+# (The core's sources are in lensvp_models: the frame store's DRAM kind times with it.)
+add_library(lensvp_dram STATIC dram/traffic.cpp dram/dram_controller.cpp)
 target_link_libraries(lensvp_dram PUBLIC lensvp_models)

@@ -95,7 +95,8 @@ target_include_directories(sc_gtest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # SystemC models of the video path: frame store, PAL decoder, VGA DAC, distortion pipeline,
 # interpolation unit.
-lensvp_add_sc_test(frame_store_tests SOURCES models/frame_store/frame_store_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(frame_store_tests SOURCES models/frame_store/frame_store_test.cpp
+  models/frame_store/dram_banks_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(video_decoder_tests SOURCES models/video_decoder/video_decoder_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(vga_dac_tests SOURCES models/vga_dac/vga_dac_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(distortion_pipeline_tests SOURCES models/distortion_pipeline/distortion_pipeline_test.cpp LIBS lensvp_models)
@@ -160,7 +161,7 @@ add_test(NAME cli.hd720 COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> 
 # one line, a small sweep (CSV, per-point JSON, skipped re-runs, failed points, --force), the
 # minimum-clock search against required_clock_mhz, the Slurm profile as far as a dry run, the
 # shipped papers.yaml against the papers' claims, the report's plots, and parameters by their paths as axes.
-foreach(t errors sweep search cluster papers report param_axes memory)
+foreach(t errors sweep search cluster papers report param_axes memory rc100_on_dram)
   add_test(NAME study.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study/study_test.py
            $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/study_${t} ${t})
 endforeach()

@@ -121,11 +121,12 @@ sc_time DistortionUnit::send(core::Coord* coords, ScanlineExt& ext, const sc_tim
   gp.set_data_length(unsigned(std::size_t(width()) * sizeof(core::Coord)));
   gp.set_streaming_width(gp.get_data_length());
   gp.set_extension(&ext);
-  const sc_time now = sc_core::sc_time_stamp();
+  sc_time now = sc_core::sc_time_stamp();
   sc_time delay = ext.start > now ? ext.start - now : sc_core::SC_ZERO_TIME;
   coords_out->b_transport(gp, delay);
   gp.clear_extension(&ext);
   if (!gp.is_response_ok()) SC_REPORT_ERROR("lensvp/distortion", "interpolator refused a scanline");
+  now = sc_core::sc_time_stamp();  // (the delay counts from the return: the unit may have waited)
   const sc_time next = now + delay;
   qk_.set(std::min(std::max(ext.start, next), std::max(limit, now)) - now);
   if (qk_.need_sync()) qk_.sync();

@@ -57,10 +57,16 @@ sc_time SramPort::reserve(int initiator, sc_time start, std::uint64_t cycles, sc
 }
 
 FrameStore::FrameStore(sc_core::sc_module_name name, int width, int height, int channels, Clock sram_clock,
-                       SwapPolicy policy, std::uint64_t bank_stride)
+                       SwapPolicy policy, std::uint64_t bank_stride, const std::optional<FrameDram>& dram)
     : sc_module(name), write_port("write_port"), read_port("read_port"), input_select("input_select"),
       output_select("output_select"), w_(width), h_(height), c_(channels),
       clk_(sram_clock), stride_(bank_stride), policy_(policy) {
+  if (dram) {
+    if (2 * bank_stride > dram->cfg.t.capacity())
+      throw std::invalid_argument("frame store: two banks of " + std::to_string(bank_stride) + " bytes do not fit the " +
+                                  dram->cfg.preset + " DRAM of " + std::to_string(dram->cfg.t.capacity()) + " bytes");
+    dram_ = std::make_unique<DramBanks>(*dram, sram_clock, channels);
+  }
   if (std::uint64_t(width) * height * channels > bank_stride)
     throw std::invalid_argument("frame store: a " + std::to_string(width) + "x" + std::to_string(height) + "x" +
                                 std::to_string(channels) + " frame does not fit a bank of " +
@@ -122,7 +128,10 @@ void FrameStore::b_transport(int who, tlm::tlm_generic_payload& gp, sc_time& del
   const std::uint64_t pixels = len / std::uint64_t(c_);
   sc_time waited;
   const sc_time now = sc_core::sc_time_stamp();
-  const sc_time end = b.port.reserve(who, now + delay, pixels, &waited);  // end >= now + delay
+  const std::uint64_t addr = gp.get_address();
+  const sc_time end = !dram_           ? b.port.reserve(who, now + delay, pixels, &waited)  // end >= now + delay
+                      : gp.is_write() ? dram_->write(addr, unsigned(len), now + delay)
+                                      : dram_->read(addr, unsigned(len), now + delay);
   if (gp.is_write()) {
     if (before_write) before_write(bank);
     std::memcpy(b.data.data() + off, gp.get_data_ptr(), len);
@@ -229,6 +238,17 @@ void FrameStore::select_transport(tlm::tlm_generic_payload& gp, sc_time&) {
   }
 }
 
+sc_time FrameStore::read_pixels(int bank, sc_time start, std::vector<DramBanks::PixelRead>& reads) {
+  for (auto& r : reads) r.addr += bank_base(bank);
+  // The DRAM serves in time order: a reader that runs ahead (decoupled, the priming line a
+  // vertical blanking early) waits until its line starts, so that the writer's bursts before
+  // then are in the controller first.  (The caller's delay is shortened by the wait.)
+  const sc_time now = sc_core::sc_time_stamp();
+  const auto kind = sc_core::sc_get_current_process_handle().proc_kind();
+  if (start > now && (kind == sc_core::SC_THREAD_PROC_ || kind == sc_core::SC_CTHREAD_PROC_)) sc_core::wait(start - now);
+  return dram_->read_line(reads, start);
+}
+
 FrameStore::BankStats FrameStore::bank_stats(int bank) const {
   const Bank& b = banks_[std::size_t(bank)];
   return {b.port.busy_cycles(),           b.port.conflicts(),
@@ -250,8 +270,44 @@ void FrameStore::declare_params(params::ParamTree& t, const std::string& prefix)
            "bank swap policy: at the end of each decoded frame, or held to the display's vsync");
 }
 
+void FrameStore::declare_memory_params(params::ParamTree& t, const std::string& prefix) {
+  t.choice(prefix + ".kind", {"sram", "ddr"}, "sram",
+           "the banks' memory: two single-port SRAMs (the paper's), or one external DRAM (the preset's timing)");
+  t.choice(prefix + ".dram.preset", dram::preset_names(), "ddr3-1600-x16",
+           "kind ddr: the DRAM (models/dram/README.md: speed bin, width, datasheet)");
+  const dram::ControllerConfig c;
+  t.choice(prefix + ".dram.mapping", {"rcb", "rbc", "brc"}, dram::to_string(c.mapping),
+           "kind ddr: address bits, high to low (rcb row|column|bank, rbc row|bank|column, brc bank|row|column)");
+  t.choice(prefix + ".dram.policy", {"open", "closed"}, dram::to_string(c.policy), "kind ddr: page policy");
+  t.choice(prefix + ".dram.scheduler", {"fr-fcfs", "in-order"}, dram::to_string(c.scheduling),
+           "kind ddr: the controller's scheduler");
+  t.integer(prefix + ".dram.queue_depth", 1, 256, c.queue_depth, "accesses",
+            "kind ddr: column accesses the scheduler chooses from");
+  t.real(prefix + ".dram.read_ahead_ns", 0, 100000, 0, "ns",
+         "kind ddr: how far ahead of its need the interpolator issues each read (its read pipeline's depth; 0: one "
+         "closed-row read's latency, tRCD + CL + BL/2)");
+}
+
+std::optional<FrameDram> FrameStore::memory_from_params(const params::ParamSet& p, const std::string& prefix) {
+  if (p.text(prefix + ".kind") == "sram") return std::nullopt;
+  const params::ParamView d(p, prefix + ".dram");
+  FrameDram fd;
+  dram::DramConfig& cfg = fd.cfg;
+  cfg = dram::preset(d.text("preset"));
+  const std::string mapping = d.text("mapping"), policy = d.text("policy"), scheduler = d.text("scheduler");
+  cfg.c.mapping = mapping == "rbc" ? dram::Mapping::rbc : mapping == "brc" ? dram::Mapping::brc : dram::Mapping::rcb;
+  cfg.c.policy = policy == "closed" ? dram::PagePolicy::closed : dram::PagePolicy::open;
+  cfg.c.scheduling = scheduler == "in-order" ? dram::Scheduling::in_order : dram::Scheduling::fr_fcfs;
+  cfg.c.queue_depth = int(d.integer("queue_depth"));
+  fd.read_ahead_ns = d.real("read_ahead_ns");
+  dram::check(cfg, prefix + ".dram");
+  return fd;
+}
+
 void FrameStore::publish(nlohmann::json& out) const {
   out["swaps"] = swaps_;
+  out["kind"] = dram_ ? "ddr" : "sram";
+  if (dram_) dram_->publish(out["dram"]);
   nlohmann::json banks = nlohmann::json::array();
   for (int b = 0; b < 2; ++b) {
     const BankStats s = bank_stats(b);

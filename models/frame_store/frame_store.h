@@ -13,6 +13,10 @@
 // (y * width + x) * C.  A transaction of n pixels is a burst of n SRAM cycles on that bank's
 // port; a burst that finds the port busy waits (counted as a conflict, timed).
 // The reading side uses DMI for the data and books its port cycles with reserve().
+//
+// Kind `ddr` (rc100's `frame_store.kind`): the two banks live in one external DRAM instead
+// (frame_store/dram_banks.h): the same contents, roles and bus view, the timing of the DRAM
+// model; the reading side then books a line's reads with read_pixels() (their addresses).
 #pragma once
 
 #include "common/published.h"
@@ -22,12 +26,16 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 #include <vector>
 
 #include "common/clock.h"
+#include "dram/dram_config.h"
+#include "frame_store/dram_banks.h"
 
 namespace lensvp::models {
 
@@ -81,6 +89,11 @@ class FrameStore : public sc_core::sc_module, public Published {
   void publish(nlohmann::json& out) const override;
   // "<prefix>.swap": when the banks swap roles (immediate | vsync).
   static void declare_params(params::ParamTree& t, const std::string& prefix);
+  // "<prefix>.kind" (sram | ddr) and the DRAM's "<prefix>.dram.preset", ".mapping", ".policy",
+  // ".scheduler", ".queue_depth" (the boards whose store may be a DRAM: rc100).
+  static void declare_memory_params(params::ParamTree& t, const std::string& prefix);
+  // The DRAM those parameters ask for, or nothing (kind sram).
+  static std::optional<FrameDram> memory_from_params(const params::ParamSet& p, const std::string& prefix);
   static constexpr std::uint64_t kBankStride = 0x100000;  // 1 MiB per bank
   enum Initiator { kDecoder = 0, kDisplay = 1 };
 
@@ -105,7 +118,11 @@ class FrameStore : public sc_core::sc_module, public Published {
   tlm_utils::simple_target_socket_optional<FrameStore> output_select;  // from the display's scan master
 
   FrameStore(sc_core::sc_module_name name, int width, int height, int channels, Clock sram_clock,
-             SwapPolicy policy, std::uint64_t bank_stride = kBankStride);
+             SwapPolicy policy, std::uint64_t bank_stride = kBankStride,
+             const std::optional<FrameDram>& dram = std::nullopt);
+
+  // The banks are in a DRAM (kind ddr): its timing, its counters.
+  const DramBanks* dram() const { return dram_.get(); }
 
   int width() const { return w_; }
   int height() const { return h_; }
@@ -123,6 +140,10 @@ class FrameStore : public sc_core::sc_module, public Published {
                            sc_core::sc_time* waited) {
     return banks_[std::size_t(bank)].port.reserve(who, start, cycles, waited);
   }
+  // Kind ddr: a DMI reader's reads of one line (bank offsets of its pixels and the clock of
+  // each from `start`); returns how late the DRAM makes the line (DramBanks::read_line).
+  // Called from a thread, it first waits until `start` (the DRAM serves in time order).
+  sc_core::sc_time read_pixels(int bank, sc_core::sc_time start, std::vector<DramBanks::PixelRead>& reads);
 
   // Bank roles (the FPGA's bank multiplexer).
   int write_bank() const { return write_bank_; }
@@ -188,6 +209,7 @@ class FrameStore : public sc_core::sc_module, public Published {
   int pending_bank_ = -1;  // vsync policy: completed bank waiting for the display
   std::uint64_t swaps_ = 0;
   int writing_frame_ = -1;
+  std::unique_ptr<DramBanks> dram_;  // kind ddr
 };
 
 }  // namespace lensvp::models

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "common/scanline_target.h"
+#include "interp_cache/frame_reads.h"
 #include "distortion_pipeline/distortion_unit.h"
 #include "output_fifo/output_fifo.h"
 
@@ -89,8 +90,14 @@ void InterpolationUnit::invalidate_dmi(sc_dt::uint64 start, sc_dt::uint64 end) {
   }
 }
 
-sc_time InterpolationUnit::book_reads(int bank, sc_time start, std::uint64_t cycles) {
-  // The data went by DMI; the port cycles are booked on the bank (arbitrated with the decoder).
+sc_time InterpolationUnit::book_reads(int bank, sc_time start, std::uint64_t cycles, const core::Coord* coords,
+                                      const core::LineTiming& lt) {
+  // The data went by DMI; the port cycles are booked on the bank (arbitrated with the decoder),
+  // or, in a DRAM, the reads at their addresses (frame_reads.h).
+  if (store_.dram()) {
+    place_line_reads(coords, store_.width(), store_.height(), kCoordFracBits, channels_, cycles, lt, line_reads_);
+    return store_.read_pixels(bank, start, line_reads_);
+  }
   sc_time waited;
   store_.reserve(bank, FrameStore::kDisplay, start, cycles, &waited);
   return waited;
@@ -216,7 +223,12 @@ void InterpolationUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay
       start = vga_.pixel_time(ext->frame, ext->row, 0) - clk_.cycles(lt.lead + kOut);
       reads = std::min(reads, clk_.cycles_in(vga_.line_period()));
     }
-    const std::uint64_t waited = clk_.cycles_in(book_reads(ext->bank, start, reads));
+    const sc_time before_booking = sc_core::sc_time_stamp();
+    const sc_time late = book_reads(ext->bank, start, reads, coords, lt);
+    const sc_time waited_here = sc_core::sc_time_stamp() - before_booking;  // (a DRAM store waits for the line)
+    delay = delay > waited_here ? delay - waited_here : sc_core::SC_ZERO_TIME;
+    std::uint64_t waited = clk_.cycles_in(late);
+    if (store_.dram() && late > clk_.cycles(waited)) ++waited;  // (a DRAM's lateness: whole core clocks, up)
     cycles = lt.cycles + waited;
     start += clk_.cycles(waited);
     busy_cycles_ += reads;

@@ -94,7 +94,8 @@ class InterpolationUnit : public sc_core::sc_module, public Published {
   void end_of_simulation() override { interp_->release_plan(); }  // (the plan is speed, not state)
   const std::uint8_t* bank_ptr(int bank);
   void invalidate_dmi(sc_dt::uint64 start, sc_dt::uint64 end);
-  sc_core::sc_time book_reads(int bank, sc_core::sc_time start, std::uint64_t cycles);
+  sc_core::sc_time book_reads(int bank, sc_core::sc_time start, std::uint64_t cycles, const core::Coord* coords,
+                              const core::LineTiming& lt);
   void make_rams(const BramDevice& device);
   // The fewest clocks a pixel at which the last line is on time (lock-step).
   int line_clocks_per_pixel(int width);
@@ -115,6 +116,7 @@ class InterpolationUnit : public sc_core::sc_module, public Published {
   const std::uint8_t* dmi_[2] = {nullptr, nullptr};
   std::vector<std::uint8_t> pixels_;
   std::vector<double> ready_;
+  std::vector<DramBanks::PixelRead> line_reads_;  // a DRAM frame store: the line's reads
   bool frame_plan_;  // interp.frame_plan
   core::InterpCounters retired_;  // counters of variants switched away from
   sc_core::sc_time free_at_;

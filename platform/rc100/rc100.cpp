@@ -59,7 +59,8 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
       fpga(models::spartan2_xc2s200()),
       regs("regs", core_clock),
       lut_ram("lut_ram", fpga, core::MagnificationLut::kEntries, core::MagnificationLut::kStoredBits, core_clock),
-      frame_store("frame_store", kWidth, kHeight, c.channels, core_clock, c.swap),
+      frame_store("frame_store", kWidth, kHeight, c.channels, core_clock, c.swap, models::FrameStore::kBankStride,
+                  c.frame_dram),
       decoder("decoder", std::make_shared<models::FrameSource>(
                              c.input, cv::Size(models::kPalActiveWidth, models::kPalActiveHeight), 4.0 / 3.0, c.input_ahead),
               frame_store),

@@ -31,6 +31,8 @@
 #include "fileio/safe_file.h"
 #include "distortion_pipeline/distortion_unit.h"
 #include "frame_store/frame_store.h"
+
+#include <optional>
 #include "interp_cache/interp_unit.h"
 #include "output_fifo/output_fifo.h"
 #include "rc100/boot_master.h"
@@ -57,6 +59,7 @@ struct Rc100Config {
   double clock_mhz = 25.175;
   int output_fifo = 0;  // pixels between the interpolator and the DAC; 0: none (lock-step)
   models::SwapPolicy swap = models::SwapPolicy::immediate;
+  std::optional<models::FrameDram> frame_dram;  // frame_store.kind ddr: the banks in this DRAM
   std::string out_dir;  // PNG per displayed frame when set
 
   // Boot: false - the BootMaster pokes the registers itself; true - the firmware CPU runs

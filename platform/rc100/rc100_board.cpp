@@ -110,6 +110,7 @@ params::ParamTree rc100_params() {
   t.alias("video.channels", "--channels");
   models::FrameStore::declare_params(t, "frame_store");
   t.alias("frame_store.swap", "--swap");
+  models::FrameStore::declare_memory_params(t, "frame_store");
   models::OutputFifo::declare_params(t, "output_fifo", 0);
   t.alias("output_fifo.depth", "--output-fifo");
   // Firmware: none (the boot master pokes the registers), the rv32 image on the RV32 core, or
@@ -138,6 +139,7 @@ Rc100Config rc100_config(const params::ParamSet& p, const RunContext& run) {
   core::make_pipeline_params(c.correction);  // refuse a bad k before building anything
   c.interp = core::interp_variant_from_string(p.text("interp.variant"));
   c.swap = models::swap_policy_from_string(p.text("frame_store.swap"));
+  c.frame_dram = models::FrameStore::memory_from_params(p, "frame_store");
   c.clock_mhz = p.real("clock.core_mhz");
   c.output_fifo = int(p.integer("output_fifo.depth"));
   const std::string& mode = p.text("firmware.mode");
@@ -259,6 +261,8 @@ void Rc100::report(nlohmann::json& j) const {
   j["output_fifo"] = output_fifo_json(path, fifo.get());
   j["interp"] = core::to_string(cfg.interp);
   j["swap"] = models::to_string(cfg.swap);
+  j["frame_store_kind"] = cfg.frame_dram ? "ddr" : "sram";
+  j["frame_store_preset"] = cfg.frame_dram ? nlohmann::json(cfg.frame_dram->cfg.preset) : nlohmann::json(nullptr);
   j["k"] = cfg.correction.k;                     // at boot
   j["k_end"] = regs.peek(LENSVP_REG_K) / 65536.0;  // in the K register at the end (keys step it)
   const FirmwareReport fw = firmware_report();
@@ -295,7 +299,19 @@ void Rc100::summary(std::ostream& os, const nlohmann::json& j) const {
      << j["three_point_pixels"].get<std::uint64_t>() << "; sustainable " << std::setprecision(2)
      << j["sustainable_fps"].get<double>() << " fps, needs " << j["required_clock_mhz"].get<double>()
      << " MHz (runs at " << cfg.clock_mhz << ")\n"
-     << "  display path: " << display_path_line(path, fifo.get(), vga.pixel_clock.mhz) << "\n"
+     << "  display path: " << display_path_line(path, fifo.get(), vga.pixel_clock.mhz) << "\n";
+  if (const models::DramBanks* d = frame_store.dram()) {
+    nlohmann::json m;
+    d->publish(m);
+    os << "  frame store: " << m["preset"].get<std::string>() << " DRAM, " << std::setprecision(1)
+       << m["ports"][0]["gbps"].get<double>() * 1e3 << " MB/s written, " << m["ports"][1]["gbps"].get<double>() * 1e3
+       << " MB/s read (" << std::setprecision(2) << 100.0 * m["efficiency"].get<double>() << " % of its "
+       << m["peak_gbps"].get<double>() << " GB/s), row hits " << 100.0 * m["row_hit_rate"].get<double>() << " %, "
+       << m["late_lines"].get<std::uint64_t>() << " of " << m["lines"].get<std::uint64_t>()
+       << " lines late (worst " << std::setprecision(1) << m["worst_late_ns"].get<double>() << " ns past "
+       << m["read_ahead_ns"].get<double>() << " ns of read-ahead)\n";
+  }
+  os
      << "  block RAMs: correction " << lut_ram.blocks() << ", interpolation " << interp.bram_blocks()
      << (fifo ? ", output FIFO " + std::to_string(fifo->bram_blocks()) : std::string()) << " of " << fpga.blocks;
   const nlohmann::json& check = j["bram_blocks"]["paper_table1_check"];

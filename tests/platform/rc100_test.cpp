@@ -49,17 +49,17 @@ TEST(Rc100, OneRowCacheKeepsUpAtThePixelClock) {
   EXPECT_EQ(b->frame_store.bank_stats(0).conflicts + b->frame_store.bank_stats(1).conflicts, 0u);
 }
 
-TEST(Rc100, DisplayedFramesAreBitIdenticalToTheCore) {
-  const auto b = run(config(14, core::InterpVariant::cache1, models::SwapPolicy::vsync));
+// Every displayed frame that comes from an input frame is the core's correction of it.
+int expect_frames_are_the_cores(const platform::Rc100& b) {
   models::FrameSource source("@pattern");
   const core::MagnificationLut lut;
   core::CorrectionConfig cfg;
   cfg.k = 0.3;
   int compared = 0;
   std::map<int, std::uint64_t> expected;
-  for (const auto& f : b->dac.frames()) {
+  for (const auto& f : b.dac.frames()) {
     if (f.source_frame < 0) continue;
-    ASSERT_FALSE(f.torn);
+    EXPECT_FALSE(f.torn);
     if (!expected.count(f.source_frame)) {
       const cv::Mat in = source.pal_frame(f.source_frame)(models::capture_window(640, 480)).clone();
       const auto want = core::correct_image(in, cfg, core::InterpVariant::cache1, lut);
@@ -68,7 +68,50 @@ TEST(Rc100, DisplayedFramesAreBitIdenticalToTheCore) {
     EXPECT_EQ(f.checksum, expected[f.source_frame]) << "output frame " << f.frame << " from input " << f.source_frame;
     ++compared;
   }
-  EXPECT_GE(compared, 8);
+  return compared;
+}
+
+TEST(Rc100, DisplayedFramesAreBitIdenticalToTheCore) {
+  const auto b = run(config(14, core::InterpVariant::cache1, models::SwapPolicy::vsync));
+  EXPECT_GE(expect_frames_are_the_cores(*b), 8);
+}
+
+models::FrameDram ddr3_1600() {
+  models::FrameDram d;
+  d.cfg = dram::preset("ddr3-1600-x16");
+  return d;
+}
+
+TEST(Rc100, FrameStoreOnDramWithAFifoShowsTheCoresBitsWithoutUnderrun) {
+  platform::Rc100Config c = config(14, core::InterpVariant::cache1, models::SwapPolicy::vsync);
+  c.frame_dram = ddr3_1600();
+  c.output_fifo = 64;
+  const auto b = run(c);
+  EXPECT_GE(expect_frames_are_the_cores(*b), 8);
+  EXPECT_EQ(b->dac.underruns(), 0u) << "the horizontal blanking absorbs the refreshes";
+  ASSERT_NE(b->frame_store.dram(), nullptr);
+  EXPECT_GT(b->frame_store.dram()->late_lines(), 0u) << "lines the DRAM made late, caught up by the FIFO";
+}
+
+TEST(Rc100, FrameStoreOnDramInLockStepIsLateAtEveryRefreshAndCountsItsBytes) {
+  platform::Rc100Config c = config(3);
+  c.frame_dram = ddr3_1600();
+  const auto b = run(c);
+  const models::DramBanks& d = *b->frame_store.dram();
+  // A DDR3-1600 refreshes every 7.8 us for 260 ns: every 31.8 us line meets one, and scan-locked
+  // reads one closed-row latency ahead of their pixels have no slack to hide it.
+  EXPECT_EQ(d.late_lines(), d.lines());
+  EXPECT_GT(b->dac.underruns(), 0u);
+  const auto n = b->interp.counters();
+  const dram::DramStats& s = d.stats();
+  EXPECT_EQ(s.ports[models::DramBanks::kReader].bytes_read,
+            3 * (n.framestore_reads + n.blanking_reads + n.priming_reads)) << "one pixel a read";
+  const std::uint64_t pixels_written =
+      b->frame_store.bank_stats(0).pixels_written + b->frame_store.bank_stats(1).pixels_written;
+  EXPECT_EQ(s.ports[models::DramBanks::kWriter].bytes_written, 3 * pixels_written);
+  EXPECT_GE(pixels_written, b->decoder.frames_written() * 640ull * 480) << "(and the frame the run ended in)";
+  EXPECT_EQ(b->frame_store.bank_stats(0).busy_cycles + b->frame_store.bank_stats(1).busy_cycles, 0u)
+      << "no SRAM port is booked";
 }
 
 TEST(Rc100, FourReadInterpolatorCannotKeepUpOnSinglePortSram) {

@@ -334,6 +334,30 @@ def test_memory():
     print("memory: ok")
 
 
+def test_rc100_on_dram():
+    """The RC100 with its frame store in a DRAM (frame_store.kind ddr) swept by its parameters:
+    scan-locked reads meet a refresh every line and underrun; a 64-pixel FIFO holds 59.94 fps.
+    And the shipped rc100_on_dram.yaml loads with every preset and both display paths."""
+    study = write("dram_rc100.yaml", "platform: rc100\noptions: {frames: 3, frame_store.kind: ddr}\n"
+                  "axes:\n  frame_store.dram.preset: [ddr4-2400-x64]\n  output_fifo.depth: [0, 64]\n")
+    out = os.path.join(WORK, "out_dram_rc100")
+    p = lensvp("sweep", study, "-j", "2", "--out", out, "--quiet")
+    check("2 of 2 points done" in p.stdout, p.stdout)
+    by = {r["output_fifo.depth"]: r for r in read_csv(os.path.join(out, "results.csv"))}
+    for r in by.values():
+        check(r["status"] == "ok" and r["frame_store_kind"] == "ddr", f"a DRAM point: {r['status']} {r['error']}")
+        check(r["counters.frame_store.dram.preset"] == "ddr4-2400-x64", "the preset reaches the run")
+        check(float(r["counters.frame_store.dram.ports.1.gbps"]) > 0.05, "the interpolator's reads are counted")
+    check(int(by["0"]["underruns"]) > 0 and int(by["0"]["counters.frame_store.dram.late_lines"]) > 0,
+          "lock-step on DRAM underruns")
+    check(int(by["64"]["underruns"]) == 0 and float(by["64"]["output_fps"]) > 59.9, "a FIFO holds 59.94 fps")
+    shipped = study_mod.load(os.path.join(SRC, "scripts", "studies", "rc100_on_dram.yaml"), LENSVP)
+    ddr = [part for part in shipped["parts"] if part["options"].get("frame_store.kind") == "ddr"]
+    check(len(ddr) == 2 and all(len(part["axes"]["frame_store.dram.preset"]) == 4 for part in ddr),
+          "every preset, with the row caches and with four")
+    print("rc100_on_dram: ok")
+
+
 def test_report():
     # clock against k and fps against clock, from a small sweep with those axes.
     study = write("rep.yaml", """name: rep
@@ -376,4 +400,5 @@ if __name__ == "__main__":
     shutil.rmtree(WORK, ignore_errors=True)
     os.makedirs(WORK)
     {"errors": test_errors, "sweep": test_sweep, "search": test_search, "cluster": test_cluster,
-     "papers": test_papers, "report": test_report, "param_axes": test_param_axes, "memory": test_memory}[sys.argv[3]]()
+     "papers": test_papers, "report": test_report, "param_axes": test_param_axes, "memory": test_memory,
+     "rc100_on_dram": test_rc100_on_dram}[sys.argv[3]]()
