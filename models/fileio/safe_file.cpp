@@ -12,15 +12,28 @@ namespace lensvp::fileio {
 
 namespace {
 
-// The temporary file being written, for remove_pending_temporary() (a signal handler).
-char g_pending[4096];
-volatile std::sig_atomic_t g_has_pending = 0;
+// The temporary files being written, for remove_pending_temporary() (a signal handler): a
+// few slots, one per output of a command in progress (the stats, the traces).
+constexpr int kPendingSlots = 8;
+char g_pending[kPendingSlots][4096];
+volatile std::sig_atomic_t g_has_pending[kPendingSlots] = {};
 
-void set_pending(const std::string& temp) {
-  g_has_pending = 0;
-  if (temp.size() >= sizeof g_pending) return;
-  std::memcpy(g_pending, temp.c_str(), temp.size() + 1);
-  g_has_pending = 1;
+// Takes a free slot for `temp` (-1: none free or the name too long; it is then not removed
+// by a signal handler, only left behind).
+int set_pending(const std::string& temp) {
+  if (temp.size() >= sizeof g_pending[0]) return -1;
+  for (int i = 0; i < kPendingSlots; ++i)
+    if (!g_has_pending[i]) {
+      std::memcpy(g_pending[i], temp.c_str(), temp.size() + 1);
+      g_has_pending[i] = 1;
+      return i;
+    }
+  return -1;
+}
+
+void clear_pending(int& slot) {
+  if (slot >= 0) g_has_pending[slot] = 0;
+  slot = -1;
 }
 
 // strerror, lower-case as the tool's messages are ("no such file or directory").
@@ -32,6 +45,14 @@ std::string reason(int err) {
 
 std::runtime_error write_error(const std::string& path, int err) {
   return std::runtime_error("cannot write '" + path + "': " + reason(err ? err : EIO));
+}
+
+// A FIFO, a socket or a block device where a file is read: a FIFO would block until a
+// writer came (for ever, from a script).
+std::invalid_argument not_a_file(const std::string& what, const std::string& path) {
+  return std::invalid_argument(what + " '" + path +
+                               "' is not a regular file (a FIFO, socket or block device; allowed: a file, or a "
+                               "character device such as /dev/stdin)");
 }
 
 std::string directory_of(const std::string& path) {
@@ -64,12 +85,12 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   ::fchmod(fd, 0666 & ~mask);
   ::close(fd);
   temp_ = templ;
-  set_pending(temp_);
+  slot_ = set_pending(temp_);
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) {
     const int err = errno;
     ::unlink(temp_.c_str());
-    g_has_pending = 0;
+    clear_pending(slot_);
     throw write_error(path_, err);
   }
 }
@@ -79,7 +100,7 @@ OutputFile::~OutputFile() {
   out_.close();
   if (!temp_.empty()) {
     ::unlink(temp_.c_str());
-    g_has_pending = 0;
+    clear_pending(slot_);
   }
 }
 
@@ -89,11 +110,11 @@ void OutputFile::commit() {
     if (::rename(temp_.c_str(), path_.c_str()) != 0) {
       const int err = errno;
       ::unlink(temp_.c_str());
-      g_has_pending = 0;
+      clear_pending(slot_);
       done_ = true;
       throw write_error(path_, err);
     }
-    g_has_pending = 0;
+    clear_pending(slot_);
   }
   done_ = true;
 }
@@ -106,7 +127,7 @@ void OutputFile::finish() {
   out_.close();
   if (!err) err = errno;
   if (!wrote || out_.fail()) {
-    if (!temp_.empty()) ::unlink(temp_.c_str()), g_has_pending = 0;
+    if (!temp_.empty()) ::unlink(temp_.c_str()), clear_pending(slot_);
     done_ = true;
     throw write_error(path_, err);
   }
@@ -119,14 +140,14 @@ void write_file(const std::string& path, const void* data, std::size_t size) {
   const bool in_place = ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
   if (in_place && S_ISDIR(st.st_mode)) throw std::runtime_error("cannot write '" + path + "': it is a directory");
   std::string temp;
-  int fd;
+  int fd, slot = -1;
   if (in_place) {
     fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
   } else {
     temp = directory_of(path) + "/." + base_of(path) + ".tmpXXXXXX";
     fd = ::mkstemp(temp.data());
     if (fd >= 0) {
-      set_pending(temp);
+      slot = set_pending(temp);
       const mode_t mask = ::umask(0);
       ::umask(mask);
       ::fchmod(fd, 0666 & ~mask);
@@ -135,7 +156,7 @@ void write_file(const std::string& path, const void* data, std::size_t size) {
   if (fd < 0) throw write_error(path, errno);
   const auto fail = [&](int err) {
     ::close(fd);
-    if (!temp.empty()) ::unlink(temp.c_str()), g_has_pending = 0;
+    if (!temp.empty()) ::unlink(temp.c_str()), clear_pending(slot);
     return write_error(path, err);
   };
   const char* p = static_cast<const char*>(data);
@@ -147,24 +168,74 @@ void write_file(const std::string& path, const void* data, std::size_t size) {
   }
   if (::close(fd) != 0) {
     const int err = errno;
-    if (!temp.empty()) ::unlink(temp.c_str()), g_has_pending = 0;
+    if (!temp.empty()) ::unlink(temp.c_str()), clear_pending(slot);
     throw write_error(path, err);
   }
   if (!temp.empty()) {
     if (::rename(temp.c_str(), path.c_str()) != 0) {
       const int err = errno;
       ::unlink(temp.c_str());
-      g_has_pending = 0;
+      clear_pending(slot);
       throw write_error(path, err);
     }
-    g_has_pending = 0;
+    clear_pending(slot);
   }
+}
+
+ForeignOutput::ForeignOutput(std::string path, const std::string& suffix) : path_(std::move(path)) {
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    if (S_ISDIR(st.st_mode)) throw std::runtime_error("cannot write '" + path_ + "': it is a directory");
+    write_path_ = path_;  // a device or a FIFO: in place
+    return;
+  }
+  std::string templ = directory_of(path_) + "/." + base_of(path_) + ".tmpXXXXXX" + suffix;
+  const int fd = ::mkstemps(templ.data(), int(suffix.size()));
+  if (fd < 0) throw write_error(path_, errno);
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  ::close(fd);
+  temp_ = write_path_ = templ;
+  slot_ = set_pending(temp_);
+}
+
+ForeignOutput::~ForeignOutput() {
+  if (done_ || temp_.empty()) return;
+  ::unlink(temp_.c_str());
+  clear_pending(slot_);
+}
+
+void ForeignOutput::commit() {
+  done_ = true;
+  if (temp_.empty()) return;
+  // The writer's own errors are not ours to see: one more byte at the end must still go (a full
+  // disk, a file-size limit refuse it), then the file is as the writer left it.
+  struct stat st {};
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  int err = fd < 0 || ::fstat(fd, &st) != 0 ? errno : 0;
+  if (!err) {
+    ssize_t n;
+    do n = ::write(fd, "\n", 1);
+    while (n < 0 && errno == EINTR);
+    if (n != 1) err = n < 0 ? errno : ENOSPC;
+    else if (::ftruncate(fd, st.st_size) != 0) err = errno;
+  }
+  if (fd >= 0 && ::close(fd) != 0 && !err) err = errno;
+  if (!err && ::rename(temp_.c_str(), path_.c_str()) != 0) err = errno;
+  if (err) {
+    ::unlink(temp_.c_str());
+    clear_pending(slot_);
+    throw write_error(path_, err);
+  }
+  clear_pending(slot_);
 }
 
 void write_file(const std::string& path, const std::string& data) { write_file(path, data.data(), data.size()); }
 
 void remove_pending_temporary() noexcept {
-  if (g_has_pending) ::unlink(g_pending);
+  for (int i = 0; i < kPendingSlots; ++i)
+    if (g_has_pending[i]) ::unlink(g_pending[i]);
 }
 
 std::string read_bounded(const std::string& path, const std::string& what, std::size_t max_bytes) {
@@ -173,6 +244,7 @@ std::string read_bounded(const std::string& path, const std::string& what, std::
   if (::stat(path.c_str(), &st) != 0)
     throw std::invalid_argument(what + " '" + path + "': " + reason(errno));
   if (S_ISDIR(st.st_mode)) throw std::invalid_argument(what + " '" + path + "' is a directory, not a file");
+  if (!S_ISREG(st.st_mode) && !S_ISCHR(st.st_mode)) throw not_a_file(what, path);
   const auto limit = [&] {
     return std::invalid_argument(what + " '" + path + "' is larger than " + std::to_string(max_bytes) +
                                  " bytes (the limit for a " + what + ")");
@@ -207,6 +279,7 @@ LineReader::LineReader(const std::string& path, const std::string& what, std::si
   if (path.empty()) throw std::invalid_argument(what + ": empty file name");
   if (::stat(path.c_str(), &st) != 0) throw std::invalid_argument(what + " '" + path + "': " + reason(errno));
   if (S_ISDIR(st.st_mode)) throw std::invalid_argument(what + " '" + path + "' is a directory, not a file");
+  if (!S_ISREG(st.st_mode) && !S_ISCHR(st.st_mode)) throw not_a_file(what, path);
   if (S_ISREG(st.st_mode) && std::size_t(st.st_size) > max_bytes) throw too_big();
   fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw std::invalid_argument(what + " '" + path + "': " + reason(errno));

@@ -39,11 +39,34 @@ class OutputFile {
   std::string path_, temp_;  // temp_ empty: written in place
   std::ofstream out_;
   bool done_ = false, finished_ = false;
+  int slot_ = -1;  // its place in the list a signal handler removes
+};
+
+// A file another library writes by its name (SystemC's VCD writer): write_path() is where it
+// should write — a temporary beside `path`, ending in `suffix` (the writer may insist on an
+// extension), or `path` itself when that is a device or a FIFO.  Once the writer has closed it,
+// commit() checks that the file can still grow by one byte at its end (a full disk or a
+// file-size limit refuse it: the writer's own errors are not visible here), and renames it into
+// place (throws as write_file).  Destroyed without commit(), the temporary is removed.
+class ForeignOutput {
+ public:
+  ForeignOutput(std::string path, const std::string& suffix);
+  ~ForeignOutput();
+  ForeignOutput(const ForeignOutput&) = delete;
+  ForeignOutput& operator=(const ForeignOutput&) = delete;
+  const std::string& write_path() const { return write_path_; }
+  void commit();
+
+ private:
+  std::string path_, write_path_, temp_;
+  bool done_ = false;
+  int slot_ = -1;
 };
 
 // A file's contents for a text reader: refused (std::invalid_argument, one line naming
 // `what`, the file and the limit) when it is missing, not a regular file or a character
-// device, or larger than max_bytes (counted as read: /dev/zero is refused too).
+// device (a FIFO would block), or larger than max_bytes (counted as read: /dev/zero is
+// refused too).  LineReader refuses the same.
 std::string read_bounded(const std::string& path, const std::string& what, std::size_t max_bytes);
 
 // Lines of a text file (read as it goes, within max_bytes), each at most max_line characters ('\r\n' taken as
@@ -66,8 +89,8 @@ class LineReader {
   bool eof_ = false;
 };
 
-// Async-signal-safe: removes the temporary file of a write_file in progress (if any), for a
-// signal handler about to _exit.
+// Async-signal-safe: removes the temporary files of the outputs in progress (write_file,
+// OutputFile, ForeignOutput; up to eight at once), for a signal handler about to _exit.
 void remove_pending_temporary() noexcept;
 
 }  // namespace lensvp::fileio

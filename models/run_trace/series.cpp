@@ -7,8 +7,7 @@
 namespace lensvp::trace {
 
 CsvTable::CsvTable(const std::string& path, const std::vector<std::string>& columns)
-    : path_(path), out_(path), columns_(columns.size()) {
-  if (!out_) throw std::invalid_argument("cannot write '" + path + "'");
+    : path_(path), file_(path), out_(file_.stream()), columns_(columns.size()) {
   out_ << std::setprecision(10);
   for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
   out_ << "\n";

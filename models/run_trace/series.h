@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "fileio/safe_file.h"
+
 namespace lensvp::trace {
 
 // Output frames first..last (inclusive) of a run, and/or simulated times [t0, t1) (µs).
@@ -22,6 +24,8 @@ struct TraceWindow {
 };
 
 // One CSV file: a header, then rows of cells; numbers written with enough digits to read back.
+// Written as fileio::OutputFile (a temporary beside the file, renamed by commit(); a device
+// or FIFO in place): a run that fails or is cut off leaves the old file, or none.
 class CsvTable {
  public:
   CsvTable(const std::string& path, const std::vector<std::string>& columns);
@@ -33,11 +37,16 @@ class CsvTable {
   void end_row();
   std::uint64_t rows() const { return rows_; }
   const std::string& path() const { return path_; }
+  // Flush and close, checked (throws std::runtime_error "cannot write 'PATH': reason"); then
+  // commit() puts the file in place.
+  void finish() { file_.finish(); }
+  void commit() { file_.commit(); }
 
  private:
   void sep();
   std::string path_;
-  std::ofstream out_;
+  fileio::OutputFile file_;
+  std::ostream& out_;
   std::size_t columns_, in_row_ = 0;
   std::uint64_t rows_ = 0;
 };

@@ -14,15 +14,20 @@
 #include <systemc>
 #include <vector>
 
+#include "fileio/safe_file.h"
 #include "run_trace/series.h"
 
 namespace lensvp::trace {
 
 class SignalTrace : public sc_core::sc_module {
  public:
-  // path: the VCD file (".vcd" is added when missing).
+  // path: the VCD file (".vcd" is added when missing).  SystemC writes a temporary beside it
+  // (fileio::ForeignOutput; a device or FIFO in place); commit() closes the trace file and
+  // puts it in place, checked (throws std::runtime_error "cannot write 'PATH': reason").  Not
+  // committed, the file is left as it was.
   SignalTrace(sc_core::sc_module_name name, const std::string& path, TraceWindow window);
   ~SignalTrace() override;
+  void commit();
 
   // A traced value (its name in the VCD, its width in bits; 1: a wire).
   int add(const std::string& name, int bits, std::int64_t initial = 0);
@@ -49,6 +54,7 @@ class SignalTrace : public sc_core::sc_module {
   };
   void apply();
 
+  fileio::ForeignOutput output_;
   sc_core::sc_trace_file* file_;
   TraceWindow window_;
   std::vector<int> slot_;  // id -> index in values_ (>= 0) or wires_ (-1 - index)

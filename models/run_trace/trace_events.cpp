@@ -10,20 +10,17 @@ constexpr int kPid = 1;  // one board a run
 }
 
 TraceEvents::TraceEvents(const std::string& path, TraceWindow window, std::string process_name)
-    : out_(path), window_(window) {
-  if (!out_) throw std::invalid_argument("cannot write '" + path + "'");
+    : file_(path), out_(file_.stream()), window_(window) {
   out_ << "{\"displayTimeUnit\":\"ns\",\"traceEvents\":[\n";
   write({{"ph", "M"}, {"pid", kPid}, {"tid", 0}, {"name", "process_name"}, {"args", {{"name", process_name}}}},
         nullptr);
 }
 
-TraceEvents::~TraceEvents() { close(); }
-
 void TraceEvents::close() {
   if (closed_) return;
   closed_ = true;
   out_ << "\n]}\n";
-  out_.close();
+  file_.finish();
 }
 
 void TraceEvents::write(const nlohmann::json& e, const char* category) {

@@ -12,14 +12,16 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "fileio/safe_file.h"
 #include "run_trace/series.h"
 
 namespace lensvp::trace {
 
 class TraceEvents {
  public:
+  // Written as fileio::OutputFile: the file appears, whole, at commit(); a run that fails or is
+  // cut off before leaves the old file, or none.
   TraceEvents(const std::string& path, TraceWindow window, std::string process_name);
-  ~TraceEvents();  // closes the array and the object: a valid file however the run ended
 
   // A track: its id and the name Perfetto shows (thread_name metadata).
   int track(const std::string& name);
@@ -34,12 +36,16 @@ class TraceEvents {
   // Events written, by category.
   const std::map<std::string, std::uint64_t>& counts() const { return counts_; }
   const TraceWindow& window() const { return window_; }
+  // Closes the array and the object, flushes and closes the file, checked (throws
+  // std::runtime_error "cannot write 'PATH': reason"); commit() then puts it in place.
   void close();
+  void commit() { file_.commit(); }
 
  private:
   void write(const nlohmann::json& e, const char* category);
   void write_raw(const char* text, std::size_t n, const char* category);
-  std::ofstream out_;
+  fileio::OutputFile file_;
+  std::ostream& out_;
   TraceWindow window_;
   bool first_ = true, closed_ = false;
   int next_tid_ = 1;

@@ -1,5 +1,7 @@
 #include "rv32_cpu/elf_image.h"
 
+#include "fileio/safe_file.h"
+
 #include <elf.h>
 
 #include <cstring>
@@ -32,9 +34,16 @@ T at(const std::vector<std::uint8_t>& file, std::uint64_t off, const std::string
 }  // namespace
 
 ElfImage ElfImage::read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("--firmware: cannot read '" + path + "' (give an rv32 ELF file or 'host')");
-  const std::vector<std::uint8_t> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  constexpr std::size_t kMaxFileBytes = 16u << 20;
+  // Bounded and regular: an image is at most a few hundred KiB (the RAM is 8 KiB, debug
+  // sections add more); a FIFO would block, /dev/zero would never end.
+  std::string bytes;
+  try {
+    bytes = fileio::read_bounded(path, "--firmware image", kMaxFileBytes);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (give an rv32 ELF file or 'host')");
+  }
+  const std::vector<std::uint8_t> file(bytes.begin(), bytes.end());
   if (file.size() < EI_NIDENT || std::memcmp(file.data(), ELFMAG, SELFMAG) != 0)
     throw std::invalid_argument(path + ": not an ELF file (expected an rv32imc executable built from sw/)");
   if (file[EI_CLASS] != ELFCLASS32 || file[EI_DATA] != ELFDATA2LSB)

@@ -417,7 +417,21 @@ void InsideRun::finish(nlohmann::json& j) {
     const trace::TraceWindow& w = timeline_->window();
     t["timeline"] = {{"file", o_.timeline}, {"t0_us", w.t0_us}, {"t1_us", std::isfinite(w.t1_us) ? nlohmann::json(w.t1_us) : nlohmann::json(nullptr)},
                      {"events", timeline_->counts()}};
-    timeline_->close();
+  }
+  // Every trace flushed, closed and checked first, then all put in place: one that cannot be
+  // written (a full disk, a file-size limit, /dev/full) leaves none written and fails the run.
+  const char* option = "";
+  try {
+    if (lines_) option = "--series", lines_->finish();
+    if (frames_) option = "--frame-series", frames_->finish();
+    if (timeline_) option = "--timeline", timeline_->close();
+    if (lines_) option = "--series", lines_->commit();
+    if (frames_) option = "--frame-series", frames_->commit();
+    if (timeline_) option = "--timeline", timeline_->commit();
+    if (vcd_) option = "--vcd", vcd_->commit();
+  } catch (const std::runtime_error& e) {
+    lines_.reset(), frames_.reset(), timeline_.reset();
+    throw UsageError(std::string(option) + ": " + e.what());
   }
   lines_.reset();
   frames_.reset();

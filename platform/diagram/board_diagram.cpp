@@ -1,4 +1,7 @@
 #include "diagram/board_diagram.h"
+#include "fileio/safe_file.h"
+#include <unistd.h>
+#include <fcntl.h>
 
 #include <cxxabi.h>
 #include <spawn.h>
@@ -225,39 +228,57 @@ void check_diagram_path(const std::string& path) {
 
 void write_diagram(const std::string& path, const std::string& dot) {
   check_diagram_path(path);
-  const bool svg = ends_with(path, ".svg");
-  const std::string tmp = path + ".tmp";
-  const std::string src = svg ? path + ".dot.tmp" : tmp;
-  {
-    std::ofstream f(src, std::ios::binary | std::ios::trunc);
-    f << dot;
-    f.close();
-    if (!f) {
-      std::remove(src.c_str());
-      throw std::runtime_error("--diagram: cannot write '" + src + "'");
+  // Written as every output is (fileio: a unique temporary beside the file, renamed on
+  // success; a device or FIFO in place): no fixed temporary name another file could stand at.
+  const auto refused = [&](const std::runtime_error& e) { return std::runtime_error(std::string("--diagram: ") + e.what()); };
+  if (!ends_with(path, ".svg")) {
+    try {
+      fileio::write_file(path, dot);
+    } catch (const std::runtime_error& e) {
+      throw refused(e);
     }
+    return;
   }
-  if (svg) {
-    std::vector<std::string> args{"dot", "-Tsvg", "-o", tmp, src};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    int status = -1;
-    const int spawned = posix_spawnp(&pid, "dot", nullptr, nullptr, argv.data(), environ);
-    if (spawned == 0) waitpid(pid, &status, 0);
-    std::remove(src.c_str());
-    if (spawned != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(spawned != 0 ? "--diagram " + path +
-                                                  ": rendering SVG needs Graphviz's `dot` (apt-get install graphviz); "
-                                                  "or give a .dot file"
-                                            : "--diagram " + path + ": Graphviz's dot failed to render it");
-    }
+  // SVG: Graphviz's dot reads the source on its standard input (a pipe filled before it starts:
+  // a board's source is a few KB) and writes the temporary.
+  std::unique_ptr<fileio::ForeignOutput> out;
+  try {
+    out = std::make_unique<fileio::ForeignOutput>(path, ".svg");
+  } catch (const std::runtime_error& e) {
+    throw refused(e);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("--diagram: cannot write '" + path + "'");
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("--diagram " + path + ": cannot make a pipe for Graphviz's dot");
+  ::fcntl(fds[1], F_SETPIPE_SZ, 1 << 20);
+  const bool filled = ::write(fds[1], dot.data(), dot.size()) == ssize_t(dot.size());
+  ::close(fds[1]);
+  if (!filled) {
+    ::close(fds[0]);
+    throw std::runtime_error("--diagram " + path + ": the board's Graphviz source is too large to render");
+  }
+  std::vector<std::string> args{"dot", "-Tsvg", "-o", out->write_path()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[0], 0);
+  posix_spawn_file_actions_addclose(&actions, fds[0]);
+  pid_t pid = 0;
+  int status = -1;
+  const int spawned = posix_spawnp(&pid, "dot", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[0]);
+  if (spawned == 0) waitpid(pid, &status, 0);
+  if (spawned != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(spawned != 0 ? "--diagram " + path +
+                                                ": rendering SVG needs Graphviz's `dot` (apt-get install graphviz); "
+                                                "or give a .dot file"
+                                          : "--diagram " + path + ": Graphviz's dot failed to render it");
+  try {
+    out->commit();
+  } catch (const std::runtime_error& e) {
+    throw refused(e);
   }
 }
 

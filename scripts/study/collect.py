@@ -3,8 +3,11 @@ result, then every scalar stat of `lensvp run --stats` with nested keys flattene
 (`bank_utilisation.0`, `bram_blocks.total`, `interpolator.scenario_histogram.3`)."""
 
 import csv
+import io
 import json
 import os
+
+from whole_file import write_whole
 
 # Per-frame series (one value an output frame) are not scalars of the run: they stay in the
 # point's stats.json.
@@ -92,11 +95,10 @@ def write_csv(out_dir, path):
                 seen.add(k)
                 stat_cols.append(k)
     columns += stat_cols
-    tmp = path + ".tmp"
-    with open(tmp, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(columns)
-        for r in rows:
-            w.writerow([cell(r["_stats"].get(c) if c in stat_cols else r.get(c)) for c in columns])
-    os.replace(tmp, path)
+    text = io.StringIO(newline="")
+    w = csv.writer(text)
+    w.writerow(columns)
+    for r in rows:
+        w.writerow([cell(r["_stats"].get(c) if c in stat_cols else r.get(c)) for c in columns])
+    write_whole(path, text.getvalue(), newline="")
     return rows

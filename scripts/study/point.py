@@ -13,6 +13,7 @@ import os
 import subprocess
 
 import study as study_mod
+from whole_file import write_whole
 
 
 class PointFailed(Exception):
@@ -46,10 +47,7 @@ def run_lensvp(lensvp, platform, options, stats_path):
     if proc.returncode != 0:
         return proc.returncode, None, _error_line(proc), args
     if memory:
-        tmp = stats_path + ".tmp"
-        with open(tmp, "w") as f:
-            f.write(proc.stdout)
-        os.replace(tmp, stats_path)
+        write_whole(stats_path, proc.stdout)
     with open(stats_path) as f:
         return 0, json.load(f), None, args
 
@@ -164,7 +162,4 @@ def run_point(params_path, point_path, lensvp):
             f.write(str(e) + "\n")
         raise
     out = dict(point, status="ok", command=args[1:], stats="stats.json", **extra)
-    tmp = point_path + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(out, f, indent=2)
-    os.replace(tmp, point_path)
+    write_whole(point_path, json.dumps(out, indent=2))

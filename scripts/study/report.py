@@ -29,6 +29,8 @@ except ImportError:
     sys.exit(2)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from whole_file import write_whole  # noqa: E402
 
 KEY_COLUMNS = ["output_fps", "dac_fps", "underruns", "framestore_reads_per_pixel", "three_point_pixels",
                "bank_utilisation.0", "bank_utilisation.1", "clock_mhz", "required_clock_mhz",
@@ -380,10 +382,7 @@ class Report:
                 ".pair img{width:400px}figure{margin:0}figcaption{font-size:12px}"
                 "section{border-top:1px solid #ddd;margin-top:1em}</style></head><body>"
                 + "\n".join(parts) + "</body></html>\n")
-        tmp = path + ".tmp"
-        with open(tmp, "w") as f:
-            f.write(page)
-        os.replace(tmp, path)
+        write_whole(path, page)
 
 
 def three_point(r):
@@ -412,7 +411,10 @@ def main(argv):
     # never the path a results directory names (opening a colleague's results must not run
     # a program of their choosing).
     lensvp = a.lensvp or os.path.join(os.path.dirname(os.path.dirname(HERE)), "build", "lensvp")
-    r.write(out, lensvp)
+    try:
+        r.write(out, lensvp)
+    except OSError as e:
+        fail(f"cannot write '{out}': {e.strerror or e}")
     print(out)
 
 

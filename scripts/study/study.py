@@ -11,6 +11,7 @@ import itertools
 import json
 import math
 import os
+import stat
 import subprocess
 
 import yaml
@@ -274,12 +275,37 @@ def load(path, lensvp=None):
         raise StudyError(f"{path}: malformed study file ({type(e).__name__}: {' '.join(str(e).split())})")
 
 
-def _load(path, lensvp):
+MAX_STUDY_BYTES = 1 << 20  # a study file is a page of YAML
+
+
+def _read_study(path):
+    """The study file's text: a regular file (a FIFO would block, /dev/zero never end) of at
+    most MAX_STUDY_BYTES."""
     try:
-        with open(path) as f:
-            raw = yaml.safe_load(f)
+        st = os.stat(path)
     except FileNotFoundError:
         raise StudyError(f"{path}: no such study file")
+    except OSError as e:
+        raise StudyError(f"{path}: cannot read the study file ({e.strerror})")
+    if stat.S_ISDIR(st.st_mode):
+        raise StudyError(f"{path}: is a directory, not a study file")
+    if not stat.S_ISREG(st.st_mode):
+        raise StudyError(f"{path}: not a regular file (a FIFO, socket or device; a study is a YAML file)")
+    if st.st_size > MAX_STUDY_BYTES:
+        raise StudyError(f"{path}: larger than {MAX_STUDY_BYTES} bytes (the limit for a study file)")
+    try:
+        with open(path, "rb") as f:
+            data = f.read(MAX_STUDY_BYTES + 1)
+    except OSError as e:
+        raise StudyError(f"{path}: cannot read the study file ({e.strerror})")
+    if len(data) > MAX_STUDY_BYTES:
+        raise StudyError(f"{path}: larger than {MAX_STUDY_BYTES} bytes (the limit for a study file)")
+    return data.decode("utf-8")
+
+
+def _load(path, lensvp):
+    try:
+        raw = yaml.safe_load(_read_study(path))
     except UnicodeDecodeError as e:
         raise StudyError(f"{path}: not UTF-8 text (byte {e.start})")
     except yaml.YAMLError as e:

@@ -20,6 +20,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import collect  # noqa: E402
 import study as study_mod  # noqa: E402
+from whole_file import write_whole  # noqa: E402
 
 
 def fail(msg, code=2):
@@ -54,10 +55,7 @@ def write_if_changed(path, text):
         with open(path) as f:
             if f.read() == text:
                 return False
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
+    write_whole(path, text)
     return True
 
 

@@ -148,3 +148,27 @@ if(NOT made EQUAL 0)
   message(FATAL_ERROR "could not make big.png")
 endif()
 refused("'big.png' is 6000x4200: calibrate takes images up to 8192 px a side and 25 Mpixel" calibrate big.png)
+
+# Issue #28: a FIFO where a file is read would block for ever (a script's CI hangs): refused at
+# once, each with one line; the reads are bounded (/dev/zero as firmware ends).  A regression
+# would hang: each is given 20 s.
+function(refused_now needle)
+  execute_process(COMMAND ${LENSVP} ${ARGN} WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err TIMEOUT 20)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "${needle}")
+    message(FATAL_ERROR "lensvp ${ARGN}: expected exit 2 saying '${needle}', got ${rc}: ${out}${err}")
+  endif()
+endfunction()
+execute_process(COMMAND mkfifo ${WORK}/fifo RESULT_VARIABLE made)
+if(NOT made EQUAL 0)
+  message(FATAL_ERROR "could not make a FIFO")
+endif()
+set(not_regular "'fifo' is not a regular file")
+refused_now("config ${not_regular}" run --frames 1 --config fifo)
+refused_now("key script ${not_regular}" run --frames 1 --firmware host --keys fifo)
+refused_now("mesh file ${not_regular}" run --platform hd720 --frames 1 --mesh fifo)
+refused_now("mesh file ${not_regular}" mesh --mesh fifo --out m.txt)
+refused_now("${not_regular}" calibrate --opencv fifo)
+refused_now("--firmware image ${not_regular}" run --frames 1 --firmware fifo)
+refused_now("fifo: not a regular file" sweep fifo)
+refused_now("--firmware image '/dev/zero' is larger than 16777216 bytes" run --frames 1 --firmware /dev/zero)

@@ -58,7 +58,7 @@ endif()
 
 # Images the core cannot boot: one line, exit 2.
 run(FALSE run --firmware ${WORK}/missing.elf --frames 1)
-expect_error("cannot read")
+expect_error("--firmware image .*missing.elf.: no such file or directory")
 run(FALSE run --firmware ${WORK}/keys.txt --frames 1)
 expect_error("not an ELF file")
 run(FALSE run --firmware ${LENSVP} --frames 1)

@@ -11,6 +11,8 @@ import json
 import os
 import shutil
 import subprocess
+import threading
+import stat
 import sys
 
 SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -393,6 +395,21 @@ parts:
     subprocess.run(["/usr/bin/python3", os.path.join(SRC, "scripts", "study", "report.py"), out, "--out",
                     os.path.join(WORK, "r2.html")], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, check=True)
     check(not os.path.exists(marker), "report ran the program a results directory named")
+    # --out FIFO --force: written into the FIFO (a reader takes it), never replaced by a file.
+    fifo = os.path.join(WORK, "report.fifo")
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(open(fifo).read()))
+    reader.start()
+    lensvp("report", out, "--out", fifo, "--force")
+    reader.join(30)
+    check(stat.S_ISFIFO(os.stat(fifo).st_mode), "the FIFO is still a FIFO")
+    check(got and "<!DOCTYPE html>" in got[0], "the report went through the FIFO")
+    # --out a directory: one line, exit 2, no temporary left beside it.
+    os.makedirs(os.path.join(WORK, "rdir", "report.html"))
+    p = lensvp("report", out, "--out", os.path.join(WORK, "rdir", "report.html"), "--force", expect=2)
+    check("is a directory" in p.stderr and p.stderr.count("\n") == 1, p.stderr)
+    check(os.listdir(os.path.join(WORK, "rdir")) == ["report.html"], "nothing left beside it")
     print("report: ok")
 
 
