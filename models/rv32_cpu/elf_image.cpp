@@ -77,10 +77,19 @@ ElfImage ElfImage::read(const std::string& path) {
   if (img.segments.empty()) throw std::invalid_argument(path + ": no loadable segment");
 
   // Symbols (optional: a stripped image boots, but the platform cannot find its state).
+  // The ELF specification allows one symbol table a file: a second is refused (a crafted image
+  // with thousands of tables, each over the same symbols, took the reader quadratic time).
   if (eh.e_shoff != 0 && eh.e_shentsize == sizeof(Elf32_Shdr)) {
+    bool have_symtab = false;
     for (unsigned i = 0; i < eh.e_shnum; ++i) {
       const auto sh = at<Elf32_Shdr>(file, std::uint64_t(eh.e_shoff) + i * sizeof(Elf32_Shdr), path, "a section header");
       if (sh.sh_type != SHT_SYMTAB || sh.sh_entsize != sizeof(Elf32_Sym) || sh.sh_link >= eh.e_shnum) continue;
+      if (have_symtab)
+        throw std::invalid_argument(path + ": more than one symbol table (section " + std::to_string(i) +
+                                    "; the ELF specification allows one)");
+      have_symtab = true;
+      if (std::uint64_t(sh.sh_offset) + sh.sh_size > file.size())
+        throw std::invalid_argument(path + ": truncated ELF (the symbol table is past the end of the file)");
       const auto strtab =
           at<Elf32_Shdr>(file, std::uint64_t(eh.e_shoff) + sh.sh_link * sizeof(Elf32_Shdr), path, "a section header");
       for (std::uint32_t n = 0; n < sh.sh_size / sizeof(Elf32_Sym); ++n) {
@@ -109,6 +118,9 @@ void ElfImage::check_fits(std::uint32_t base, std::uint32_t size) const {
   }
   if (entry < base || entry - base >= size)
     throw std::invalid_argument(path + ": entry point " + hex(entry) + " is outside " + ram);
+  if (entry & 1)
+    throw std::invalid_argument(path + ": entry point " + hex(entry) +
+                                " is odd (rv32imc instructions are at even addresses)");
 }
 
 const ElfImage::Symbol* ElfImage::find(const std::string& name) const {

@@ -131,17 +131,24 @@ void GdbStub::close_client() {
   client_ = -1;
 }
 
-void GdbStub::wait_for_client() {
+bool GdbStub::wait_for_client() {
   std::fprintf(stderr, "lensvp: waiting for gdb on 127.0.0.1:%d (target remote :%d)\n", port_, port_);
   std::fflush(stderr);
   for (;;) {
+    if (stop_flag_ && *stop_flag_) return false;
+    pollfd p{listen_, POLLIN, 0};
+    const int ready = ::poll(&p, 1, 100);
+    if (ready < 0 && errno != EINTR) throw std::runtime_error(std::string("gdb stub: poll failed: ") + std::strerror(errno));
+    if (ready <= 0) continue;
     client_ = ::accept4(listen_, nullptr, nullptr, SOCK_CLOEXEC);
     if (client_ >= 0) break;
-    if (errno != EINTR) throw std::runtime_error(std::string("gdb stub: accept failed: ") + std::strerror(errno));
+    if (errno != EINTR && errno != EAGAIN && errno != ECONNABORTED)
+      throw std::runtime_error(std::string("gdb stub: accept failed: ") + std::strerror(errno));
   }
   const int one = 1;
   ::setsockopt(client_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
   running_ = false;
+  return true;
 }
 
 bool GdbStub::read_packet(std::string& out) {

@@ -4,6 +4,8 @@
 // Ctrl-C while running; anything else answers the empty packet (unsupported).
 #pragma once
 
+#include <csignal>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -36,7 +38,12 @@ class GdbStub {
 
   int port() const { return port_; }
   bool connected() const { return client_ >= 0; }
-  void wait_for_client();  // blocks until gdb connects
+  // Blocks until gdb connects (true), or until the flag given to watch_stop_flag() is set (a
+  // SIGINT or SIGTERM: false, no client; the run then ends as any interrupted run).
+  bool wait_for_client();
+  // A flag a signal handler sets (the command line's SIGINT/SIGTERM): waiting looks at it
+  // every 100 ms, since accept() restarts after a handled signal.
+  static void watch_stop_flag(const volatile std::sig_atomic_t* flag) { stop_flag_ = flag; }
 
   // The hart stopped: says so to gdb (after a resume) and serves its requests until it resumes.
   // breakpoint: stopped at a software breakpoint (reported as swbreak).
@@ -54,6 +61,7 @@ class GdbStub {
   std::string handle(GdbTarget& t, const std::string& p, Resume& resume, bool& resumed);
   void close_client();
 
+  static inline const volatile std::sig_atomic_t* stop_flag_ = nullptr;
   int listen_ = -1, client_ = -1, port_ = 0;
   int last_signal_ = kSigtrap;
   bool running_ = false;  // gdb is waiting for a stop reply

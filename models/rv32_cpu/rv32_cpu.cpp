@@ -262,9 +262,13 @@ void Rv32Cpu::debug_stop(int signal, bool breakpoint) {
 void Rv32Cpu::run() {
   acquire_dmi();
   core_.reset(p_.reset_pc);
-  if (gdb_) {
-    gdb_->wait_for_client();
+  if (gdb_ && gdb_->wait_for_client()) {
     debug_stop(rv32::GdbStub::kSigtrap, false);
+  } else if (gdb_) {  // interrupted while waiting: no debugger; the run stops at once, as interrupted
+    mode_ = Mode::free;
+    SC_REPORT_INFO(kMsgId, "interrupted while waiting for gdb");
+    sc_core::sc_stop();
+    sc_core::wait();  // never resumed
   } else {
     mode_ = Mode::free;
   }

@@ -11,7 +11,15 @@ namespace fs = std::filesystem;
 
 fs::path canonical_path(const std::string& path) {
   std::error_code ec;
-  fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  fs::path abs = fs::absolute(path, ec);
+  // A dangling symlink names its target (a file not there yet): follow the links by hand,
+  // since weakly_canonical stops at the first that does not resolve.
+  for (int hops = 0; hops < 40 && fs::is_symlink(fs::symlink_status(abs, ec)); ++hops) {
+    const fs::path target = fs::read_symlink(abs, ec);
+    if (ec) break;
+    abs = target.is_absolute() ? target : abs.parent_path() / target;
+  }
+  fs::path p = fs::weakly_canonical(abs, ec);
   if (ec) p = fs::absolute(path);
   return p.lexically_normal();
 }
@@ -55,6 +63,11 @@ void OutputPaths::input(const std::string& option, const std::string& path) {
 
 void OutputPaths::file(const std::string& option, const std::string& path) {
   if (path.empty()) throw UsageError(option + ": empty file name");
+  if (path == "-")
+    throw UsageError(option + " '-': give a file name (standard output is /dev/stdout; '-' would be a file named '-')");
+  const std::string base = fs::path(path).filename().string();
+  if (path.back() == '/' || base == ".vcd")
+    throw UsageError(option + " '" + path + "' names a directory, not a file in it; give a file name");
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) throw UsageError(option + " '" + path + "' is a directory; give a file name");

@@ -1,4 +1,5 @@
 #include "cli/run_common.h"
+#include "rv32_cpu/gdb_stub.h"
 
 #include <chrono>
 #include <ctime>
@@ -134,6 +135,7 @@ double simulate(const RunOptions& o, models::Probe<int>& on_frame_done) {
   sa.sa_flags = SA_RESTART;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  rv32::GdbStub::watch_stop_flag(&g_signal);  // (its wait for a client ends on a signal too)
   const bool progress = !o.quiet && o.frames >= 30 && isatty(STDERR_FILENO);
   on_frame_done.attach([&o, progress](int f) {
     if (g_signal) sc_core::sc_stop();  // a frame boundary: stop here, the frames so far are whole

@@ -146,6 +146,13 @@ Rc100Config rc100_config(const params::ParamSet& p, const RunContext& run) {
   c.firmware = mode != "none";
   if ((!p.text("keyboard.script").empty() || !run.trace_bus.empty()) && !c.firmware)
     throw std::invalid_argument("--keys and --trace-bus need --firmware (the CPU model runs the firmware)");
+  // (given a value of their own: a board file or stats that repeat the defaults are fine)
+  for (const char* firmware_only : {"firmware.k_step", "cpu.mhz"})
+    if (p.given(firmware_only) && !c.firmware &&
+        p.real(firmware_only) != std::stod(p.tree().at(firmware_only).fallback))
+      throw std::invalid_argument(std::string(firmware_only) + " (" +
+                                  (std::string(firmware_only) == "cpu.mhz" ? "--cpu-mhz" : "--k-step") +
+                                  ") needs --firmware: without it no CPU runs and no key steps k");
   if (mode == "image") {
     c.firmware_image = p.text("firmware.image");
     if (c.firmware_image.empty())

@@ -172,3 +172,6 @@ refused_now("${not_regular}" calibrate --opencv fifo)
 refused_now("--firmware image ${not_regular}" run --frames 1 --firmware fifo)
 refused_now("fifo: not a regular file" sweep fifo)
 refused_now("--firmware image '/dev/zero' is larger than 16777216 bytes" run --frames 1 --firmware /dev/zero)
+# Options of the firmware without --firmware: refused as --keys is.
+refused("firmware.k_step \\(--k-step\\) needs --firmware" run --frames 1 --k-step 0.1)
+refused("cpu.mhz \\(--cpu-mhz\\) needs --firmware" run --frames 1 --cpu-mhz 80)

@@ -69,3 +69,20 @@ file(GLOB left ${WORK}/.*tmp*)
 if(left)
   message(FATAL_ERROR "temporary files left: ${left}")
 endif()
+
+# Issue #28: waiting for gdb is interruptible: SIGINT ends the run as any interrupted run
+# (exit 130, the stats written and marked interrupted), not only SIGKILL.
+file(REMOVE ${WORK}/g.json ${WORK}/gdb.err)
+execute_process(
+  COMMAND sh -c "\"$0\" run --frames 4 --firmware --gdb 0 --stats g.json 2> gdb.err & p=$!
+                 i=0; while ! grep -q 'waiting for gdb' gdb.err 2>/dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done
+                 kill -INT $p
+                 wait $p" ${LENSVP}
+  WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+if(NOT rc EQUAL 130)
+  file(READ ${WORK}/gdb.err gerr)
+  message(FATAL_ERROR "SIGINT while waiting for gdb: exit ${rc} (expected 130): ${out}${err}${gerr}")
+endif()
+file(READ ${WORK}/g.json gstats)
+string(JSON interrupted GET "${gstats}" interrupted)
+expect_match("${interrupted}" "ON|true" "the stats say the run was interrupted")

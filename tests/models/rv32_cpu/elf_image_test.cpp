@@ -102,3 +102,32 @@ TEST_F(Rv32Elf, DamagedImagesAreRefusedWithWhatIsWrong) {
             std::string::npos)
       << "the segment's bytes are cut off";
 }
+
+// Issue #28: an image with a second symbol table (a crafted one had 30,000, each over the same
+// symbols: the reader took 29.5 s) is refused at once; an odd entry point is refused by the
+// check against the RAM, before anything is executed.
+TEST_F(Rv32Elf, ASecondSymbolTableAndAnOddEntryAreRefused) {
+  const std::string two = error_of("elf_two_symtabs.elf", [](std::vector<char>& b) {
+    Elf32_Ehdr eh;
+    std::memcpy(&eh, b.data(), sizeof eh);
+    int symtab = -1;
+    for (int i = 0; i < eh.e_shnum; ++i) {
+      Elf32_Shdr sh;
+      std::memcpy(&sh, &b[eh.e_shoff + std::size_t(i) * sizeof sh], sizeof sh);
+      if (sh.sh_type == SHT_SYMTAB) symtab = i;
+    }
+    ASSERT_GE(symtab, 0);
+    const int other = symtab == 1 ? 2 : 1;  // another section's header becomes a copy of it
+    std::memcpy(&b[eh.e_shoff + std::size_t(other) * sizeof(Elf32_Shdr)],
+                &b[eh.e_shoff + std::size_t(symtab) * sizeof(Elf32_Shdr)], sizeof(Elf32_Shdr));
+  });
+  EXPECT_NE(two.find("more than one symbol table"), std::string::npos) << two;
+  ElfImage img = ElfImage::read(LENSVP_FW_ELF);
+  img.entry = 0x1;
+  try {
+    img.check_fits(0, 8 * 1024);
+    ADD_FAILURE() << "an odd entry point was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("entry point 0x00000001 is odd"), std::string::npos) << e.what();
+  }
+}
