@@ -43,6 +43,13 @@ Rv32Cpu::Rv32Cpu(sc_core::sc_module_name name, const Params& p)
 void Rv32Cpu::start_of_simulation() { qk_.reset(); }
 
 void Rv32Cpu::end_of_simulation() {
+  if (traps_ > kReportedTraps) {
+    std::ostringstream m;
+    m << name() << ": " << traps_ << " exceptions in all (the first " << kReportedTraps << " reported; the last "
+      << exception_name(last_trap_.cause) << " at pc 0x" << std::hex << std::setw(8) << std::setfill('0')
+      << last_trap_.pc << ")";
+    SC_REPORT_WARNING(kMsgId, m.str().c_str());
+  }
   if (gdb_) gdb_->exited(0);
 }
 
@@ -127,9 +134,15 @@ void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
   std::uint32_t mepc = 0, mtval = 0;
   core_.read_csr(rv32::kCsrMepc, mepc);
   core_.read_csr(rv32::kCsrMtval, mtval);
+  ++traps_;
+  last_trap_ = {cause, mepc, mtval};
+  // The first few each say where; a storm after them is one counted line at the end (834,000
+  // warnings made a run 40 times slower and drowned what mattered).
+  if (traps_ > kReportedTraps) return;
   std::ostringstream m;
   m << name() << ": " << exception_name(cause) << " at pc 0x" << std::hex << std::setw(8) << std::setfill('0') << mepc
     << ", mtval 0x" << std::setw(8) << mtval;
+  if (traps_ == kReportedTraps) m << " (further traps counted, not reported)";
   SC_REPORT_WARNING(kMsgId, m.str().c_str());
 }
 
@@ -307,6 +320,16 @@ void Rv32Cpu::publish(nlohmann::json& out) const {
   out["device_accesses"] = device_accesses();
   out["external_interrupts"] = external_interrupts();
   out["irq_latency_samples"] = latency_samples();
+  out["traps"] = traps_;
+  if (traps_) {
+    std::ostringstream pc, tval;
+    pc << "0x" << std::hex << std::setw(8) << std::setfill('0') << last_trap_.pc;
+    tval << "0x" << std::hex << std::setw(8) << std::setfill('0') << last_trap_.mtval;
+    out["last_trap"] = {{"cause", exception_name(last_trap_.cause)}, {"mcause", last_trap_.cause}, {"pc", pc.str()},
+                        {"mtval", tval.str()}};
+  } else {
+    out["last_trap"] = nullptr;
+  }
 }
 
 }  // namespace lensvp::models

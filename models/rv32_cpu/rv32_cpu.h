@@ -119,6 +119,12 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   bool latency_open_ = false;
   sc_core::sc_time raised_at_, latency_worst_, latency_sum_;
   std::uint64_t latency_n_ = 0;
+  // Exceptions (not interrupts): how many, the last one's cause, pc and mtval.
+  static constexpr std::uint64_t kReportedTraps = 10;
+  std::uint64_t traps_ = 0;
+  struct Trap {
+    std::uint32_t cause = 0, pc = 0, mtval = 0;
+  } last_trap_;
 };
 
 }  // namespace lensvp::models

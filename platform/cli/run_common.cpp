@@ -5,6 +5,7 @@
 #include <ctime>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -28,7 +29,9 @@ sc_core::sc_report_handler_proc g_next_handler = nullptr;
 
 void limited_handler(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) {
   sc_core::sc_actions a = actions;
-  if (rep.get_severity() == sc_core::SC_WARNING && (a & sc_core::SC_DISPLAY)) {
+  // (the firmware's verdict, lensvp/firmware, is shown whatever the limit: even with --quiet)
+  if (rep.get_severity() == sc_core::SC_WARNING && (a & sc_core::SC_DISPLAY) &&
+      std::strcmp(rep.get_msg_type(), "lensvp/firmware") != 0) {
     if (g_shown < g_max_warnings) ++g_shown;
     else a &= ~sc_core::sc_actions(sc_core::SC_DISPLAY), ++g_held;
   }

@@ -274,7 +274,14 @@ void Rc100::report(nlohmann::json& j) const {
   j["k_end"] = regs.peek(LENSVP_REG_K) / 65536.0;  // in the K register at the end (keys step it)
   const FirmwareReport fw = firmware_report();
   if (has_firmware()) {
-    j["firmware"] = {{"boot_us", fw.boot_done.to_seconds() * 1e6},
+    // Booted: the boot returned (the image's first wfi) and the firmware said so (FW_STATUS.BOOTED).
+    const bool booted = fw.booted && (regs.peek(LENSVP_REG_FW_STATUS) & LENSVP_FW_STATUS_BOOTED);
+    if (!booted)
+      SC_REPORT_WARNING("lensvp/firmware",
+                        "the firmware did not boot (no FW_STATUS.BOOTED): the unit was never configured, every frame "
+                        "is black (counters.rv32.traps and last_trap say whether it trapped)");
+    j["firmware"] = {{"booted", booted},
+                     {"boot_us", booted ? nlohmann::json(fw.boot_done.to_seconds() * 1e6) : nlohmann::json(nullptr)},
                      {"bus_accesses", fw.bus_accesses},
                      {"interrupts", fw.interrupts},
                      {"vsyncs", fw.state.vsyncs},
@@ -339,8 +346,12 @@ void Rc100::summary(std::ostream& os, const nlohmann::json& j) const {
 void Rc100::summary_tail(std::ostream& os, const nlohmann::json& j) const {
   if (!has_firmware()) return;
   const auto& f = j["firmware"];  // (report() made it: the summary reads what --stats says)
-  os << std::fixed << "  firmware: booted in " << std::setprecision(1) << f["boot_us"].get<double>() << " us ("
-     << f["bus_accesses"].get<std::uint64_t>() << " bus accesses in all), " << f["interrupts"].get<std::uint64_t>()
+  if (f["booted"].get<bool>())
+    os << std::fixed << "  firmware: booted in " << std::setprecision(1) << f["boot_us"].get<double>() << " us (";
+  else
+    os << "  firmware: did NOT boot (FW_STATUS 0x" << std::hex << f["fw_status"].get<std::uint32_t>() << std::dec
+       << ", BOOTED never set; the unit was never configured) (";
+  os << std::fixed << f["bus_accesses"].get<std::uint64_t>() << " bus accesses in all), " << f["interrupts"].get<std::uint64_t>()
      << " interrupts, " << f["keys"].get<std::uint64_t>() << " keys, " << f["k_refused"].get<std::uint64_t>()
      << " k refused, k now " << std::setprecision(4) << f["k_final"].get<double>() << "\n";
   if (rv32) {

@@ -79,3 +79,37 @@ file(WRITE ${WORK}/bad.txt "10 ++\n")
 run(FALSE run --firmware --frames 1 --keys ${WORK}/bad.txt)
 run(FALSE run --firmware --frames 1 --keys ${WORK}/missing.txt)
 run(FALSE run --frames 1 --keys ${WORK}/keys.txt)  # needs --firmware
+
+# Issue #28: firmware that never boots says so, even with --quiet (a loop without wfi), and a
+# trap storm is ten reported traps and one counted line, not one warning each.
+if(RV32_CC)
+  file(WRITE ${WORK}/loop.c "void _start(void) { for (;;) __asm__ volatile(\"\"); }\n")
+  file(WRITE ${WORK}/storm.c "void _start(void) { __asm__ volatile(\".word 0\"); }\n")  # illegal; mtvec 0: again
+  foreach(fw loop storm)
+    execute_process(COMMAND ${RV32_CC} -march=rv32imc -mabi=ilp32 -nostdlib -O2 -Wl,-Ttext=0x0 ${WORK}/${fw}.c
+                            -o ${WORK}/${fw}.elf RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "could not build ${fw}.elf")
+    endif()
+  endforeach()
+  run(TRUE run --firmware ${WORK}/loop.elf --frames 2 --quiet --stats ${WORK}/loop.json)
+  expect_error("lensvp/firmware: the firmware did not boot")
+  file(READ ${WORK}/loop.json stats)
+  string(JSON booted GET "${stats}" firmware booted)
+  expect_match("${booted}" "OFF|false" "stats say it did not boot")
+  run(TRUE run --firmware ${WORK}/loop.elf --frames 2)
+  expect_match("${OUT}" "firmware: did NOT boot" "the summary says it did not boot")
+  run(TRUE run --firmware ${WORK}/storm.elf --frames 2 --quiet --max-warnings 1000 --stats ${WORK}/storm.json)
+  string(REGEX MATCHALL "illegal instruction at pc" reported "${ERR}")
+  list(LENGTH reported n)
+  if(NOT n EQUAL 11)  # ten, and the last one in the closing count
+    message(FATAL_ERROR "a trap storm reported ${n} traps (expected 10 and the count): ${ERR}")
+  endif()
+  expect_error("exceptions in all \\(the first 10 reported")
+  file(READ ${WORK}/storm.json stats)
+  string(JSON traps GET "${stats}" counters rv32 traps)
+  string(JSON cause GET "${stats}" counters rv32 last_trap cause)
+  if(traps LESS 1000 OR NOT cause STREQUAL "illegal instruction")
+    message(FATAL_ERROR "counters.rv32: ${traps} traps, last ${cause}")
+  endif()
+endif()
