@@ -152,9 +152,17 @@ bool GdbStub::wait_for_client() {
 }
 
 bool GdbStub::read_packet(std::string& out) {
+  // $body#xx: a body longer than we said we take (PacketSize) or a checksum that does not
+  // match is refused with '-' and not acted on (gdb sends it again); nothing grows unbounded.
   enum { kIdle, kBody, kSum1, kSum2 } st = kIdle;
   out.clear();
-  char c;
+  char c, sum_hi = 0;
+  unsigned sum = 0;
+  bool too_long = false;
+  const auto nak = [this] {
+    const char n = '-';
+    ::send(client_, &n, 1, MSG_NOSIGNAL);
+  };
   for (;;) {
     const ssize_t n = ::recv(client_, &c, 1, 0);
     if (n == 0) return false;
@@ -164,13 +172,31 @@ bool GdbStub::read_packet(std::string& out) {
     }
     switch (st) {
       case kIdle:
-        if (c == '$') st = kBody;  // '+', '-' and a stray Ctrl-C while stopped are ignored
+        if (c == '$') st = kBody, sum = 0, too_long = false, out.clear();  // '+', '-', a stray Ctrl-C: ignored
         break;
       case kBody:
-        if (c == '#') st = kSum1; else out += c;
+        if (c == '#') {
+          st = kSum1;
+        } else if (c == '$') {  // a new packet before this one ended: start again
+          sum = 0, too_long = false, out.clear();
+        } else {
+          sum += static_cast<unsigned char>(c);
+          if (out.size() < kMaxPacketBytes) out += c;
+          else too_long = true;
+        }
         break;
-      case kSum1: st = kSum2; break;
+      case kSum1:
+        sum_hi = c;
+        st = kSum2;
+        break;
       case kSum2: {
+        st = kIdle;
+        const int hi = nibble(sum_hi), lo = nibble(c);
+        if (too_long || hi < 0 || lo < 0 || unsigned(hi * 16 + lo) != (sum & 0xFF)) {
+          nak();
+          out.clear();
+          break;
+        }
         const char ack = '+';
         ::send(client_, &ack, 1, MSG_NOSIGNAL);
         return true;
@@ -188,8 +214,19 @@ void GdbStub::send_packet(const std::string& body) {
   for (int attempt = 0; attempt < 3; ++attempt) {
     if (::send(client_, pkt.data(), pkt.size(), MSG_NOSIGNAL) < 0) return;
     char c = 0;
-    // Wait for the ack; gdb answers '+' (or '-': send again).
-    while (::recv(client_, &c, 1, 0) == 1 && c != '+' && c != '-') {
+    // Wait for the ack; gdb answers '+' (or '-': send again).  A client that never answers is
+    // given kAckTimeoutMs, then taken as gone (the run's end must not wait for it for ever).
+    for (;;) {
+      pollfd p{client_, POLLIN, 0};
+      if (::poll(&p, 1, kAckTimeoutMs) != 1) {
+        close_client();
+        return;
+      }
+      if (::recv(client_, &c, 1, 0) != 1) {
+        close_client();
+        return;
+      }
+      if (c == '+' || c == '-') break;
     }
     if (c != '-') return;
   }
@@ -317,6 +354,7 @@ std::string GdbStub::handle(GdbTarget& t, const std::string& p, Resume& resume, 
     case 'k':
       resume = Resume::kill;
       resumed = true;
+      killed_ = true;
       return "";
     case 'D':
       resume = Resume::detach;
@@ -329,6 +367,7 @@ std::string GdbStub::handle(GdbTarget& t, const std::string& p, Resume& resume, 
       if (p.rfind("vKill", 0) == 0) {
         resume = Resume::kill;
         resumed = true;
+        killed_ = true;
       }
       return "";
     case 'q':

@@ -44,6 +44,10 @@ class GdbStub {
   // A flag a signal handler sets (the command line's SIGINT/SIGTERM): waiting looks at it
   // every 100 ms, since accept() restarts after a handled signal.
   static void watch_stop_flag(const volatile std::sig_atomic_t* flag) { stop_flag_ = flag; }
+  // gdb ended the run (k, vKill): the run is then reported as interrupted.
+  static bool killed() { return killed_; }
+  static constexpr std::size_t kMaxPacketBytes = 16384;  // a body; PacketSize=1000 (4096) is what gdb is told
+  static constexpr int kAckTimeoutMs = 5000;
 
   // The hart stopped: says so to gdb (after a resume) and serves its requests until it resumes.
   // breakpoint: stopped at a software breakpoint (reported as swbreak).
@@ -62,6 +66,7 @@ class GdbStub {
   void close_client();
 
   static inline const volatile std::sig_atomic_t* stop_flag_ = nullptr;
+  static inline bool killed_ = false;
   int listen_ = -1, client_ = -1, port_ = 0;
   int last_signal_ = kSigtrap;
   bool running_ = false;  // gdb is waiting for a stop reply

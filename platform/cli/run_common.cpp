@@ -99,10 +99,12 @@ namespace {
 double g_sim_thread_cpu_s = 0;
 }  // namespace
 
-int run_interrupted() { return g_signal; }
+// gdb's kill (k, vKill) ends a run as SIGINT does: interrupted, exit 130.
+int run_interrupted() { return g_signal ? g_signal : rv32::GdbStub::killed() ? SIGINT : 0; }
 
 std::string interrupted_line() {
-  if (!g_signal) return "";
+  if (!run_interrupted()) return "";
+  if (!g_signal) return "interrupted: gdb killed the run (the figures below are for the frames done)\n";
   return std::string("interrupted by ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM") +
          ": stopped at a frame boundary (the figures below are for the frames done)\n";
 }
@@ -193,7 +195,7 @@ int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>
 }
 
 void write_stats(const RunOptions& o, nlohmann::json& j) {
-  if (g_signal) j["interrupted"] = true;
+  if (run_interrupted()) j["interrupted"] = true;
   if (o.stats.empty()) return;
   j["version"] = version_json();  // what produced the file
   try {

@@ -86,3 +86,29 @@ endif()
 file(READ ${WORK}/g.json gstats)
 string(JSON interrupted GET "${gstats}" interrupted)
 expect_match("${interrupted}" "ON|true" "the stats say the run was interrupted")
+
+# gdb's kill ends the run as an interrupted one: exit 130, the stats marked interrupted.
+file(REMOVE ${WORK}/k.json ${WORK}/kill.err)
+file(WRITE ${WORK}/kill_client.py [=[
+import re, socket, subprocess, sys, time
+p = subprocess.Popen([sys.argv[1], "run", "--frames", "4", "--firmware", "--gdb", "0", "--stats", "k.json", "--quiet"],
+                     stderr=subprocess.PIPE, text=True)
+line = p.stderr.readline()
+port = int(re.search(r"127\.0\.0\.1:(\d+)", line).group(1))
+s = socket.create_connection(("127.0.0.1", port), timeout=10)
+s.sendall(b"$k#6b")
+try:
+    s.recv(16)
+except OSError:
+    pass
+p.stderr.read()
+sys.exit(p.wait(timeout=60))
+]=])
+execute_process(COMMAND /usr/bin/python3 ${WORK}/kill_client.py ${LENSVP} WORKING_DIRECTORY ${WORK}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 90)
+if(NOT rc EQUAL 130)
+  message(FATAL_ERROR "gdb kill: exit ${rc} (expected 130): ${out}${err}")
+endif()
+file(READ ${WORK}/k.json kstats)
+string(JSON interrupted GET "${kstats}" interrupted)
+expect_match("${interrupted}" "ON|true" "the stats of a run gdb killed say it was interrupted")

@@ -172,3 +172,39 @@ TEST(GdbStub, ABusyPortIsRefusedWithAClearMessage) {
   }
   EXPECT_THROW(GdbStub(70000), std::invalid_argument);
 }
+
+// Issue #28: a packet whose checksum is wrong is refused ('-') and not acted on; a body longer
+// than the stub takes is refused without growing; the exit report does not wait for ever for a
+// client that never acknowledges it.
+TEST(GdbStub, BadChecksumsAndOversizedPacketsAreRefusedAndASilentClientIsNotWaitedFor) {
+  GdbStub stub(0);
+  FakeHart hart;
+  GdbStub::Resume resume{};
+  double exit_wait_s = -1;
+  std::thread server([&] {
+    stub.wait_for_client();
+    resume = stub.stopped(hart, GdbStub::kSigtrap);
+    const auto t0 = std::chrono::steady_clock::now();
+    stub.exited(0);
+    exit_wait_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+  {
+    Client c(stub.port());
+    c.send_raw("$M1000,4:deadbeef#00");  // the sum is 0x1b, not 0x00
+    EXPECT_EQ(c.byte(), '-');
+    EXPECT_EQ(c.ask("m1000,4"), "00010203") << "the write with a bad checksum was not done";
+    c.send(std::string(GdbStub::kMaxPacketBytes + 100, 'x'));
+    EXPECT_EQ(c.byte(), '-') << "an oversized packet is refused";
+    EXPECT_EQ(c.ask("?"), "S05") << "and the stub still serves";
+    c.send("c");
+    EXPECT_EQ(c.byte(), '+');
+    // Now silent: the W00 that follows is never acknowledged.
+    char w[8] = {};
+    EXPECT_EQ(::recv(c.fd, w, 4, MSG_WAITALL), 4);
+    EXPECT_EQ(std::string(w, 4), "$W00");
+    server.join();
+  }
+  EXPECT_EQ(resume, GdbStub::Resume::run);
+  EXPECT_GE(exit_wait_s, 0.0);
+  EXPECT_LT(exit_wait_s, GdbStub::kAckTimeoutMs / 1000.0 + 2.0) << "the exit waited for the silent client";
+}
