@@ -197,24 +197,28 @@ def parse_search(spec, platform, axes, options, where):
     if unknown:
         raise StudyError(f"{where}.{name}: unknown key '{sorted(unknown)[0]}' (allowed: low, high, tolerance, grid)")
     s = {"option": name, "low": body.get("low", 1.0), "high": body.get("high", 400.0)}
+
+    def positive(v):  # a finite number > 0 (not .nan, .inf or a boolean)
+        return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
+
     for key in ("low", "high"):
-        if not isinstance(s[key], (int, float)) or s[key] <= 0:
-            raise StudyError(f"{where}.{name}: '{key}' must be a number > 0")
+        if not positive(s[key]):
+            raise StudyError(f"{where}.{name}: '{key}' must be a finite number > 0 (got {s[key]!r})")
     if s["high"] <= s["low"]:
         raise StudyError(f"{where}.{name}: 'high' ({s['high']}) must be above 'low' ({s['low']})")
     if "grid" in body:
         # Candidates are the integer multiples of the grid (e.g. the pixel clock: N core clocks a pixel).
         g = body["grid"]
-        if not isinstance(g, (int, float)) or g <= 0:
-            raise StudyError(f"{where}.{name}: 'grid' must be a number > 0")
+        if not positive(g):
+            raise StudyError(f"{where}.{name}: 'grid' must be a finite number > 0 (got {g!r})")
         if "tolerance" in body:
             raise StudyError(f"{where}.{name}: give 'grid' or 'tolerance', not both (a grid search is exact to one step)")
         s["grid"] = float(g)
         s["tolerance"] = float(g)
     else:
         t = body.get("tolerance", 0.1)
-        if not isinstance(t, (int, float)) or t <= 0:
-            raise StudyError(f"{where}.{name}: 'tolerance' must be a number > 0")
+        if not positive(t):
+            raise StudyError(f"{where}.{name}: 'tolerance' must be a finite number > 0 (got {t!r})")
         s["tolerance"] = float(t)
     return s
 
@@ -278,6 +282,25 @@ def load(path, lensvp=None):
 MAX_STUDY_BYTES = 1 << 20  # a study file is a page of YAML
 
 
+class _StrictLoader(yaml.SafeLoader):
+    """YAML's safe loader that refuses a key given twice in one mapping (PyYAML keeps the last
+    silently: `axes:` twice would sweep only the second)."""
+
+
+def _mapping_without_duplicates(loader, node, deep=False):
+    seen = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key '{key}' (first on line {seen[key] + 1})", key_node.start_mark)
+        seen[key] = key_node.start_mark.line
+    return loader.construct_mapping(node, deep)
+
+
+_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_without_duplicates)
+
+
 def _read_study(path):
     """The study file's text: a regular file (a FIFO would block, /dev/zero never end) of at
     most MAX_STUDY_BYTES."""
@@ -305,7 +328,7 @@ def _read_study(path):
 
 def _load(path, lensvp):
     try:
-        raw = yaml.safe_load(_read_study(path))
+        raw = yaml.load(_read_study(path), Loader=_StrictLoader)
     except UnicodeDecodeError as e:
         raise StudyError(f"{path}: not UTF-8 text (byte {e.start})")
     except yaml.YAMLError as e:
@@ -331,8 +354,31 @@ def _load(path, lensvp):
     else:
         body = {k: v for k, v in raw.items() if k != "name"}
         parts = [parse_part(body, path, name, lensvp)]
+    base = os.path.dirname(os.path.abspath(path))
+    for part in parts:
+        _resolve_files(part, base, lensvp)
     return {"name": name, "path": os.path.abspath(path), "description": str(raw.get("description", "")),
             "parts": parts}
+
+
+def _resolve_files(part, base, lensvp):
+    """A relative file name in a study (an input, a key script, a firmware image, a config) is
+    the study file's neighbour, not the output directory's: made absolute against `base`."""
+    names = catalog(lensvp).get(part["platform"], {})
+
+    def is_file(key):
+        prm = names.get(key) or {}
+        return bool(prm.get("file")) or key in ("config", "firmware")
+
+    def resolved(key, v):
+        if not isinstance(v, str) or not v or v.startswith("@") or os.path.isabs(v) or not is_file(key):
+            return v
+        if key == "firmware" and v == "host":
+            return v
+        return os.path.normpath(os.path.join(base, v))
+
+    part["options"] = {k: resolved(k, v) for k, v in part["options"].items()}
+    part["axes"] = {k: [resolved(k, v) for v in vs] for k, vs in part["axes"].items()}
 
 
 def point_id(platform, options, search):

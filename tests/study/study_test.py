@@ -78,6 +78,11 @@ def test_errors():
         ("platform: rc100\naxes:\n  k: {from: 0, to: 1, count: 200000}\n", "range 'count' 200000 gives more than 100000 values"),
         ("platform: rc100\naxes:\n  k: {from: 0, to: 0.5, count: 101}\n  frames: {from: 1, to: 101, step: 1}\n",
          "10201 points, more than the 10000 allowed"),
+        # Issue #28: a key given twice is refused (YAML keeps the last silently); a search bound
+        # must be a finite number.
+        ("platform: rc100\naxes:\n  interp: [four]\naxes:\n  k: [0.1]\n", "duplicate key 'axes' (first on line 2)"),
+        ("platform: rc100\nsearch:\n  clock_mhz: {low: .nan, high: 100}\n", "'low' must be a finite number > 0 (got nan)"),
+        ("platform: rc100\nsearch:\n  clock_mhz: {low: 10, high: .inf}\n", "'high' must be a finite number > 0 (got inf)"),
     ]
     for i, (text, needle) in enumerate(cases):
         path = write(f"bad{i}.yaml", text)
@@ -96,6 +101,15 @@ def test_errors():
     check(study_mod.run_args("rc100", {"firmware": False}) == ["run", "--platform", "rc100"], "firmware: false")
     p = lensvp("sweep", os.path.join(WORK, "missing.yaml"), expect=2)
     check("no such study file" in p.stderr, p.stderr)
+    # A relative file in a study is the study file's neighbour, not the output directory's.
+    os.makedirs(os.path.join(WORK, "beside"), exist_ok=True)
+    beside = os.path.join(WORK, "beside", "s.yaml")
+    with open(beside, "w") as f:
+        f.write("platform: rc100\noptions: {frames: 1, firmware: true, keys: k.txt, input: '@pattern'}\n")
+    st = study_mod.load(beside, LENSVP)
+    opts = st["parts"][0]["options"]
+    check(opts["keys"] == os.path.join(WORK, "beside", "k.txt"), f"keys resolved beside the study: {opts['keys']}")
+    check(opts["input"] == "@pattern" and opts["firmware"] is True, f"built-ins and flags kept: {opts}")
     p = lensvp("report", os.path.join(WORK, "nowhere"), expect=2)
     check("not a sweep's output directory" in p.stderr, p.stderr)
     # The options a point runs with, as `lensvp run` takes them; output_fifo passes through.
