@@ -1,6 +1,7 @@
 // lensvp: the virtual platform's command-line tool.  libsystemc supplies main() and calls
 // sc_main(), so this is the entry point of every sub-command.
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <systemc>
@@ -17,11 +18,33 @@
 static const bool kQuietBanner = setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "DISABLE", 0) == 0;
 
 // The model's reports (warnings such as underruns, errors) are diagnostics: to stderr, so
-// that stdout carries only a command's results (its summary, --json).  The other actions
-// (log file, stop, abort, throw) stay SystemC's.
+// that stdout carries only a command's results (its summary, --json).  One line each:
+// severity, id, message and where in the simulation — not SystemC's "In file:" with the
+// build's source path, which says nothing to a user.  The other actions (log file, stop,
+// abort, throw) stay SystemC's.
 void report_to_stderr(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) {
-  if (actions & sc_core::SC_DISPLAY) std::cerr << "\n" << sc_core::sc_report_compose_message(rep) << std::endl;
+  if (actions & sc_core::SC_DISPLAY) {
+    static const char* const kSeverity[] = {"Info", "Warning", "Error", "Fatal"};
+    const int sev = rep.get_severity();
+    std::string line = std::string(kSeverity[sev >= 0 && sev < 4 ? sev : 3]) + ": " + rep.get_msg_type() + ": " +
+                       rep.get_msg();
+    const char* process = rep.get_process_name();
+    if (process && *process) {
+      char at[48];
+      std::snprintf(at, sizeof at, " at %.6f ms]", rep.get_time().to_seconds() * 1e3);
+      line += std::string(" [") + process + at;
+    }
+    for (char& c : line)
+      if (c == '\n') c = ' ';
+    std::cerr << line << std::endl;
+  }
   sc_core::sc_report_handler::default_handler(rep, actions & ~sc_core::sc_actions(sc_core::SC_DISPLAY));
+}
+
+// An error is one line: a value the user gave with a newline in it is shown escaped (\n).
+std::string one_line(std::string s) {
+  for (std::size_t i = 0; (i = s.find('\n', i)) != std::string::npos; i += 2) s.replace(i, 1, "\\n");
+  return s;
 }
 
 int sc_main(int argc, char** argv) {
@@ -77,17 +100,17 @@ int sc_main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::cerr << "lensvp: " << e.what() << " (see lensvp --help)\n";
+    std::cerr << "lensvp: " << one_line(e.what()) << " (see lensvp --help)\n";
     return 2;
   }
   for (auto* sub : app.get_subcommands()) {
     try {
       return runners.at(sub->get_name())();
     } catch (const sc_core::sc_report& e) {  // a model's error: its message, without SystemC's "In file:" lines
-      std::cerr << "lensvp " << sub->get_name() << ": " << e.get_msg() << "\n";
+      std::cerr << "lensvp " << sub->get_name() << ": " << one_line(e.get_msg()) << "\n";
       return 2;
     } catch (const std::exception& e) {
-      std::cerr << "lensvp " << sub->get_name() << ": " << e.what() << "\n";
+      std::cerr << "lensvp " << sub->get_name() << ": " << one_line(e.what()) << "\n";
       return 2;
     }
   }

@@ -175,3 +175,10 @@ refused_now("--firmware image '/dev/zero' is larger than 16777216 bytes" run --f
 # Options of the firmware without --firmware: refused as --keys is.
 refused("firmware.k_step \\(--k-step\\) needs --firmware" run --frames 1 --k-step 0.1)
 refused("cpu.mhz \\(--cpu-mhz\\) needs --firmware" run --frames 1 --cpu-mhz 80)
+# A value with a newline in it is echoed escaped: the error stays one line.  A model's warning
+# is one line too, saying where in the simulation, never the build's source path.
+refused("--k: '0.1\\\\n2' is not a number" run --frames 1 --k "0.1\n2")
+run(TRUE run --frames 1 --interp four)
+if(ERR MATCHES "In file:" OR NOT ERR MATCHES "Warning: lensvp/vga_dac: [^\n]* \\[rc100\\.pipeline\\.scan at [0-9.]+ ms\\]\n")
+  message(FATAL_ERROR "model warnings should be one line without a source path: ${ERR}")
+endif()
