@@ -1,5 +1,7 @@
 #include "media/media.h"
 
+#include <opencv2/core.hpp>
+
 #include <algorithm>
 #include <cerrno>
 #include <climits>
@@ -142,7 +144,17 @@ std::string input_file_problem(const std::string& path) {
 cv::Mat imread(const std::string& path, int flags) {
   const PluginApi& a = api();
   StderrCapture capture(true);
-  cv::Mat img = a.imread(path, flags);
+  cv::Mat img;
+  try {
+    img = a.imread(path, flags);
+  } catch (const cv::Exception& e) {  // OpenCV's assertion text says nothing to a user
+    capture.take();
+    if (e.err.find("CV_IO_MAX_IMAGE_PIXELS") != std::string::npos)
+      throw std::invalid_argument("'" + path +
+                                  "': its header gives a larger image than OpenCV decodes (more than 2^30 pixels, "
+                                  "CV_IO_MAX_IMAGE_PIXELS): a corrupt or hostile file");
+    throw std::invalid_argument("'" + path + "' cannot be decoded (OpenCV: " + e.err + ")");
+  }
   const std::string said = capture.take();
   // libjpeg decodes what it has of a truncated file and says so: refuse that picture.
   if (!img.empty() && (said.find("Premature end") != std::string::npos || said.find("Corrupt JPEG") != std::string::npos))

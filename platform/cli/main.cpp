@@ -43,6 +43,7 @@ void report_to_stderr(const sc_core::sc_report& rep, const sc_core::sc_actions& 
 
 // An error is one line: a value the user gave with a newline in it is shown escaped (\n).
 std::string one_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
   for (std::size_t i = 0; (i = s.find('\n', i)) != std::string::npos; i += 2) s.replace(i, 1, "\\n");
   return s;
 }

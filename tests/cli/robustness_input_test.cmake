@@ -182,3 +182,22 @@ run(TRUE run --frames 1 --interp four)
 if(ERR MATCHES "In file:" OR NOT ERR MATCHES "Warning: lensvp/vga_dac: [^\n]* \\[rc100\\.pipeline\\.scan at [0-9.]+ ms\\]\n")
   message(FATAL_ERROR "model warnings should be one line without a source path: ${ERR}")
 endif()
+# An image whose header claims more pixels than OpenCV decodes (65535 x 65535 PNG, 100000^2
+# BMP): one line saying so, not OpenCV's assertion text.
+execute_process(COMMAND /usr/bin/python3 -c "
+import struct, zlib
+def chunk(t, d): return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d) & 0xffffffff)
+png = b'\\x89PNG\\r\\n\\x1a\\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', 65535, 65535, 8, 2, 0, 0, 0))
+open('${WORK}/huge.png', 'wb').write(png + chunk(b'IDAT', zlib.compress(b'\\0' * 100)) + chunk(b'IEND', b''))
+bmp = b'BM' + struct.pack('<IHHI', 54, 0, 0, 54) + struct.pack('<IiiHHIIiiII', 40, 100000, 100000, 1, 24, 0, 0, 0, 0, 0, 0)
+open('${WORK}/huge.bmp', 'wb').write(bmp)" RESULT_VARIABLE made)
+if(NOT made EQUAL 0)
+  message(FATAL_ERROR "could not make huge.png / huge.bmp")
+endif()
+foreach(img huge.png huge.bmp)
+  refused("'${img}': its header gives a larger image than OpenCV decodes" correct ${img} o.png --k 0.1 --force)
+  refused("'${img}': its header gives a larger image than OpenCV decodes" run --input ${img} --frames 1 --quiet)
+  if(ERR MATCHES "Assertion failed")
+    message(FATAL_ERROR "OpenCV's assertion reached the user: ${ERR}")
+  endif()
+endforeach()
