@@ -22,6 +22,7 @@ try:
     import matplotlib
 
     matplotlib.use("Agg")
+    matplotlib.rcParams["text.parse_math"] = False  # a part named "$\\frac{$" is text, not TeX
     import matplotlib.pyplot as plt  # noqa: E402
 except ImportError:
     print(f"lensvp report: {sys.executable} has no matplotlib: install Debian's python3-matplotlib (scripts/deps does)",
@@ -45,6 +46,15 @@ def fail(msg):
     sys.exit(2)
 
 
+def load_json(path):
+    """A results directory's JSON file; a damaged one is one line naming it."""
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except ValueError as e:
+        fail(f"'{path}' is not valid JSON ({' '.join(str(e).split())}): a damaged results directory")
+
+
 def num(v):
     try:
         return float(v)
@@ -63,11 +73,18 @@ class Report:
     def __init__(self, out_dir):
         self.dir = out_dir
         with open(os.path.join(out_dir, "results.csv"), newline="") as f:
-            self.rows = list(csv.DictReader(f))
-        with open(os.path.join(out_dir, "plan.json")) as f:
-            self.axes = json.load(f)["axes"]
-        with open(os.path.join(out_dir, "study.json")) as f:
-            self.study = json.load(f)
+            reader = csv.DictReader(f)
+            self.rows = list(reader)
+            header = reader.fieldnames or []
+        if not {"point", "part", "status"} <= set(header):
+            fail(f"'{out_dir}/results.csv' is empty or not a sweep's results (no point, part, status columns): "
+                 "run lensvp sweep again")
+        for n, r in enumerate(self.rows, start=2):
+            if None in r or None in r.values():
+                fail(f"'{out_dir}/results.csv' line {n} has {'more' if None in r else 'fewer'} cells than the header "
+                     "(a cut or damaged file): run lensvp sweep again")
+        self.axes = load_json(os.path.join(out_dir, "plan.json"))["axes"]
+        self.study = load_json(os.path.join(out_dir, "study.json"))
         self.ok = [r for r in self.rows if r["status"] == "ok"]
         self.sections = []
 
@@ -419,4 +436,12 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    try:
+        main(sys.argv[1:])
+    except KeyboardInterrupt:
+        print("lensvp report: interrupted (SIGINT)", file=sys.stderr)
+        sys.exit(130)
+    except OSError as e:
+        fail(f"'{e.filename}': {e.strerror or e}" if e.filename else str(e))
+    except (ValueError, KeyError, csv.Error) as e:  # a damaged plan.json, study.json or stats file
+        fail(f"a damaged file in the results directory ({type(e).__name__}: {' '.join(str(e).split())})")

@@ -9,6 +9,7 @@ their errors), 2 for a bad study file or command line.
 """
 
 import argparse
+import csv
 import hashlib
 import json
 import os
@@ -172,4 +173,12 @@ def up_to_date(out, pid):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    # Whatever the file system or the user does, one line and a status, never a traceback.
+    try:
+        main(sys.argv[1:])
+    except KeyboardInterrupt:
+        fail("interrupted (SIGINT): the points done are kept; the same command resumes", 130)
+    except OSError as e:
+        fail(f"'{e.filename}': {e.strerror or e}" if e.filename else str(e))
+    except (ValueError, KeyError, csv.Error) as e:  # a damaged file of a results directory
+        fail(f"a damaged file in the results directory ({type(e).__name__}: {' '.join(str(e).split())})")

@@ -424,6 +424,23 @@ parts:
     p = lensvp("report", out, "--out", os.path.join(WORK, "rdir", "report.html"), "--force", expect=2)
     check("is a directory" in p.stderr and p.stderr.count("\n") == 1, p.stderr)
     check(os.listdir(os.path.join(WORK, "rdir")) == ["report.html"], "nothing left beside it")
+    # A damaged results directory: one line, exit 2, no traceback.
+    damaged = os.path.join(WORK, "damaged")
+    shutil.copytree(out, damaged)
+    with open(os.path.join(out, "results.csv")) as f:
+        whole = f.read()
+    for name, text, needle in [("results.csv", "", "is empty or not a sweep's results"),
+                               # cut inside a row: its first ten cells only
+                               ("results.csv", "\n".join(whole.split("\n")[:2]) + "\n" +
+                                ",".join(whole.split("\n")[2].split(",")[:10]), "cells than the header"),
+                               ("plan.json", "{", "plan.json' is not valid JSON")]:
+        with open(os.path.join(damaged, name), "w") as f:
+            f.write(text)
+        p = lensvp("report", damaged, "--out", os.path.join(WORK, "d.html"), "--force", expect=2)
+        check(needle in p.stderr and p.stderr.count("\n") == 1 and "Traceback" not in p.stderr, p.stderr)
+        shutil.copy(os.path.join(out, name), os.path.join(damaged, name))
+    p = lensvp("sweep", study, "--out", "/proc/lensvp-x", expect=2)
+    check("/proc/lensvp-x" in p.stderr and "Traceback" not in p.stderr, p.stderr)
     print("report: ok")
 
 
