@@ -9,6 +9,7 @@
 namespace lensvp::trace {
 
 namespace {
+constexpr std::uint64_t kBytesPerChange = 20;  // a change and its time stamp, about, in SystemC's VCD
 std::string with_vcd(const std::string& path) {
   return path.size() > 4 && path.compare(path.size() - 4, 4, ".vcd") == 0 ? path : path + ".vcd";
 }
@@ -21,8 +22,9 @@ fileio::ForeignOutput vcd_output(const std::string& path) {
 }
 }  // namespace
 
-SignalTrace::SignalTrace(sc_core::sc_module_name name, const std::string& path, TraceWindow window)
-    : sc_module(name), output_(vcd_output(path)), window_(window) {
+SignalTrace::SignalTrace(sc_core::sc_module_name name, const std::string& path, TraceWindow window,
+                         std::uint64_t max_bytes)
+    : sc_module(name), output_(vcd_output(path)), window_(window), max_changes_(max_bytes / kBytesPerChange) {
   // SystemC adds ".vcd" to the name it is given.
   const std::string& where = output_.write_path();
   const bool vcd_named = where.size() > 4 && where.compare(where.size() - 4, 4, ".vcd") == 0;
@@ -81,7 +83,15 @@ void SignalTrace::post_rises(const sc_core::sc_signal_in_if<bool>& s, int id) {
 
 void SignalTrace::post(int id, sc_core::sc_time at, std::int64_t v) {
   const double us = at.to_seconds() * 1e6;
-  if (!window_.has_time(us)) return;
+  if (!window_.has_time(us) || truncated_) return;
+  if (seq_ >= max_changes_) {
+    truncated_ = true;
+    const std::string m = "--vcd: the trace window's value changes passed " +
+                          std::to_string(max_changes_ * kBytesPerChange / 1000000) +
+                          " MB; the rest are left out (narrow --trace-window or raise --trace-max-mb)";
+    SC_REPORT_WARNING("lensvp/trace", m.c_str());
+    return;
+  }
   const sc_core::sc_time now = sc_core::sc_time_stamp();
   if (at < now) at = now;
   queue_.push({at, seq_++, id, v});

@@ -25,7 +25,11 @@ class SignalTrace : public sc_core::sc_module {
   // (fileio::ForeignOutput; a device or FIFO in place); commit() closes the trace file and
   // puts it in place, checked (throws std::runtime_error "cannot write 'PATH': reason").  Not
   // committed, the file is left as it was.
-  SignalTrace(sc_core::sc_module_name name, const std::string& path, TraceWindow window);
+  // At most about max_bytes of value changes (each ~20 bytes in the file): past that the rest are
+  // left out (truncated(), one warning).
+  SignalTrace(sc_core::sc_module_name name, const std::string& path, TraceWindow window,
+              std::uint64_t max_bytes = std::uint64_t(1) << 30);
+  bool truncated() const { return truncated_; }
   ~SignalTrace() override;
   void commit();
 
@@ -61,7 +65,8 @@ class SignalTrace : public sc_core::sc_module {
   std::vector<std::unique_ptr<bool>> wires_;
   std::vector<std::unique_ptr<sc_dt::int64>> values_;
   std::priority_queue<Change, std::vector<Change>, std::greater<Change>> queue_;
-  std::uint64_t seq_ = 0, changes_ = 0;
+  std::uint64_t seq_ = 0, changes_ = 0, max_changes_;
+  bool truncated_ = false;
   sc_core::sc_event wake_;
 };
 

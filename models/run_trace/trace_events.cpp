@@ -2,15 +2,19 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <string>
+#include <systemc>
 
 namespace lensvp::trace {
 
 namespace {
 constexpr int kPid = 1;  // one board a run
+constexpr std::uint64_t kHeader = 48, kClosing = 8;  // the object's opening and closing text
 }
 
-TraceEvents::TraceEvents(const std::string& path, TraceWindow window, std::string process_name)
-    : file_(path), out_(file_.stream()), window_(window) {
+TraceEvents::TraceEvents(const std::string& path, TraceWindow window, std::string process_name,
+                         std::uint64_t max_bytes)
+    : file_(path), out_(file_.stream()), window_(window), bytes_(kHeader), max_bytes_(max_bytes), path_(path) {
   out_ << "{\"displayTimeUnit\":\"ns\",\"traceEvents\":[\n";
   write({{"ph", "M"}, {"pid", kPid}, {"tid", 0}, {"name", "process_name"}, {"args", {{"name", process_name}}}},
         nullptr);
@@ -24,7 +28,9 @@ void TraceEvents::close() {
 }
 
 void TraceEvents::write(const nlohmann::json& e, const char* category) {
-  out_ << (first_ ? "" : ",\n") << e.dump();
+  const std::string text = e.dump();
+  bytes_ += text.size() + 2;  // (metadata: always written, counted against the bound)
+  out_ << (first_ ? "" : ",\n") << text;
   first_ = false;
   if (category) ++counts_[category];
 }
@@ -38,6 +44,16 @@ int TraceEvents::track(const std::string& name) {
 }
 
 void TraceEvents::write_raw(const char* text, std::size_t n, const char* category) {
+  if (truncated_) return;
+  if (bytes_ + n + 2 + kClosing > max_bytes_) {  // the file stays valid JSON: the array is closed as usual
+    truncated_ = true;
+    const std::string m = "--timeline '" + path_ + "': the trace window's events passed " +
+                          std::to_string(max_bytes_ / 1000000) +
+                          " MB; the rest are left out (narrow --trace-window or raise --trace-max-mb)";
+    SC_REPORT_WARNING("lensvp/trace", m.c_str());
+    return;
+  }
+  bytes_ += n + 2;
   if (!first_) out_.write(",\n", 2);
   out_.write(text, std::streamsize(n));
   first_ = false;

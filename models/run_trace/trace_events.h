@@ -21,7 +21,10 @@ class TraceEvents {
  public:
   // Written as fileio::OutputFile: the file appears, whole, at commit(); a run that fails or is
   // cut off before leaves the old file, or none.
-  TraceEvents(const std::string& path, TraceWindow window, std::string process_name);
+  // At most max_bytes of events: past that the rest are left out (truncated(), one warning).
+  TraceEvents(const std::string& path, TraceWindow window, std::string process_name,
+              std::uint64_t max_bytes = std::uint64_t(1) << 30);
+  bool truncated() const { return truncated_; }
 
   // A track: its id and the name Perfetto shows (thread_name metadata).
   int track(const std::string& name);
@@ -47,7 +50,9 @@ class TraceEvents {
   fileio::OutputFile file_;
   std::ostream& out_;
   TraceWindow window_;
-  bool first_ = true, closed_ = false;
+  bool first_ = true, closed_ = false, truncated_ = false;
+  std::uint64_t bytes_, max_bytes_;
+  std::string path_;
   int next_tid_ = 1;
   std::map<std::string, std::uint64_t> counts_;
 };

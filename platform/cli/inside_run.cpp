@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 
+#include "cli/checked_options.h"
 #include "cli/commands.h"
 #include "board/board.h"
 #include "common/display_frames.h"
@@ -58,6 +59,11 @@ void add_inside_run_options(CLI::App& cmd, InsideRunOptions& o) {
                  "fill, irq, IRQ status, CPU running (bounded by --trace-window)");
   cmd.add_option("--trace-window", o.trace_window,
                  "what --timeline and --vcd cover: T0:T1 simulated ms, or fA:B output frames (default f0:3)");
+  cmd.add_option("--trace-max-mb", o.trace_max_mb,
+                 "the most --timeline and --vcd each write, MB: past it the rest of the window is left out, "
+                 "said once and in the stats (truncated)")
+      ->check(range(1.0, 1e6))
+      ->capture_default_str();
 }
 
 // The board's view: where the line and frame figures come from, and the state between lines.
@@ -179,7 +185,8 @@ void InsideRun::attach(const platform::BoardView& b) {
   v.irq_status = b.irq_status;
   v.irq_pending = b.irq_pending;
   if (!o_.vcd.empty()) {
-    vcd_ = std::make_unique<trace::SignalTrace>("vcd", vcd_path_, trace_window());
+    vcd_ = std::make_unique<trace::SignalTrace>("vcd", vcd_path_, trace_window(),
+                                                std::uint64_t(o_.trace_max_mb * 1e6));
     add_common_signals(bool(b.fifo_fill));
     if (b.irq_status) v.s_irq_status = vcd_->add("irq_status", 4);
     if (b.cpu) {
@@ -189,7 +196,8 @@ void InsideRun::attach(const platform::BoardView& b) {
     }
   }
   if (!o_.timeline.empty()) {
-    timeline_ = std::make_unique<trace::TraceEvents>(o_.timeline, trace_window(), b.name);
+    timeline_ = std::make_unique<trace::TraceEvents>(o_.timeline, trace_window(), b.name,
+                                                     std::uint64_t(o_.trace_max_mb * 1e6));
     v.t_source = timeline_->track(b.source_track);
     v.t_unit = timeline_->track(b.unit_track);
     for (int k = 0; k < 2; ++k) {
@@ -412,11 +420,11 @@ void InsideRun::finish(nlohmann::json& j) {
     t["series"] = {{"file", lines_->path()}, {"rows", lines_->rows()},
                    {"first_frame", series_window_.first_frame}, {"last_frame", series_window_.last_frame}};
   if (frames_) t["frame_series"] = {{"file", frames_->path()}, {"rows", frames_->rows()}};
-  if (vcd_) t["vcd"] = {{"file", vcd_path_}, {"changes", vcd_->changes()}};
+  if (vcd_) t["vcd"] = {{"file", vcd_path_}, {"changes", vcd_->changes()}, {"truncated", vcd_->truncated()}};
   if (timeline_) {
     const trace::TraceWindow& w = timeline_->window();
     t["timeline"] = {{"file", o_.timeline}, {"t0_us", w.t0_us}, {"t1_us", std::isfinite(w.t1_us) ? nlohmann::json(w.t1_us) : nlohmann::json(nullptr)},
-                     {"events", timeline_->counts()}};
+                     {"events", timeline_->counts()}, {"truncated", timeline_->truncated()}};
   }
   // Every trace flushed, closed and checked first, then all put in place: one that cannot be
   // written (a full disk, a file-size limit, /dev/full) leaves none written and fails the run.

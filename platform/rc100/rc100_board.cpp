@@ -300,7 +300,8 @@ void Rc100::report(nlohmann::json& j) const {
     f["cpu_mhz"] = cfg.cpu_mhz;
     f["instructions"] = rv32->instructions();
     f["cycles"] = rv32->busy_cycles();
-    f["cpu_load"] = total ? double(rv32->busy_cycles()) / double(total) : 0.0;
+    // (the core may have run up to a quantum past the run's end: its load is at most 1)
+    f["cpu_load"] = total ? std::min(1.0, double(rv32->busy_cycles()) / double(total)) : 0.0;
     f["irq_latency_ns"] = {{"worst", rv32->worst_latency().to_seconds() * 1e9},
                            {"mean", rv32->mean_latency().to_seconds() * 1e9},
                            {"samples", rv32->latency_samples()}};

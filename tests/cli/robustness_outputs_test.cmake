@@ -179,3 +179,17 @@ expect_error("name the same file")
 if(EXISTS ${WORK}/later.json)
   message(FATAL_ERROR "a refused run wrote later.json")
 endif()
+# A trace window as long as the run cannot fill the disk: --trace-max-mb bounds --timeline and
+# --vcd (the file stays valid, the stats say truncated, one warning says so).
+run(TRUE run --frames 12 --quiet --force --timeline big.json --vcd big.vcd --trace-window f0:11 --trace-max-mb 1
+    --stats big_stats.json --max-warnings 5)
+expect_error("--timeline 'big.json': the trace window's events passed 1 MB; the rest are left out")
+file(SIZE ${WORK}/big.json timeline_size)
+if(timeline_size GREATER 1000000)
+  message(FATAL_ERROR "--timeline wrote ${timeline_size} bytes past --trace-max-mb 1")
+endif()
+file(READ ${WORK}/big.json timeline)
+string(JSON n_events LENGTH "${timeline}" traceEvents)
+file(READ ${WORK}/big_stats.json big_stats)
+string(JSON truncated GET "${big_stats}" traces timeline truncated)
+expect_match("${truncated}" "ON|true" "the stats say the timeline was truncated (${n_events} events kept)")
