@@ -201,6 +201,7 @@ else()
 endif()
 add_executable(gdb_stub_tests models/rv32_cpu/gdb_stub_test.cpp)
 target_link_libraries(gdb_stub_tests PRIVATE lensvp_rv32 GTest::gtest GTest::gtest_main)
+target_include_directories(gdb_stub_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/fake_hart.h
 gtest_discover_tests(gdb_stub_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
 # The TLM-2.0 base-protocol checker (models/tlm_check): each rule reported exactly when broken,

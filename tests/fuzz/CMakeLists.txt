@@ -14,6 +14,7 @@ lensvp_fuzzer(fuzz_config lensvp_calib)
 lensvp_fuzzer(fuzz_camera lensvp_calib)
 lensvp_fuzzer(fuzz_elf lensvp_rv32)
 lensvp_fuzzer(fuzz_gdb lensvp_rv32)
+target_include_directories(fuzz_gdb PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # support/fake_hart.h
 add_executable(fuzz_keys fuzz_keys.cpp ${CMAKE_SOURCE_DIR}/platform/rc100/key_script.cpp)
 target_include_directories(fuzz_keys PRIVATE ${CMAKE_SOURCE_DIR}/platform)
 target_link_libraries(fuzz_keys PRIVATE lensvp_fileio)
