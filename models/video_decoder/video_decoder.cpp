@@ -56,16 +56,21 @@ void VideoDecoder::capture() {
                                                     line.size(), store_.bank_stride(), row, "lensvp/video_decoder");
     if (!done) {
       ++frames_dropped_;
-      if (frame_done.size()) sideband_write(frame_done, ControlRegs::kInDropped, std::int32_t(n));
+      tell_registers(ControlRegs::kInDropped, n, "a dropped input frame");
       qk_.set(frame_t0 + timing_.frame_period() - sc_core::sc_time_stamp());
       qk_.sync();
       continue;
     }
     ++frames_written_;
-    if (frame_done.size() && !sideband_write(frame_done, ControlRegs::kInFrame, std::int32_t(n)))
-      SC_REPORT_ERROR("lensvp/video_decoder", "the registers refused an input frame's end");
+    tell_registers(ControlRegs::kInFrame, n, "an input frame's end");
     on_frame_end(n, *done);
   }
+}
+
+// The frame_done wire (when bound): a refusal is a wiring error either way.
+void VideoDecoder::tell_registers(std::uint64_t wire, int frame, const char* what) {
+  if (frame_done.size() && !sideband_write(frame_done, wire, std::int32_t(frame)))
+    SC_REPORT_ERROR("lensvp/video_decoder", (std::string("the registers refused ") + what).c_str());
 }
 
 void VideoDecoder::publish(nlohmann::json& out) const {

@@ -59,6 +59,7 @@ class VideoDecoder : public sc_core::sc_module, public Published {
   const FrameSource& source() const { return *source_; }
 
  private:
+  void tell_registers(std::uint64_t wire, int frame, const char* what);
   void capture();
 
   std::shared_ptr<FrameSource> source_;

@@ -174,7 +174,7 @@ def check_flag(name, value, where):
 
 def check_name(name, where):
     """A study or part name names a directory and files: no path separators, no '..'."""
-    if not name or "/" in name or "\\" in name or name in (".", "..") or ".." in name.split("/") or "\0" in name:
+    if not name or "/" in name or "\\" in name or name in (".", "..") or "\0" in name:
         raise StudyError(f"{where}: name {name!r} must not be empty or hold '/', '\\' or be '.' or '..' "
                          "(it names the output directory)")
 

@@ -79,6 +79,8 @@ def main(argv):
         sys.exit(0 if e.code == 0 else 2)
     if a.jobs < 1:
         fail(f"-j must be at least 1, not {a.jobs}")
+    if a.max_points < 1:
+        fail(f"--max-points must be at least 1, not {a.max_points}")
     lensvp = a.lensvp or os.path.join(os.path.dirname(os.path.dirname(HERE)), "build", "lensvp")
     if not os.access(lensvp, os.X_OK):
         fail(f"no lensvp binary at '{lensvp}' (build it, or pass --lensvp)")

@@ -99,6 +99,8 @@ def test_errors():
     check(study_mod.run_args("rc100", {"firmware": "host"}) == ["run", "--platform", "rc100", "--firmware", "host"],
           "firmware: host")
     check(study_mod.run_args("rc100", {"firmware": False}) == ["run", "--platform", "rc100"], "firmware: false")
+    p = lensvp("sweep", big, "--max-points", "0", expect=2)
+    check("--max-points must be at least 1, not 0" in p.stderr, p.stderr)
     p = lensvp("sweep", os.path.join(WORK, "missing.yaml"), expect=2)
     check("no such study file" in p.stderr, p.stderr)
     # A relative file in a study is the study file's neighbour, not the output directory's.
