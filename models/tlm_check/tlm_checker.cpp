@@ -84,7 +84,7 @@ void TlmChecker::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& del
   if (gp.is_dmi_allowed()) violation(Rule::dmi_allowed_on_entry, &gp, "DMI-allowed hint set on entry");
   if (negative(delay)) violation(Rule::negative_delay, &gp, "negative delay from the initiator (" + delay.to_string() + ")");
   const Request before(gp);
-  const sc_core::sc_time delay_in = delay;
+  const sc_core::sc_time delay_in = delay, now_in = sc_core::sc_time_stamp();
   const bool ignore = gp.get_command() == tlm::TLM_IGNORE_COMMAND && gp.get_data_ptr();
   if (ignore) ignore_copy_.assign(gp.get_data_ptr(), gp.get_data_ptr() + gp.get_data_length());
 
@@ -97,7 +97,9 @@ void TlmChecker::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& del
     // already reported
   } else if (negative(delay)) {
     violation(Rule::negative_delay, &gp, "negative delay from the target (" + delay.to_string() + ")");
-  } else if (delay < delay_in) {
+  } else if (sc_core::sc_time_stamp() + delay < now_in + delay_in) {
+    // (a target that waits returns the delay less the time it waited: the annotated moment,
+    // simulated time + delay, is what may not go back)
     violation(Rule::delay_decreased, &gp, "delay " + delay_in.to_string() + " came back as " + delay.to_string());
   }
   if (ignore && !ignore_copy_.empty() && std::memcmp(ignore_copy_.data(), gp.get_data_ptr(), ignore_copy_.size()) != 0)
