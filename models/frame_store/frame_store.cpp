@@ -276,8 +276,9 @@ void FrameStore::declare_memory_params(params::ParamTree& t, const std::string& 
   t.choice(prefix + ".dram.preset", dram::preset_names(), "ddr3-1600-x16",
            "kind ddr: the DRAM (models/dram/README.md: speed bin, width, datasheet)");
   const dram::ControllerConfig c;
-  t.choice(prefix + ".dram.mapping", {"rcb", "rbc", "brc"}, dram::to_string(c.mapping),
-           "kind ddr: address bits, high to low (rcb row|column|bank, rbc row|bank|column, brc bank|row|column)");
+  t.choice(prefix + ".dram.mapping", {"preset", "rcb", "rbc", "brc"}, "preset",
+           "kind ddr: address bits, high to low (preset: the preset's own, rbc on DDR3, rcb on DDR4/LPDDR4; rcb "
+           "row|column|bank, rbc row|bank|column, brc bank|row|column)");
   t.choice(prefix + ".dram.policy", {"open", "closed"}, dram::to_string(c.policy), "kind ddr: page policy");
   t.choice(prefix + ".dram.scheduler", {"fr-fcfs", "in-order"}, dram::to_string(c.scheduling),
            "kind ddr: the controller's scheduler");
@@ -295,7 +296,8 @@ std::optional<FrameDram> FrameStore::memory_from_params(const params::ParamSet& 
   dram::DramConfig& cfg = fd.cfg;
   cfg = dram::preset(d.text("preset"));
   const std::string mapping = d.text("mapping"), policy = d.text("policy"), scheduler = d.text("scheduler");
-  cfg.c.mapping = mapping == "rbc" ? dram::Mapping::rbc : mapping == "brc" ? dram::Mapping::brc : dram::Mapping::rcb;
+  if (mapping != "preset")
+    cfg.c.mapping = mapping == "rbc" ? dram::Mapping::rbc : mapping == "brc" ? dram::Mapping::brc : dram::Mapping::rcb;
   cfg.c.policy = policy == "closed" ? dram::PagePolicy::closed : dram::PagePolicy::open;
   cfg.c.scheduling = scheduler == "in-order" ? dram::Scheduling::in_order : dram::Scheduling::fr_fcfs;
   cfg.c.queue_depth = int(d.integer("queue_depth"));

@@ -8,7 +8,7 @@ description: >-
   RC100 with its two frame-store banks in one external DRAM: which preset holds 59.94 fps with
   each interpolator, and the bandwidth each uses. Scan-locked reads one closed-row latency
   ahead meet a refresh every line (tREFI is shorter than a VGA line) and underrun on every
-  preset; a 1 us read pipeline or a 64-pixel output FIFO absorbs it.
+  preset; a 64-pixel output FIFO absorbs it everywhere, a 1 us read pipeline on DDR4 and LPDDR4.
 parts:
   - name: sram
     description: the paper's single-port SRAM banks, for reference
