@@ -56,6 +56,11 @@ add_library(lensvp_models STATIC
   rv32_cpu/rv32_cpu.cpp
   rv32_cpu/code_ram.cpp
   rv32_cpu/clint.cpp
+  uart/uart16550.cpp
+  uart/uart.cpp
+  uart/console.cpp
+  test_finisher/test_finisher.cpp
+  watchdog/watchdog.cpp
   tlm_check/tlm_checker.cpp
   run_trace/series.cpp
   run_trace/frame_quality.cpp

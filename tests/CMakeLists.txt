@@ -178,6 +178,44 @@ if(TARGET firmware_rv32)
 endif()
 gtest_discover_tests(elf_image_tests DISCOVERY_TIMEOUT 60)
 lensvp_add_sc_test(rv32_cpu_tests SOURCES models/rv32_cpu/rv32_cpu_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(uart_tests SOURCES models/uart/uart_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(test_finisher_tests SOURCES models/test_finisher/test_finisher_test.cpp LIBS lensvp_models)
+lensvp_add_sc_test(watchdog_tests SOURCES models/watchdog/watchdog_test.cpp LIBS lensvp_models)
+
+# Firmware tests (sw/tests/): each image runs on the board with every --fail-on-* and
+# --require-verdict; the verdict is the firmware's own (exit 0 / 3), or the platform's
+# diagnosis of a planted bug (exit 4..8 and its one line).
+#   lensvp_add_fw_test(NAME STATUS LINE-REGEX CONSOLE-REGEX [run options...])
+function(lensvp_add_fw_test name status line console)
+  add_test(NAME fwtest.${name}
+           COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fwtest_${name}
+                   -DELF=$<TARGET_PROPERTY:${name},LENSVP_ELF> -DSTATUS=${status} "-DLINE=${line}" "-DCONSOLE=${console}"
+                   "-DARGS=${ARGN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/fw_verdict_test.cmake)
+endfunction()
+get_property(fw_tests GLOBAL PROPERTY LENSVP_FW_TESTS)
+if(fw_tests)
+  set(pc "pc 0x[0-9a-f]+")
+  lensvp_add_fw_test(hello 0 "" "console\\| number -42, unsigned 3000000000, hex 0x4c565031, string \"LVP1\", char 'k'")
+  lensvp_add_fw_test(uart_echo 0 "" "console\\| echo: lens" --console-in ${CMAKE_CURRENT_SOURCE_DIR}/firmware/uart_echo_input.txt)
+  lensvp_add_fw_test(regs_smoke 0 "" "")
+  lensvp_add_fw_test(watchdog_kick 0 "" "console\\| watchdog kicked 30 times")
+  lensvp_add_fw_test(fails 3 "firmware FAIL with code 7 from ${pc} \\(" "console\\| fails: failing on purpose with code 7")
+  lensvp_add_fw_test(bug_store_unmapped 4
+                     "firmware trap: store access fault at ${pc} \\(main\\+0x[0-9a-f]+\\), mcause 7, mtval 0x4010000c - the exception handler stopped the firmware" "")
+  lensvp_add_fw_test(bug_misaligned_load 4 "firmware trap: load address misaligned at ${pc} \\(main\\+0x[0-9a-f]+\\), mcause 4" "")
+  lensvp_add_fw_test(bug_illegal_insn 4 "firmware trap: illegal instruction at ${pc} \\(main\\+0x[0-9a-f]+\\), mcause 2" "")
+  lensvp_add_fw_test(bug_enable_before_lut 5
+                     "hardware error: STATUS.ERR_NO_LUT set after 0 output frames .*; the last CTRL write was at ${pc} \\(hal_write32\\+0x0, ra main\\+" "")
+  lensvp_add_fw_test(bug_irq_not_acked 7
+                     "firmware hang: the core has not slept \\(wfi\\) for 100.0 ms - at ${pc} .*in the machine external interrupt handler; [0-9]+ interrupts taken meanwhile \\(an interrupt storm" "")
+  lensvp_add_fw_test(bug_isr_loop 7
+                     "firmware hang: .* at ${pc} \\(lensvp_test_isr\\+0x[0-9a-f]+\\), in the machine external interrupt handler; 1 interrupts" "")
+  lensvp_add_fw_test(bug_wdt_stuck 8 "watchdog expired: not kicked for 5000 us \\(TIMEOUT\\) - the core at ${pc} \\(hal_read32\\+0x0, ra wait_running\\+" "")
+  lensvp_add_fw_test(bug_stack_overflow 4 "firmware trap: .* at ${pc}" "")
+  add_test(NAME FirmwareCli.ConsoleAndFailOnOptions
+           COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fw_options
+                   -DHELLO=$<TARGET_PROPERTY:hello,LENSVP_ELF> -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/fw_options_test.cmake)
+endif()
 
 # The GDB stub driven by gdb-multiarch (when both it and the rv32 image are there).
 find_program(LENSVP_GDB gdb-multiarch)

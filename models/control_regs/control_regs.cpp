@@ -181,7 +181,11 @@ void ControlRegs::set_status(std::uint32_t value) {
   value &= LENSVP_STATUS_DEFINED;
   const std::uint32_t new_errors = value & ~status_ & LENSVP_STATUS_ERR_MASK;
   status_ = value;
-  if (new_errors) raise(LENSVP_IRQ_ERROR);
+  ever_running_ |= (value & LENSVP_STATUS_RUNNING) != 0;
+  if (new_errors) {
+    raise(LENSVP_IRQ_ERROR);
+    on_error(new_errors);
+  }
 }
 
 void ControlRegs::set_status_bits(std::uint32_t mask, bool on) { set_status(on ? (status_ | mask) : (status_ & ~mask)); }

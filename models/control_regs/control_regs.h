@@ -8,6 +8,7 @@
 // unit tests.
 #pragma once
 
+#include "common/probe.h"
 #include "common/published.h"
 
 #include <array>
@@ -73,8 +74,11 @@ class ControlRegs : public sc_core::sc_module, public Published {
   // Notified (delta) on every bus write to CTRL, K, CENTRE, NORM, NORM_SHIFT or LUT_CTRL.
   sc_core::sc_event& config_changed() { return config_changed_; }
 
-  // Sets or clears STATUS bits.  An ERR_* bit going 0 -> 1 also raises IRQ ERROR.
+  // Sets or clears STATUS bits.  An ERR_* bit going 0 -> 1 also raises IRQ ERROR and calls
+  // on_error with the new ERR_* bits.
   void set_status_bits(std::uint32_t mask, bool on);
+  Probe<std::uint32_t> on_error;
+  bool ever_running() const { return ever_running_; }  // STATUS.RUNNING was set at some time
   void set_banks(int write_bank, int read_bank);
   void count_in_frame();
   void count_out_frame();
@@ -114,7 +118,7 @@ class ControlRegs : public sc_core::sc_module, public Published {
   std::deque<std::uint8_t> keys_;
   std::uint64_t keys_dropped_ = 0;
   std::array<bool, LENSVP_REG_COUNT> ro_write_warned_{};
-  bool irq_level_ = false;
+  bool irq_level_ = false, ever_running_ = false;
   sc_core::sc_event irq_changed_;
   sc_core::sc_event config_changed_;
 };

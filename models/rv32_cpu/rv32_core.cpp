@@ -513,6 +513,7 @@ bool Core::execute(const Decoded& d) {
     case kEcall: take_trap(kEcallFromM, 0); return true;
     case kEbreak: take_trap(kBreakpoint, pc_); return true;
     case kMret:
+      if (on_mret) on_mret();
       mstatus_ = (mstatus_ & ~kMstatusMie) | ((mstatus_ & kMstatusMpie) ? kMstatusMie : 0u) | kMstatusMpie;
       update_irq_armed();
       if (!jump_to(read_csr(kCsrMepc, v) ? v : 0)) return true;

@@ -124,6 +124,8 @@ class Core {
   // Called at every trap entry (rare: not on the instruction path) with mcause and the cycle
   // the handler's first instruction issues.
   std::function<void(std::uint32_t cause, std::uint64_t cycle)> on_trap;
+  // Called at every mret (rare), before it returns to mepc.
+  std::function<void()> on_mret;
 
   bool ram_contains(std::uint32_t addr, std::uint32_t len) const {
     return addr - ram_base_ < ram_size_ && len <= ram_size_ - (addr - ram_base_);

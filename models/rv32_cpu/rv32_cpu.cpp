@@ -16,6 +16,9 @@ const char* const kMsgId = "lensvp/rv32_cpu";
 
 const char* exception_name(std::uint32_t cause) {
   switch (cause) {
+    case rv32::kInterruptBit | rv32::kMachineExternal: return "machine external interrupt";
+    case rv32::kInterruptBit | rv32::kMachineTimer: return "machine timer interrupt";
+    case rv32::kInterruptBit | rv32::kMachineSoftware: return "machine software interrupt";
     case rv32::kFetchMisaligned: return "instruction address misaligned";
     case rv32::kFetchAccessFault: return "instruction access fault";
     case rv32::kIllegalInstruction: return "illegal instruction";
@@ -30,10 +33,13 @@ const char* exception_name(std::uint32_t cause) {
 }
 }  // namespace
 
+std::string Rv32Cpu::cause_name(std::uint32_t mcause) { return exception_name(mcause); }
+
 Rv32Cpu::Rv32Cpu(sc_core::sc_module_name name, const Params& p)
     : sc_module(name), bus("bus"), meip("meip"), mtip("mtip"), msip("msip"), p_(p), core_(*this, p.timing) {
   bus.register_invalidate_direct_mem_ptr(this, &Rv32Cpu::invalidate_direct_mem_ptr);
   core_.on_trap = [this](std::uint32_t cause, std::uint64_t cycle) { on_trap(cause, cycle); };
+  core_.on_mret = [this] { on_mret(); };
   SC_THREAD(run);
   SC_METHOD(meip_rose);
   sensitive << meip.pos();
@@ -101,6 +107,10 @@ void Rv32Cpu::sleep() {
     slept_ = true;
     if (on_first_wfi) on_first_wfi();
   }
+  if (p_.stop_on_trap != TrapStop::off && in_exception_handler()) {
+    stop_on("the exception handler stopped the firmware (wfi before its mret)");
+    return;
+  }
   if (on_sleep_state) on_sleep_state(true, p_.clock.cycles(core_.cycles()));
   sample_lines();
   while (!core_.interrupt_pending()) {
@@ -110,6 +120,9 @@ void Rv32Cpu::sleep() {
   const std::uint64_t wake = std::max(core_.cycles(), cycle_at(sc_core::sc_time_stamp()));
   sleep_cycles_ += wake - core_.cycles();
   core_.set_cycles(wake);
+  awake_since_ = wake;
+  interrupts_at_wake_ = core_.interrupts_taken(rv32::kMachineExternal) + core_.interrupts_taken(rv32::kMachineTimer) +
+                        core_.interrupts_taken(rv32::kMachineSoftware);
   if (on_sleep_state) on_sleep_state(false, p_.clock.cycles(wake));
 }
 
@@ -119,7 +132,31 @@ void Rv32Cpu::meip_rose() {
   raised_at_ = sc_core::sc_time_stamp();
 }
 
+bool Rv32Cpu::in_exception_handler() const {
+  return std::any_of(open_handlers_.begin(), open_handlers_.end(),
+                     [](std::uint32_t cause) { return !(cause & rv32::kInterruptBit); });
+}
+
+std::optional<std::uint32_t> Rv32Cpu::handler_cause() const {
+  if (open_handlers_.empty()) return std::nullopt;
+  return open_handlers_.back();
+}
+
+void Rv32Cpu::on_mret() {
+  if (!open_handlers_.empty()) open_handlers_.pop_back();
+  instret_at_mret_ = core_.instructions();
+}
+
+void Rv32Cpu::stop_on(const std::string& why) {
+  if (fault_) return;
+  fault_ = Fault{last_trap_.cause, last_trap_.pc,  last_trap_.mtval, last_trap_.ra, exception_name(last_trap_.cause),
+                 why,               p_.clock.cycles(core_.cycles())};
+  core_.halt();  // the run loop stops the simulation once the core's time is synchronised
+}
+
 void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
+  const bool nested = in_exception_handler();
+  if (open_handlers_.size() < 64) open_handlers_.push_back(cause);
   if (cause == (rv32::kInterruptBit | rv32::kMachineExternal)) {
     if (!latency_open_) return;
     latency_open_ = false;
@@ -135,7 +172,16 @@ void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
   core_.read_csr(rv32::kCsrMepc, mepc);
   core_.read_csr(rv32::kCsrMtval, mtval);
   ++traps_;
-  last_trap_ = {cause, mepc, mtval};
+  const Trap before = last_trap_;
+  last_trap_ = {cause, mepc, mtval, core_.reg(1)};
+  if (p_.stop_on_trap == TrapStop::any) {
+    stop_on("--fail-on-trap=any: every exception ends the run");
+  } else if (p_.stop_on_trap == TrapStop::unhandled) {
+    if (nested)
+      stop_on("an exception inside the exception handler");
+    else if (traps_ > 1 && before.cause == cause && before.pc == mepc && core_.instructions() <= instret_at_mret_ + 1)
+      stop_on("the handler returned to the instruction, which faulted again");
+  }
   // The first few each say where; a storm after them is one counted line at the end (834,000
   // warnings made a run 40 times slower and drowned what mattered).
   if (traps_ > kReportedTraps) return;
@@ -299,6 +345,20 @@ void Rv32Cpu::run() {
     }
     sync();
     if (s == rv32::Core::Stop::wfi) sleep();
+    if (p_.hang_after > sc_core::SC_ZERO_TIME && !hang_ &&
+        p_.clock.cycles(core_.cycles() - awake_since_) >= p_.hang_after) {
+      hang_ = Hang{core_.pc(), core_.reg(1), handler_cause(), core_.interrupts_taken(rv32::kMachineExternal) +
+                                                                  core_.interrupts_taken(rv32::kMachineTimer) +
+                                                                  core_.interrupts_taken(rv32::kMachineSoftware) -
+                                                                  interrupts_at_wake_,
+                   p_.clock.cycles(core_.cycles() - awake_since_), p_.clock.cycles(core_.cycles())};
+      sc_core::sc_stop();
+      sc_core::wait();  // never resumed
+    }
+    if (fault_) {  // --fail-on-trap: the board reports it; nothing runs after it
+      sc_core::sc_stop();
+      sc_core::wait();  // never resumed
+    }
     if (s == rv32::Core::Stop::breakpoint) {
       debug_stop(rv32::GdbStub::kSigtrap, true);
     } else if (mode_ == Mode::step) {

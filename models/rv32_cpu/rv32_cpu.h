@@ -14,6 +14,9 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include <systemc>
 #include <tlm>
@@ -32,11 +35,34 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   void publish(nlohmann::json& out) const override;
   // "<prefix>.mhz": the core's clock.
   static void declare_params(params::ParamTree& t, const std::string& prefix);
+  // Which exceptions end the run (--fail-on-trap): none; those the firmware does not handle
+  // (README: an exception in an exception handler, a handler that sleeps before its mret, a
+  // handler that returns to the instruction that faults again); every exception.
+  enum class TrapStop { off, unhandled, any };
   struct Params {
     Clock clock{"cpu", 25.175};
     rv32::CycleTable timing;
     std::uint32_t ram_base = 0, ram_size = 0;  // reached through DMI (must be granted)
     std::uint32_t reset_pc = 0;
+    TrapStop stop_on_trap = TrapStop::off;
+    // --fail-on-hang: the run ends when the core has not slept in wfi for this long (0: never).
+    sc_core::sc_time hang_after = sc_core::SC_ZERO_TIME;
+  };
+  // The hang that ended the run (hang_after): where the core was, in which handler, and how
+  // many interrupts it took while awake (thousands: a storm, an interrupt never acknowledged).
+  struct Hang {
+    std::uint32_t pc = 0, ra = 0;
+    std::optional<std::uint32_t> handler;  // mcause of the handler it was in; none: not in one
+    std::uint64_t interrupts = 0;
+    sc_core::sc_time awake, at;  // how long it had not slept, and when
+  };
+  // The exception that ended the run (stop_on_trap): what, where, why it counts as unhandled.
+  struct Fault {
+    std::uint32_t mcause = 0, pc = 0, mtval = 0;
+    std::uint32_t ra = 0;  // x1 when the exception was taken (a leaf function's caller)
+    std::string cause;  // "store access fault"
+    std::string why;    // "an exception in the exception handler", "--fail-on-trap=any"
+    sc_core::sc_time at;
   };
   // One device access as the bus saw it (for traces): issue time, direction, address, value.
   struct Access {
@@ -64,6 +90,12 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   // Before the simulation starts: the debugger that controls the core (waits for it at t = 0).
   void attach_debugger(std::unique_ptr<rv32::GdbStub> stub) { gdb_ = std::move(stub); }
   rv32::GdbStub* debugger() { return gdb_.get(); }
+
+  const std::optional<Fault>& fault() const { return fault_; }
+  const std::optional<Hang>& hang() const { return hang_; }
+  // The mcause of the innermost trap handler the core is in (entered, no mret yet); none: none.
+  std::optional<std::uint32_t> handler_cause() const;
+  static std::string cause_name(std::uint32_t mcause);  // "store access fault", "machine timer interrupt"
 
   rv32::Core& core() { return core_; }
   const rv32::Core& core() const { return core_; }
@@ -93,6 +125,8 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   void sleep();          // wfi
   void meip_rose();      // SC_METHOD: starts a latency measurement
   void on_trap(std::uint32_t cause, std::uint64_t cycle);
+  void on_mret();
+  void stop_on(const std::string& why);  // records the fault (the last exception) and halts the core
   std::uint64_t cycle_at(const sc_core::sc_time& t) const;  // first cycle at or after t
   bool access(tlm::tlm_command cmd, std::uint32_t addr, unsigned size, std::uint32_t& value, std::uint64_t& cycles);
   void debug_stop(int signal, bool breakpoint);
@@ -123,8 +157,15 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   static constexpr std::uint64_t kReportedTraps = 10;
   std::uint64_t traps_ = 0;
   struct Trap {
-    std::uint32_t cause = 0, pc = 0, mtval = 0;
+    std::uint32_t cause = 0, pc = 0, mtval = 0, ra = 0;
   } last_trap_;
+  // Trap handlers entered and not yet returned from (true: an exception's), for stop_on_trap.
+  bool in_exception_handler() const;
+  std::vector<std::uint32_t> open_handlers_;  // mcause of each, innermost last
+  std::uint64_t awake_since_ = 0, interrupts_at_wake_ = 0;  // cycle of the last wake-up (or reset)
+  std::optional<Hang> hang_;
+  std::uint64_t instret_at_mret_ = ~std::uint64_t(0);
+  std::optional<Fault> fault_;
 };
 
 }  // namespace lensvp::models

@@ -36,6 +36,34 @@ struct RunContext {
   std::string out_dir;    // PNG per displayed frame when set
   int gdb_port = -1;      // firmware image: GDB stub on 127.0.0.1:port (0: any free port)
   std::string trace_bus;  // firmware: log every bus access here ("-": stderr)
+  // Firmware tests (platform/cli/README.md, "Firmware verdicts"):
+  std::string console;      // firmware image: the UART's output to this file ("": stdout, prefixed)
+  std::string console_in;   // firmware image: the UART's input from this file
+  std::string fail_on_trap;  // "" (off), "unhandled" or "any": an exception ends the run
+  bool fail_on_error = false;    // a STATUS.ERR_* bit, or the unit never ran, ends the run
+  bool require_verdict = false;  // a run without the firmware's pass/fail is a failure
+  double fail_on_hang_ms = 0;    // the core awake (no wfi) this long ends the run (0: never)
+  bool any_firmware_test_option() const {
+    return !console.empty() || !console_in.empty() || !fail_on_trap.empty() || fail_on_error || require_verdict ||
+           fail_on_hang_ms > 0;
+  }
+};
+
+// Exit statuses of `lensvp run` beyond 0 (done, or the firmware's PASS), 2 (bad input) and
+// 128 + signal (interrupted).
+constexpr int kExitFirmwareFail = 3;  // the firmware wrote FAIL to the test finisher
+constexpr int kExitTrap = 4;          // --fail-on-trap
+constexpr int kExitHwError = 5;       // --fail-on-error
+constexpr int kExitNoVerdict = 6;     // --require-verdict: the run ended without PASS or FAIL
+constexpr int kExitHang = 7;          // --fail-on-hang: the core did not sleep for that long
+constexpr int kExitWatchdog = 8;      // the firmware's watchdog expired
+
+// How a firmware run ended, when the firmware's verdict or a --fail-on-* ended it.
+struct RunEnd {
+  std::string result;  // "pass", "fail", "trap", "error", "no_verdict" (--stats verdict.result)
+  int exit_status = 0;
+  std::string line;    // one line: what, where (pc, symbol), when
+  nlohmann::json detail = nlohmann::json::object();  // the rest of --stats "verdict"
 };
 
 // A CPU's activity, for the timeline and the VCD (boards with firmware).
@@ -115,6 +143,8 @@ class Board {
   // after the measures of the last frame (straightness), the tail (the firmware's lines).
   virtual void summary(std::ostream& os, const nlohmann::json& j) const = 0;
   virtual void summary_tail(std::ostream&, const nlohmann::json&) const {}
+  // After the simulation (boards with firmware): the verdict, if the run has one.
+  virtual std::optional<RunEnd> run_end() const { return std::nullopt; }
 };
 
 // The board's models' counters and resources: every models::Published in the hierarchy

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 
@@ -28,6 +29,12 @@ int run_board(const platform::BoardInfo& info, const params::ParamSet& set, cons
   run.out_dir = prepare_run_outputs(o);
   run.gdb_port = o.gdb;
   run.trace_bus = o.trace_bus;
+  run.console = o.console;
+  run.console_in = o.console_in;
+  run.fail_on_trap = o.fail_on_trap;
+  run.fail_on_error = o.fail_on_error;
+  run.require_verdict = o.require_verdict;
+  run.fail_on_hang_ms = o.fail_on_hang_ms;
   if (o.gdb >= 0 && !o.diagram.empty())
     throw UsageError("--gdb and --diagram: --diagram draws the board without simulating, there is nothing to debug");
   InsideRun inside(o.inside);
@@ -44,8 +51,9 @@ int run_board(const platform::BoardInfo& info, const params::ParamSet& set, cons
   try {
     board->finish();
   } catch (const std::runtime_error& e) {
-    throw UsageError(std::string("--trace-bus: ") + e.what());
+    throw UsageError(e.what());  // (it names the option)
   }
+  const std::optional<platform::RunEnd> end = board->run_end();
 
   const platform::BoardView view = board->view();
   nlohmann::json j;
@@ -57,6 +65,14 @@ int run_board(const platform::BoardInfo& info, const params::ParamSet& set, cons
   j["counters"] = platform::published_counters(board->module());
   if (straightness_wanted(o)) j["straightness"] = frame_straightness_json(view.display->last_image(), o.board);
   inside.finish(j);
+  if (end) {
+    j["verdict"] = end->detail;
+    j["verdict"]["result"] = end->result;
+    j["verdict"]["exit_status"] = end->exit_status;
+    j["verdict"]["line"] = end->line;
+  } else {
+    j["verdict"] = nullptr;
+  }
   write_stats(o, j);
   if (!o.quiet) {
     std::cout << std::fixed << std::setprecision(2) << interrupted_line() << info.name << ": "
@@ -72,8 +88,12 @@ int run_board(const platform::BoardInfo& info, const params::ParamSet& set, cons
     board->summary(std::cout, j);
     std::cout << straightness_line(j.value("straightness", nlohmann::json()), "the last frame");
     board->summary_tail(std::cout, j);
+    if (end && end->exit_status == 0) std::cout << "  verdict: " << end->line << "\n";
   }
-  return run_interrupted() ? 128 + run_interrupted() : 0;
+  // A failure's line goes to stderr whatever --quiet says: it is what a CI log must show.
+  if (end && end->exit_status != 0) std::cerr << "lensvp run: " << end->line << "\n";
+  if (run_interrupted()) return 128 + run_interrupted();
+  return end ? end->exit_status : 0;
 }
 
 }  // namespace
@@ -90,6 +110,24 @@ Runner add_run_command(CLI::App& app, int argc, char** argv) {
   cmd->add_option("--diagram", o->diagram,
                   "write the board as elaborated (modules, socket bindings, address map, clocks, interrupt lines) "
                   "to FILE.dot or FILE.svg (Graphviz), then stop without simulating");
+  cmd->add_option("--console", o->console,
+                  "rv32 image: the UART's output to FILE as sent (default: stdout, each line prefixed 'console| ')");
+  cmd->add_option("--console-in", o->console_in, "rv32 image: the UART's input, read from FILE (at most 1 MiB)");
+  cmd->add_option("--fail-on-trap", o->fail_on_trap,
+                  "rv32 image: an exception the firmware does not handle ends the run, exit 4 ('any': every exception)")
+      ->expected(0, 1)
+      ->default_str("unhandled")
+      ->check(one_of({"unhandled", "any"}));
+  cmd->add_flag("--fail-on-error", o->fail_on_error,
+                "a STATUS.ERR_* bit set, or a correction unit that never ran, ends the run, exit 5");
+  cmd->add_option("--fail-on-hang", o->fail_on_hang_ms,
+                  "rv32 image: the core awake (no wfi) for MS of simulated time - a loop, an interrupt storm - ends "
+                  "the run, exit 7 (alone: 100)")
+      ->expected(0, 1)
+      ->default_str("100")
+      ->check(range(0.001, 1e6));
+  cmd->add_flag("--require-verdict", o->require_verdict,
+                "rv32 image: a run that ends without the firmware's PASS or FAIL (test finisher) exits 6");
   add_inside_run_options(*cmd, o->inside);
   cmd->add_flag("--force", o->force,
                 "overwrite existing --stats / --out / --diagram / --series / --frame-series / --timeline / --vcd files");

@@ -62,6 +62,8 @@ void check_run_outputs(const RunOptions& o, const CLI::App& cmd, const params::P
   if (!o.board_file.empty()) out.input("--board", o.board_file);
   if (given("--stats")) out.file("--stats", o.stats);
   if (given("--trace-bus") && o.trace_bus != "-") out.file("--trace-bus", o.trace_bus);
+  if (given("--console-in")) out.input("--console-in", o.console_in);
+  if (given("--console")) out.file("--console", o.console);
   if (given("--diagram")) {
     try {
       platform::check_diagram_path(o.diagram);

@@ -25,6 +25,10 @@ struct RunOptions {
   std::string out, stats, config, diagram, trace_bus;
   int frames = 60;                // run.frames, for the progress bar
   int gdb = -1;                   // GDB stub port (-1: none)
+  // Firmware tests (README "Firmware tests and verdicts"): the console, what ends the run.
+  std::string console, console_in, fail_on_trap;  // fail_on_trap: "", "unhandled" or "any"
+  bool fail_on_error = false, require_verdict = false;
+  double fail_on_hang_ms = 0;  // 0: off
   bool force = false, quiet = false;
   int max_warnings = -1;  // model warnings printed at most (-1: 10, 0 with --quiet)
   InsideRunOptions inside;  // --series, --frame-series, --quality, --timeline and their bounds

@@ -102,8 +102,10 @@ BoardInfo hd720_board_info() {
   i.width = Hd720::kWidth, i.height = Hd720::kHeight;
   i.params = hd720_params;
   i.make = [](const params::ParamSet& p, const RunContext& run) -> std::unique_ptr<Board> {
-    if (run.gdb_port >= 0 || !run.trace_bus.empty())
-      throw std::invalid_argument("--gdb and --trace-bus are options of --platform rc100");
+    if (run.gdb_port >= 0 || !run.trace_bus.empty() || run.any_firmware_test_option())
+      throw std::invalid_argument(
+          "--gdb, --trace-bus, --console, --console-in, --fail-on-trap, --fail-on-error and --require-verdict are "
+          "options of --platform rc100 (hd720 has no firmware)");
     sc_core::sc_report_handler::set_actions("lensvp/hd_source", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     sc_core::sc_report_handler::set_actions("lensvp/line_buffer", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     return std::make_unique<Hd720>("hd720", hd720_config(p, run));

@@ -7,6 +7,7 @@
 #include "rc100/bus_trace.h"
 
 #include <cmath>
+#include <iomanip>
 #include <cstring>
 #include <iostream>
 #include <sstream>
@@ -139,12 +140,24 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
     }
     tie(ram.port_b);
   }
-  if (rv32) {  // the core's own memory and timer
+  if (rv32) {  // the core's own memory and timer, its console and its test finisher
     bus.connect("code_ram", code_ram->port, checkers, "check_bus_code_ram");
     bus.connect("clint", clint->bus, checkers, "check_bus_clint");
+    bus.connect("finisher", finisher->bus, checkers, "check_bus_finisher");
+    bus.connect("uart", uart->bus, checkers, "check_bus_uart");
+    bus.connect("watchdog", watchdog->bus, checkers, "check_bus_watchdog");
     bus.map("code_ram", kCodeRamBase, kCodeRamSize, "code_ram");
     bus.map("clint", kClintBase, models::Clint::kSize, "clint");
+    bus.map("finisher", kFinisherBase, models::TestFinisher::kSize, "finisher");
+    bus.map("uart", kUartBase, models::Uart::kSize, "uart");
+    bus.map("watchdog", kWatchdogBase, models::Watchdog::kSize, "watchdog");
   }
+  if (c.fail_on_error)
+    regs.on_error.attach([this](std::uint32_t bits) {
+      if (hw_error_) return;
+      hw_error_ = HwError{bits, sc_core::sc_time_stamp()};
+      sc_core::sc_stop();
+    });
 
   pipeline.on_latch.attach([this](const models::ControlRegs::Config& r) { k_latched_(r.k_q16 / 65536.0); });
 }
@@ -187,13 +200,41 @@ void Rc100::load_image(const Rc100Config& c, std::ostream* trace) {
   p.ram_base = kCodeRamBase;
   p.ram_size = kCodeRamSize;
   p.reset_pc = image->entry;
+  p.stop_on_trap = c.fail_on_trap;
+  p.hang_after = sc_core::sc_time(c.fail_on_hang_ms, sc_core::SC_MS);
   rv32 = std::make_unique<models::Rv32Cpu>("rv32", p);
+  finisher = std::make_unique<models::TestFinisher>("finisher", p.clock);
+  uart = std::make_unique<models::Uart>("uart", p.clock);
+  watchdog = std::make_unique<models::Watchdog>("watchdog", models::Clock{"mtime", 1.0}, p.clock);
+  watchdog->on_expire.attach([this](sc_core::sc_time) {
+    watchdog_expiry_ = Expiry{CodeAt{rv32->core().pc(), rv32->core().reg(1)}, rv32->handler_cause()};
+  });
+  if (c.console.empty()) {
+    console = std::make_unique<models::Console>(std::cout, "console| ");
+  } else {
+    try {
+      console_file = std::make_unique<fileio::OutputFile>(c.console);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(std::string("--console: ") + e.what());
+    }
+    console = std::make_unique<models::Console>(console_file->stream(), "");
+  }
+  uart->regs().on_transmit = [this](std::uint8_t b) { console->put(b); };
+  if (!c.console_in.empty()) {
+    try {
+      uart->regs().set_receive_data(fileio::read_bounded(c.console_in, "--console-in", kConsoleInMax));
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(e.what());
+    }
+  }
   models::bind_checked(rv32->bus, bus.target, checkers, "check_rv32_bus");
   rv32->meip.bind(irq);
   rv32->mtip.bind(mtip);
   rv32->msip.bind(msip);
   rv32->on_device_access = [this, trace](const models::Rv32Cpu::Access& a) {
     if (trace) write_bus_trace(*trace, a.at, a.write, a.addr, a.value, a.ok);
+    if (a.write && a.addr == LENSVP_REGS_BASE + LENSVP_REG_CTRL) ctrl_write_at_ = CodeAt{rv32->core().pc(), rv32->core().reg(1)};
+    if (a.write && a.addr == kFinisherBase && a.ok) finisher_at_ = CodeAt{rv32->core().pc(), rv32->core().reg(1)};
     cpu_access_(a.at, a.done, a.write, a.addr, a.value);
   };
   rv32->on_sleep_state = [this](bool asleep, sc_core::sc_time at) { cpu_state_(!asleep, at); };
@@ -212,7 +253,7 @@ std::vector<ClockDomain> Rc100::clock_domains() const {
       {vga.pixel_clock.name, vga.pixel_clock.mhz, {&dac}}};
   if (rv32) {
     d.push_back({rv32->clock().name, rv32->clock().mhz, {rv32.get(), code_ram.get()}});
-    d.push_back({clint->timebase().name, clint->timebase().mhz, {clint.get()}});
+    d.push_back({clint->timebase().name, clint->timebase().mhz, {clint.get(), watchdog.get()}});
   }
   return d;
 }
@@ -243,6 +284,166 @@ FirmwareReport Rc100::firmware_report() const {
   }
   return r;
 }
+
+void Rc100::finish() {
+  if (console) console->flush();
+  if (console && console->cut()) {
+    std::ostringstream m;
+    m << "the console's output was cut at " << console->bytes() << " bytes (" << console->cut() << " more not written)";
+    SC_REPORT_WARNING("lensvp/console", m.str().c_str());
+  }
+  // Both files finished before either is renamed: one that cannot be written leaves neither.
+  const std::pair<fileio::OutputFile*, const char*> files[] = {{console_file.get(), "--console"},
+                                                              {trace_file.get(), "--trace-bus"}};
+  for (bool rename : {false, true})
+    for (const auto& [f, option] : files) {
+      if (!f) continue;
+      try {
+        rename ? f->commit() : f->finish();
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string(option) + ": " + e.what());
+      }
+    }
+}
+
+std::string Rc100::where(std::uint32_t pc, std::optional<std::uint32_t> ra) const {
+  std::ostringstream m;
+  m << "0x" << std::hex << std::setw(8) << std::setfill('0') << pc;
+  const std::string fn = image ? image->function_at(pc) : "";
+  const std::string caller = image && ra ? image->function_at(*ra) : "";
+  if (!fn.empty()) {
+    m << " (" << fn << "+0x" << pc - image->find(fn)->addr;
+    if (!caller.empty() && caller != fn) m << ", ra " << caller << "+0x" << *ra - image->find(caller)->addr;
+    m << ")";
+  }
+  return m.str();
+}
+
+std::string Rc100::in_handler(std::optional<std::uint32_t> mcause) const {
+  return mcause ? ", in the " + models::Rv32Cpu::cause_name(*mcause) + " handler" : ", not in a trap handler";
+}
+
+std::optional<RunEnd> Rc100::run_end() const {
+  auto ms = [](const sc_core::sc_time& t) {
+    std::ostringstream m;
+    m << std::fixed << std::setprecision(3) << t.to_seconds() * 1e3 << " ms";
+    return m.str();
+  };
+  auto hex = [](std::uint32_t v) {
+    std::ostringstream m;
+    m << "0x" << std::hex << std::setw(8) << std::setfill('0') << v;
+    return m.str();
+  };
+  auto symbol = [this](std::uint32_t pc) { return image ? image->function_at(pc) : std::string(); };
+  RunEnd e;
+  if (rv32 && rv32->fault()) {
+    const models::Rv32Cpu::Fault& f = *rv32->fault();
+    e.result = "trap";
+    e.exit_status = kExitTrap;
+    std::ostringstream m;
+    m << "firmware trap: " << f.cause << " at pc " << where(f.pc) << ", mcause " << f.mcause << ", mtval "
+      << hex(f.mtval) << " - " << f.why << " [at " << ms(f.at) << "]";
+    e.line = m.str();
+    e.detail = {{"cause", f.cause}, {"mcause", f.mcause}, {"pc", hex(f.pc)},   {"symbol", symbol(f.pc)},
+                {"mtval", hex(f.mtval)}, {"why", f.why}, {"at_ms", f.at.to_seconds() * 1e3}};
+    return e;
+  }
+  if (rv32 && rv32->hang()) {
+    const models::Rv32Cpu::Hang& h = *rv32->hang();
+    e.result = "hang";
+    e.exit_status = kExitHang;
+    std::ostringstream m;
+    m << std::fixed << std::setprecision(1) << "firmware hang: the core has not slept (wfi) for "
+      << h.awake.to_seconds() * 1e3 << " ms - at pc " << where(h.pc, h.ra) << in_handler(h.handler) << "; "
+      << h.interrupts << " interrupts taken meanwhile";
+    if (h.interrupts >= kStormInterrupts) m << " (an interrupt storm: one never acknowledged is taken again at once)";
+    m << " [at " << ms(h.at) << "]";
+    e.line = m.str();
+    e.detail = {{"pc", hex(h.pc)},
+                {"symbol", symbol(h.pc)},
+                {"handler", h.handler ? nlohmann::json(models::Rv32Cpu::cause_name(*h.handler)) : nlohmann::json(nullptr)},
+                {"interrupts", h.interrupts},
+                {"awake_ms", h.awake.to_seconds() * 1e3},
+                {"at_ms", h.at.to_seconds() * 1e3}};
+    return e;
+  }
+  if (watchdog && watchdog->expired()) {
+    e.result = "watchdog";
+    e.exit_status = kExitWatchdog;
+    std::ostringstream m;
+    m << "watchdog expired: not kicked for " << watchdog->timeout_ticks() << " us (TIMEOUT)";
+    if (watchdog_expiry_) m << " - the core at pc " << where(watchdog_expiry_->at) << in_handler(watchdog_expiry_->handler);
+    m << " [at " << ms(*watchdog->expired()) << "]";
+    e.line = m.str();
+    e.detail = {{"pc", watchdog_expiry_ ? nlohmann::json(hex(watchdog_expiry_->at.pc)) : nlohmann::json(nullptr)},
+                {"symbol", watchdog_expiry_ ? nlohmann::json(symbol(watchdog_expiry_->at.pc)) : nlohmann::json(nullptr)},
+                {"timeout_us", watchdog->timeout_ticks()},
+                {"kicks", watchdog->kicks()},
+                {"at_ms", watchdog->expired()->to_seconds() * 1e3}};
+    return e;
+  }
+  if (hw_error_) {
+    std::string bits;
+    for (const auto& [mask, name] : {std::pair{LENSVP_STATUS_ERR_KR2_RANGE, "ERR_KR2_RANGE"},
+                                     std::pair{LENSVP_STATUS_ERR_NO_LUT, "ERR_NO_LUT"},
+                                     std::pair{LENSVP_STATUS_ERR_CONFIG, "ERR_CONFIG"}})
+      if (hw_error_->bits & mask) bits += (bits.empty() ? "STATUS." : ", STATUS.") + std::string(name);
+    e.result = "error";
+    e.exit_status = kExitHwError;
+    std::ostringstream m;
+    m << "hardware error: " << bits << " set after " << regs.peek(LENSVP_REG_OUT_FRAMES) << " output frames [at "
+      << ms(hw_error_->at) << "]";
+    if (ctrl_write_at_) m << "; the last CTRL write was at pc " << where(*ctrl_write_at_);
+    e.line = m.str();
+    e.detail = {{"status_bits", bits}, {"status", hex(regs.peek(LENSVP_REG_STATUS))}, {"at_ms", hw_error_->at.to_seconds() * 1e3},
+                {"ctrl_write_pc", ctrl_write_at_ ? nlohmann::json(hex(ctrl_write_at_->pc)) : nlohmann::json(nullptr)}};
+    return e;
+  }
+  if (finisher && finisher->verdict()) {
+    const models::TestFinisher::Verdict& v = *finisher->verdict();
+    e.result = v.pass ? "pass" : "fail";
+    e.exit_status = v.pass ? 0 : kExitFirmwareFail;
+    std::ostringstream m;
+    m << "firmware " << (v.pass ? "PASS" : "FAIL");
+    if (!v.pass) m << " with code " << v.code;
+    if (finisher_at_) m << " from pc " << where(*finisher_at_);
+    m << " [at " << ms(v.at) << "]";
+    e.line = m.str();
+    e.detail = {{"code", v.code}, {"at_ms", v.at.to_seconds() * 1e3},
+                {"pc", finisher_at_ ? nlohmann::json(hex(finisher_at_->pc)) : nlohmann::json(nullptr)}};
+    return e;
+  }
+  if (cfg.require_verdict) {
+    e.result = "no_verdict";
+    e.exit_status = kExitNoVerdict;
+    std::ostringstream m;
+    m << "no verdict: the run ended after " << regs.peek(LENSVP_REG_OUT_FRAMES)
+      << " output frames without the firmware's PASS or FAIL (the test finisher at 0x" << std::hex << kFinisherBase << ")";
+    e.line = m.str();
+    return e;
+  }
+  if (cfg.fail_on_error && !regs.ever_running()) {
+    e.result = "error";
+    e.exit_status = kExitHwError;
+    e.line = "hardware error: the correction unit never ran (STATUS.RUNNING never set: CTRL.ENABLE was " +
+             std::string(ctrl_write_at_ ? "written, last at pc " + where(*ctrl_write_at_) + ", but never with a good configuration"
+                                        : "never written") +
+             ")";
+    e.detail = {{"status", hex(regs.peek(LENSVP_REG_STATUS))}, {"never_ran", true}};
+    return e;
+  }
+  return std::nullopt;
+}
+
+// The devices' models and the firmware's header agree on the registers.
+static_assert(models::TestFinisher::kPass == LENSVP_FINISHER_PASS && models::TestFinisher::kFail == LENSVP_FINISHER_FAIL &&
+              models::TestFinisher::kSize == LENSVP_FINISHER_SIZE);
+static_assert(models::Watchdog::kCtrl == LENSVP_WDT_CTRL && models::Watchdog::kTimeout == LENSVP_WDT_TIMEOUT &&
+              models::Watchdog::kKick == LENSVP_WDT_KICK && models::Watchdog::kRemaining == LENSVP_WDT_REMAINING &&
+              models::Watchdog::kKickKey == LENSVP_WDT_KICK_KEY && models::Watchdog::kSize == LENSVP_WDT_SIZE);
+static_assert(models::Uart::kSize == LENSVP_UART_SIZE && uart::kLsr == LENSVP_UART_LSR &&
+              uart::kLsrThre == LENSVP_UART_LSR_THRE && uart::kLsrDr == LENSVP_UART_LSR_DR &&
+              uart::kLcrDlab == LENSVP_UART_LCR_DLAB);
 
 void Rc100::start_of_simulation() { models::warn_if_quantum_exceeds(vga.line_period(), name()); }
 

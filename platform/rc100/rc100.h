@@ -23,6 +23,7 @@
 #include <string>
 
 #include "block_ram/block_ram.h"
+#include "lensvp_board.h"
 #include "board/board.h"
 #include "board/board_registry.h"
 #include "common/tie_off.h"
@@ -40,6 +41,10 @@
 #include "rv32_cpu/code_ram.h"
 #include "rv32_cpu/elf_image.h"
 #include "rv32_cpu/rv32_cpu.h"
+#include "test_finisher/test_finisher.h"
+#include "uart/console.h"
+#include "uart/uart.h"
+#include "watchdog/watchdog.h"
 #include "rc100/fw_cpu.h"
 #include "rc100/keyboard.h"
 #include "router/router.h"
@@ -75,6 +80,12 @@ struct Rc100Config {
   bool fw_boot_block = true;  // image: boot with this configuration (false: the image's own)
   double cpu_mhz = 50.0;      // image: the RV32 core's clock
   int gdb_port = -1;          // image: GDB stub on 127.0.0.1:port (0: any free port); -1 none
+  // Firmware tests (RunContext): the console, and what ends the run with a verdict.
+  std::string console, console_in;  // image: "" - stdout, prefixed / no input
+  models::Rv32Cpu::TrapStop fail_on_trap = models::Rv32Cpu::TrapStop::off;  // image
+  bool fail_on_error = false;    // a STATUS.ERR_* bit, or the unit never ran
+  bool require_verdict = false;  // image: no PASS/FAIL by the end is a failure
+  double fail_on_hang_ms = 0;    // image: the core awake this long ends the run (0: never)
 };
 
 // What the firmware did, whichever CPU ran it.
@@ -102,7 +113,11 @@ class Rc100 : public sc_core::sc_module, public Board {
  public:
   static constexpr int kWidth = 640, kHeight = 480;
   // The RV32 core's memory map (sw/hal/lensvp_rv32.ld; the devices: lensvp_regs.h).
-  static constexpr std::uint32_t kCodeRamBase = 0x00000000, kCodeRamSize = 8 * 1024, kClintBase = 0x02000000;
+  static constexpr std::uint32_t kCodeRamBase = LENSVP_RAM_BASE, kCodeRamSize = LENSVP_RAM_SIZE,
+                                 kClintBase = LENSVP_CLINT_BASE, kFinisherBase = LENSVP_FINISHER_BASE,
+                                 kWatchdogBase = LENSVP_WDT_BASE, kUartBase = LENSVP_UART_BASE;
+  static constexpr std::size_t kConsoleInMax = 1 << 20;  // --console-in's size limit
+  static constexpr std::uint64_t kStormInterrupts = 1000;  // taken in one hang: called a storm
 
   explicit Rc100(sc_core::sc_module_name name, const Rc100Config& cfg);
 
@@ -129,6 +144,11 @@ class Rc100 : public sc_core::sc_module, public Board {
   std::unique_ptr<models::CodeRam> code_ram;
   std::unique_ptr<models::Clint> clint;
   std::unique_ptr<models::Rv32Cpu> rv32;
+  std::unique_ptr<models::TestFinisher> finisher;  // the firmware's verdict
+  std::unique_ptr<models::Uart> uart;              // the console
+  std::unique_ptr<models::Watchdog> watchdog;
+  std::unique_ptr<fileio::OutputFile> console_file;  // --console FILE (written whole at finish)
+  std::unique_ptr<models::Console> console;
   std::unique_ptr<Keyboard> keyboard;
   sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS> irq;  // written from whichever process raises it
   sc_core::sc_signal<bool> mtip, msip;                      // CLINT -> RV32 core
@@ -151,10 +171,11 @@ class Rc100 : public sc_core::sc_module, public Board {
   sc_core::sc_time quantum() const override { return vga.line_period(); }
   models::Probe<int>& on_frame_done() override { return pipeline.on_frame_done; }
   BoardView view() override;
-  void finish() override { finish_trace(); }
+  void finish() override;
   void report(nlohmann::json& j) const override;
   void summary(std::ostream& os, const nlohmann::json& j) const override;
   void summary_tail(std::ostream& os, const nlohmann::json& j) const override;
+  std::optional<RunEnd> run_end() const override;
 
  protected:
   void start_of_simulation() override;
@@ -165,6 +186,26 @@ class Rc100 : public sc_core::sc_module, public Board {
   models::Probe<sc_core::sc_time, sc_core::sc_time, bool, std::uint32_t, std::uint32_t> cpu_access_;
   models::Probe<bool, sc_core::sc_time> cpu_state_;
   models::Probe<double> k_latched_;
+  // --fail-on-error: the first STATUS.ERR_* bits set, when, and the CPU's last CTRL write.
+  struct HwError {
+    std::uint32_t bits = 0;
+    sc_core::sc_time at;
+  };
+  std::optional<HwError> hw_error_;
+  struct CodeAt {
+    std::uint32_t pc = 0, ra = 0;
+  };
+  std::optional<CodeAt> ctrl_write_at_;  // rv32: the last store to CTRL
+  std::optional<CodeAt> finisher_at_;    // rv32: the verdict's store
+  struct Expiry {
+    CodeAt at;
+    std::optional<std::uint32_t> handler;  // the trap handler the core was in
+  };
+  std::optional<Expiry> watchdog_expiry_;
+  std::string in_handler(std::optional<std::uint32_t> mcause) const;  // ", in the ... handler" or ", not in a handler"
+  // "0x00000123 (main+0x1a)", and ", ra lensvp_drv_enable+0x8" when x1 is in another function.
+  std::string where(std::uint32_t pc, std::optional<std::uint32_t> ra = std::nullopt) const;
+  std::string where(const CodeAt& c) const { return where(c.pc, c.ra); }
   bool image_booted_ = false;
   sc_core::sc_time image_boot_done_;
   std::uint64_t image_boot_accesses_ = 0;

@@ -165,6 +165,25 @@ Rc100Config rc100_config(const params::ParamSet& p, const RunContext& run) {
   c.cpu_mhz = p.real("cpu.mhz");
   c.k_step = p.real("firmware.k_step");
   c.trace_bus = run.trace_bus;
+  // Firmware tests: the console and the test finisher are the rv32 image's devices.
+  const char* image_only = !run.console.empty()      ? "--console"
+                           : !run.console_in.empty() ? "--console-in"
+                           : !run.fail_on_trap.empty() ? "--fail-on-trap"
+                           : run.require_verdict     ? "--require-verdict"
+                           : run.fail_on_hang_ms > 0 ? "--fail-on-hang"
+                                                     : nullptr;
+  if (image_only && c.firmware_image.empty())
+    throw std::invalid_argument(std::string(image_only) +
+                                " needs the rv32 image (--firmware [FILE.elf]): the console, the test finisher and the "
+                                "traps are the RV32 core's (not --firmware host, not without firmware)");
+  c.console = run.console;
+  c.console_in = run.console_in;
+  c.fail_on_trap = run.fail_on_trap == "any"         ? models::Rv32Cpu::TrapStop::any
+                   : run.fail_on_trap == "unhandled" ? models::Rv32Cpu::TrapStop::unhandled
+                                                     : models::Rv32Cpu::TrapStop::off;
+  c.fail_on_error = run.fail_on_error;
+  c.require_verdict = run.require_verdict;
+  c.fail_on_hang_ms = run.fail_on_hang_ms;
   if (!p.text("keyboard.script").empty()) c.keys = read_key_script(p.text("keyboard.script"));
   c.out_dir = run.out_dir;
   return c;
@@ -276,7 +295,8 @@ void Rc100::report(nlohmann::json& j) const {
   if (has_firmware()) {
     // Booted: the boot returned (the image's first wfi) and the firmware said so (FW_STATUS.BOOTED).
     const bool booted = fw.booted && (regs.peek(LENSVP_REG_FW_STATUS) & LENSVP_FW_STATUS_BOOTED);
-    if (!booted)
+    // (when a verdict ended the run - a test image's PASS, a trap - its line says what happened)
+    if (!booted && !run_end())
       SC_REPORT_WARNING("lensvp/firmware",
                         "the firmware did not boot (no FW_STATUS.BOOTED): the unit was never configured, every frame "
                         "is black (counters.rv32.traps and last_trap say whether it trapped)");

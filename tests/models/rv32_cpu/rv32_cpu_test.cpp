@@ -49,14 +49,15 @@ struct Bench {
   models::Clint clint{"clint", models::Clock{"mtime", 1.0}, models::Clock{"cpu", 50}};
   Probe probe{"probe", irq};
   models::Rv32Cpu cpu;
-  static models::Rv32Cpu::Params params() {
+  static models::Rv32Cpu::Params params(models::Rv32Cpu::TrapStop stop) {
     models::Rv32Cpu::Params p;
+    p.stop_on_trap = stop;
     p.clock = models::Clock{"cpu", 50};
     p.ram_base = 0;
     p.ram_size = 0x4000;
     return p;
   }
-  Bench() : cpu("cpu", params()) {
+  explicit Bench(models::Rv32Cpu::TrapStop stop = models::Rv32Cpu::TrapStop::off) : cpu("cpu", params(stop)) {
     cpu.bus.bind(router.target);
     router.initiator.bind(ram.port);
     router.initiator.bind(clint.bus);
@@ -173,4 +174,86 @@ TEST(Rv32Cpu, DeviceAccessesTakeTheTargetsTimeAndRamGoesThroughDmi) {
   const int before = 2 + 1000 * 7 - 1 + 1 + 2;
   EXPECT_EQ(b.probe.writes[0].first, cycles(before) + sc_core::sc_time(10, sc_core::SC_NS));
   EXPECT_EQ(b.cpu.instructions(), 2u + 4000u + 2u + 1u);
+}
+
+// --fail-on-trap: which exceptions end the run, and what the fault says.
+namespace {
+using Stop = models::Rv32Cpu::TrapStop;
+// Trap vector 0x200; at 0x10 a store to an unmapped address; then the probe write at 0x40.
+void store_fault_then_probe(Bench& b) {
+  b.put(0, {e::addi(t3, 0, 0x200), e::csrrw(0, rv32::kCsrMtvec, t3), e::lui(t1, 0x30000), e::jal(0, 4),
+            e::sw(0, t1, 8), e::jal(0, 0x40 - 0x14)});
+  b.put(0x40, {e::lui(t5, kProbe >> 12), e::sw(t1, t5, 0), e::kWfi, e::jal(0, -4)});
+}
+// The handler skips the faulting instruction and returns (a handled exception).
+void skipping_handler(Bench& b) {
+  b.put(0x200, {e::csrrs(t4, rv32::kCsrMepc, 0), e::addi(t4, t4, 4), e::csrrw(0, rv32::kCsrMepc, t4), e::kMret});
+}
+}  // namespace
+
+TEST(Rv32Cpu, FailOnTrapUnhandledLetsAHandledExceptionGoOn) {
+  Bench b(Stop::unhandled);
+  store_fault_then_probe(b);
+  skipping_handler(b);
+  sc_core::sc_start(sc_core::sc_time(50, sc_core::SC_US));
+  EXPECT_FALSE(b.cpu.fault());
+  EXPECT_EQ(b.probe.writes.size(), 1u) << "the program went on past the fault";
+  EXPECT_EQ(sc_core::sc_time_stamp(), sc_core::sc_time(50, sc_core::SC_US));
+}
+
+TEST(Rv32Cpu, FailOnTrapUnhandledStopsAHandlerThatSleepsBeforeItsMret) {
+  Bench b(Stop::unhandled);
+  store_fault_then_probe(b);
+  b.put(0x200, {e::csrrw(0, rv32::kCsrMie, 0), e::kWfi, e::jal(0, -4)});  // the shipped firmware's "stop"
+  sc_core::sc_start(sc_core::sc_time(50, sc_core::SC_US));
+  ASSERT_TRUE(b.cpu.fault());
+  const auto& f = *b.cpu.fault();
+  EXPECT_EQ(f.mcause, rv32::kStoreAccessFault);
+  EXPECT_EQ(f.pc, 0x10u);
+  EXPECT_EQ(f.mtval, 0x30000008u);
+  EXPECT_EQ(f.cause, "store access fault");
+  EXPECT_NE(f.why.find("wfi before its mret"), std::string::npos) << f.why;
+  EXPECT_TRUE(b.probe.writes.empty());
+  EXPECT_LT(sc_core::sc_time_stamp(), sc_core::sc_time(5, sc_core::SC_US)) << "the run stopped there";
+}
+
+TEST(Rv32Cpu, FailOnTrapUnhandledStopsAHandlerThatReturnsToTheSameFault) {
+  Bench b(Stop::unhandled);
+  store_fault_then_probe(b);
+  b.put(0x200, {e::kMret});
+  sc_core::sc_start(sc_core::sc_time(50, sc_core::SC_US));
+  ASSERT_TRUE(b.cpu.fault());
+  EXPECT_EQ(b.cpu.fault()->pc, 0x10u);
+  EXPECT_NE(b.cpu.fault()->why.find("faulted again"), std::string::npos) << b.cpu.fault()->why;
+  EXPECT_EQ(b.cpu.core().traps_taken(), 2u) << "stopped at the second, not after thousands";
+}
+
+TEST(Rv32Cpu, FailOnTrapUnhandledStopsAnExceptionInsideTheHandler) {
+  Bench b(Stop::unhandled);
+  store_fault_then_probe(b);
+  b.put(0x200, {e::lw(t4, t1, 0), e::kMret});  // the handler touches the bad address too
+  sc_core::sc_start(sc_core::sc_time(50, sc_core::SC_US));
+  ASSERT_TRUE(b.cpu.fault());
+  EXPECT_EQ(b.cpu.fault()->mcause, rv32::kLoadAccessFault);
+  EXPECT_EQ(b.cpu.fault()->pc, 0x200u);
+  EXPECT_NE(b.cpu.fault()->why.find("inside the exception handler"), std::string::npos);
+}
+
+TEST(Rv32Cpu, FailOnTrapAnyStopsAtTheFirstExceptionEvenAHandledOne) {
+  Bench b(Stop::any);
+  store_fault_then_probe(b);
+  skipping_handler(b);
+  sc_core::sc_start(sc_core::sc_time(50, sc_core::SC_US));
+  ASSERT_TRUE(b.cpu.fault());
+  EXPECT_EQ(b.cpu.fault()->pc, 0x10u);
+  EXPECT_TRUE(b.probe.writes.empty());
+}
+
+TEST(Rv32Cpu, WithoutFailOnTrapAnUnhandledExceptionLeavesTheRunGoing) {
+  Bench b;
+  store_fault_then_probe(b);
+  b.put(0x200, {e::csrrw(0, rv32::kCsrMie, 0), e::kWfi, e::jal(0, -4)});
+  sc_core::sc_start(sc_core::sc_time(50, sc_core::SC_US));
+  EXPECT_FALSE(b.cpu.fault());
+  EXPECT_EQ(sc_core::sc_time_stamp(), sc_core::sc_time(50, sc_core::SC_US));
 }
