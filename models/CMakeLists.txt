@@ -20,7 +20,8 @@ add_subdirectory(calib)
 add_subdirectory(resampler_core)
 
 # The RV32IMC hart, its ELF reader and GDB stub (plain C++, no SystemC).
-add_library(lensvp_rv32 STATIC rv32_cpu/rv32_core.cpp rv32_cpu/elf_image.cpp rv32_cpu/gdb_stub.cpp)
+add_library(lensvp_rv32 STATIC rv32_cpu/rv32_core.cpp rv32_cpu/rv32_disasm.cpp rv32_cpu/instruction_trace.cpp
+            rv32_cpu/coverage.cpp rv32_cpu/elf_image.cpp rv32_cpu/gdb_stub.cpp)
 target_include_directories(lensvp_rv32 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp_rv32 PUBLIC lensvp_fileio)
 

@@ -27,7 +27,7 @@ target_link_libraries(lensvp_boards PUBLIC lensvp_rc100 lensvp_hd720)
 # The simulator's entry point: every command, as lensvp-main (run through the `lensvp` launcher below).
 add_executable(lensvp_main cli/main.cpp cli/cmd_lut.cpp cli/cmd_correct.cpp cli/cmd_run.cpp cli/cmd_params.cpp cli/board_options.cpp cli/run_common.cpp
                cli/image_io.cpp cli/cmd_calibrate.cpp cli/calib_options.cpp cli/cmd_mesh.cpp cli/cmd_energy.cpp cli/cmd_study.cpp
-               cli/version.cpp cli/checked_options.cpp cli/outputs.cpp cli/inside_run.cpp cli/cmd_memory.cpp)
+               cli/version.cpp cli/checked_options.cpp cli/outputs.cpp cli/inside_run.cpp cli/firmware_views.cpp cli/cmd_memory.cpp)
 target_include_directories(lensvp_main PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lensvp_main PRIVATE lensvp_boards lensvp_calib lensvp_resampler_core lensvp_dram CLI11::CLI11
                       nlohmann_json::nlohmann_json)

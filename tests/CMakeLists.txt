@@ -182,6 +182,7 @@ lensvp_add_sc_test(uart_tests SOURCES models/uart/uart_test.cpp LIBS lensvp_mode
 lensvp_add_sc_test(test_finisher_tests SOURCES models/test_finisher/test_finisher_test.cpp LIBS lensvp_models)
 lensvp_add_sc_test(watchdog_tests SOURCES models/watchdog/watchdog_test.cpp LIBS lensvp_models)
 
+find_program(LENSVP_GDB gdb-multiarch)
 # Firmware tests (sw/tests/): each image runs on the board with every --fail-on-* and
 # --require-verdict; the verdict is the firmware's own (exit 0 / 3), or the platform's
 # diagnosis of a planted bug (exit 4..8 and its one line).
@@ -201,9 +202,9 @@ if(fw_tests)
   lensvp_add_fw_test(watchdog_kick 0 "" "console\\| watchdog kicked 30 times")
   lensvp_add_fw_test(fails 3 "firmware FAIL with code 7 from ${pc} \\(" "console\\| fails: failing on purpose with code 7")
   lensvp_add_fw_test(bug_store_unmapped 4
-                     "firmware trap: store access fault at ${pc} \\(main\\+0x[0-9a-f]+\\), mcause 7, mtval 0x4010000c - the exception handler stopped the firmware" "")
-  lensvp_add_fw_test(bug_misaligned_load 4 "firmware trap: load address misaligned at ${pc} \\(main\\+0x[0-9a-f]+\\), mcause 4" "")
-  lensvp_add_fw_test(bug_illegal_insn 4 "firmware trap: illegal instruction at ${pc} \\(main\\+0x[0-9a-f]+\\), mcause 2" "")
+                     "firmware trap: store access fault at ${pc} \\(main\\+0x[0-9a-f]+(, ra [a-z_]+\\+0x[0-9a-f]+)?\\), mcause 7, mtval 0x4010000c - the exception handler stopped the firmware" "")
+  lensvp_add_fw_test(bug_misaligned_load 4 "firmware trap: load address misaligned at ${pc} \\(main\\+0x[0-9a-f]+(, ra [a-z_]+\\+0x[0-9a-f]+)?\\), mcause 4" "")
+  lensvp_add_fw_test(bug_illegal_insn 4 "firmware trap: illegal instruction at ${pc} \\(main\\+0x[0-9a-f]+(, ra [a-z_]+\\+0x[0-9a-f]+)?\\), mcause 2" "")
   lensvp_add_fw_test(bug_enable_before_lut 5
                      "hardware error: STATUS.ERR_NO_LUT set after 0 output frames .*; the last CTRL write was at ${pc} \\(hal_write32\\+0x0, ra main\\+" "")
   lensvp_add_fw_test(bug_irq_not_acked 7
@@ -211,10 +212,21 @@ if(fw_tests)
   lensvp_add_fw_test(bug_isr_loop 7
                      "firmware hang: .* at ${pc} \\(lensvp_test_isr\\+0x[0-9a-f]+\\), in the machine external interrupt handler; 1 interrupts" "")
   lensvp_add_fw_test(bug_wdt_stuck 8 "watchdog expired: not kicked for 5000 us \\(TIMEOUT\\) - the core at ${pc} \\(hal_read32\\+0x0, ra wait_running\\+" "")
-  lensvp_add_fw_test(bug_stack_overflow 4 "firmware trap: .* at ${pc}" "")
+  lensvp_add_fw_test(bug_stack_overflow 4
+                     "firmware trap: store access fault at ${pc} \\(walk\\+0x[0-9a-f]+(, ra [a-z_]+\\+0x[0-9a-f]+)?\\), mcause 7, mtval 0x[0-9a-f]+ \\(a stack overflow: 0x[0-9a-f]+ is in the stack guard .* below the stack\\) - its handler faulted too" "")
+  if(LENSVP_GDB)
+    add_test(NAME FirmwareGdb.FaultStopWatchpointBacktraceAndMonitor
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/firmware/gdb_fault_watch_test.sh $<TARGET_FILE:lensvp> ${LENSVP_FW_ELF}
+                     $<TARGET_PROPERTY:bug_store_unmapped,LENSVP_ELF> ${CMAKE_CURRENT_BINARY_DIR}/firmware_gdb_fault)
+    set_tests_properties(FirmwareGdb.FaultStopWatchpointBacktraceAndMonitor PROPERTIES TIMEOUT 300)
+  endif()
+  add_test(NAME FirmwareTrace.ItraceAndCoverageOfTheBoot
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/firmware/itrace_coverage_test.py $<TARGET_FILE:lensvp>
+                   ${LENSVP_FW_ELF} ${CMAKE_CURRENT_BINARY_DIR}/firmware_itrace)
   add_test(NAME FirmwareCli.ConsoleAndFailOnOptions
            COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fw_options
-                   -DHELLO=$<TARGET_PROPERTY:hello,LENSVP_ELF> -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/fw_options_test.cmake)
+                   -DHELLO=$<TARGET_PROPERTY:hello,LENSVP_ELF> -DSTORE_BUG=$<TARGET_PROPERTY:bug_store_unmapped,LENSVP_ELF>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/fw_options_test.cmake)
 endif()
 
 # The GDB stub driven by gdb-multiarch (when both it and the rv32 image are there).

@@ -71,6 +71,7 @@ ElfImage ElfImage::read(const std::string& path) {
     Segment s;
     s.addr = ph.p_paddr;
     s.mem_size = ph.p_memsz;
+    s.flags = ph.p_flags;
     s.bytes.assign(file.begin() + ph.p_offset, file.begin() + ph.p_offset + ph.p_filesz);
     img.segments.push_back(std::move(s));
   }
@@ -81,8 +82,19 @@ ElfImage ElfImage::read(const std::string& path) {
   // with thousands of tables, each over the same symbols, took the reader quadratic time).
   if (eh.e_shoff != 0 && eh.e_shentsize == sizeof(Elf32_Shdr)) {
     bool have_symtab = false;
+    const Elf32_Shdr* names = nullptr;  // the section-name string table
+    Elf32_Shdr shstr{};
+    if (eh.e_shstrndx != SHN_UNDEF && eh.e_shstrndx < eh.e_shnum) {
+      shstr = at<Elf32_Shdr>(file, std::uint64_t(eh.e_shoff) + eh.e_shstrndx * sizeof(Elf32_Shdr), path, "a section header");
+      if (shstr.sh_type == SHT_STRTAB && std::uint64_t(shstr.sh_offset) + shstr.sh_size <= file.size()) names = &shstr;
+    }
     for (unsigned i = 0; i < eh.e_shnum; ++i) {
       const auto sh = at<Elf32_Shdr>(file, std::uint64_t(eh.e_shoff) + i * sizeof(Elf32_Shdr), path, "a section header");
+      if (names && (sh.sh_flags & SHF_ALLOC) && sh.sh_size && sh.sh_name < names->sh_size && img.sections.size() < 256) {
+        const char* n = reinterpret_cast<const char*>(file.data() + names->sh_offset + sh.sh_name);
+        const std::size_t len = strnlen(n, names->sh_size - sh.sh_name);
+        if (len && len < names->sh_size - sh.sh_name) img.sections.push_back(Section{std::string(n, len), sh.sh_addr, sh.sh_size});
+      }
       if (sh.sh_type != SHT_SYMTAB || sh.sh_entsize != sizeof(Elf32_Sym) || sh.sh_link >= eh.e_shnum) continue;
       if (have_symtab)
         throw std::invalid_argument(path + ": more than one symbol table (section " + std::to_string(i) +
@@ -126,6 +138,12 @@ void ElfImage::check_fits(std::uint32_t base, std::uint32_t size) const {
 const ElfImage::Symbol* ElfImage::find(const std::string& name) const {
   auto it = symbols.find(name);
   return it == symbols.end() ? nullptr : &it->second;
+}
+
+std::string ElfImage::section_at(std::uint32_t addr) const {
+  for (const Section& s : sections)
+    if (addr >= s.addr && addr - s.addr < s.size) return s.name;
+  return "";
 }
 
 std::string ElfImage::function_at(std::uint32_t addr) const {

@@ -7,7 +7,9 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -57,6 +59,10 @@ std::string hex_bytes(const std::uint8_t* p, std::size_t n) {
   return s;
 }
 
+std::string hex_text(const std::string& s) {
+  return hex_bytes(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+}
+
 std::string hex_le32(std::uint32_t v) {
   std::uint8_t b[4] = {std::uint8_t(v), std::uint8_t(v >> 8), std::uint8_t(v >> 16), std::uint8_t(v >> 24)};
   return hex_bytes(b, 4);
@@ -94,6 +100,24 @@ bool parse_addr_len(const std::string& s, std::size_t& pos, std::uint32_t& addr,
   return true;
 }
 
+// A stop with nothing more to say is S<signal>: gdb takes it as a T without fields, and it is
+// what the stub sent before stops had reasons (the first tests still check it).
+std::string stop_reply(const GdbStub::StopReason& why) {
+  char buf[48];
+  if (why.watch) {
+    const char* name = *why.watch == WatchKind::read ? "rwatch" : *why.watch == WatchKind::access ? "awatch" : "watch";
+    std::snprintf(buf, sizeof buf, "T%02x%s:%x;", why.signal & 0xFF, name, unsigned(why.watch_addr));
+  } else {
+    std::snprintf(buf, sizeof buf, why.swbreak ? "T%02xswbreak:;" : "S%02x", why.signal & 0xFF);
+  }
+  return buf;
+}
+
+int ms_until(std::chrono::steady_clock::time_point deadline) {
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+  return static_cast<int>(std::max<std::chrono::milliseconds::rep>(left.count(), 0));
+}
+
 }  // namespace
 
 const char* GdbStub::target_xml() { return kTargetXml; }
@@ -129,6 +153,8 @@ GdbStub::~GdbStub() {
 void GdbStub::close_client() {
   if (client_ >= 0) ::close(client_);
   client_ = -1;
+  rx_begin_ = rx_end_ = 0;  // nothing of this connection reaches the next
+  no_ack_ = false;
 }
 
 bool GdbStub::wait_for_client() {
@@ -148,28 +174,55 @@ bool GdbStub::wait_for_client() {
   const int one = 1;
   ::setsockopt(client_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
   running_ = false;
+  no_ack_ = false;
+  rx_begin_ = rx_end_ = 0;
   return true;
+}
+
+GdbStub::Fill GdbStub::fill(int timeout_ms) {
+  if (client_ < 0) return Fill::gone;
+  if (rx_begin_ > 0) {
+    std::memmove(rx_, rx_ + rx_begin_, rx_end_ - rx_begin_);
+    rx_end_ -= rx_begin_;
+    rx_begin_ = 0;
+  }
+  if (rx_end_ == sizeof rx_) return Fill::none;  // full: what is there is used first
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(std::max(timeout_ms, 0));
+  for (;;) {
+    if (timeout_ms >= 0) {
+      pollfd p{client_, POLLIN, 0};
+      const int ready = ::poll(&p, 1, ms_until(deadline));
+      if (ready < 0 && errno == EINTR) continue;
+      if (ready < 0) return Fill::gone;
+      if (ready == 0) return Fill::none;
+    }
+    const ssize_t n = ::recv(client_, rx_ + rx_end_, sizeof rx_ - rx_end_, 0);
+    if (n > 0) {
+      rx_end_ += static_cast<std::size_t>(n);
+      return Fill::data;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    return Fill::gone;  // 0: gdb closed the connection; an error: taken as gone
+  }
+}
+
+void GdbStub::send_ack(char c) {
+  if (!no_ack_ && client_ >= 0) ::send(client_, &c, 1, MSG_NOSIGNAL);
 }
 
 bool GdbStub::read_packet(std::string& out) {
   // $body#xx: a body longer than we said we take (PacketSize) or a checksum that does not
   // match is refused with '-' and not acted on (gdb sends it again); nothing grows unbounded.
+  // In no-ack mode such a packet is dropped without a word: over TCP it is a client's bug, and
+  // acting on it (a corrupted M) would be worse than gdb's timeout.
   enum { kIdle, kBody, kSum1, kSum2 } st = kIdle;
   out.clear();
-  char c, sum_hi = 0;
+  char sum_hi = 0;
   unsigned sum = 0;
   bool too_long = false;
-  const auto nak = [this] {
-    const char n = '-';
-    ::send(client_, &n, 1, MSG_NOSIGNAL);
-  };
   for (;;) {
-    const ssize_t n = ::recv(client_, &c, 1, 0);
-    if (n == 0) return false;
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
+    if (rx_begin_ == rx_end_ && fill(-1) != Fill::data) return false;
+    const char c = rx_[rx_begin_++];
     switch (st) {
       case kIdle:
         if (c == '$') st = kBody, sum = 0, too_long = false, out.clear();  // '+', '-', a stray Ctrl-C: ignored
@@ -193,12 +246,11 @@ bool GdbStub::read_packet(std::string& out) {
         st = kIdle;
         const int hi = nibble(sum_hi), lo = nibble(c);
         if (too_long || hi < 0 || lo < 0 || unsigned(hi * 16 + lo) != (sum & 0xFF)) {
-          nak();
+          send_ack('-');
           out.clear();
           break;
         }
-        const char ack = '+';
-        ::send(client_, &ack, 1, MSG_NOSIGNAL);
+        send_ack('+');
         return true;
       }
     }
@@ -206,6 +258,7 @@ bool GdbStub::read_packet(std::string& out) {
 }
 
 void GdbStub::send_packet(const std::string& body) {
+  if (client_ < 0) return;
   unsigned sum = 0;
   for (char c : body) sum += static_cast<unsigned char>(c);
   std::string pkt = "$" + body + "#";
@@ -213,19 +266,20 @@ void GdbStub::send_packet(const std::string& body) {
   pkt += kHex[sum & 15];
   for (int attempt = 0; attempt < 3; ++attempt) {
     if (::send(client_, pkt.data(), pkt.size(), MSG_NOSIGNAL) < 0) return;
-    char c = 0;
+    if (no_ack_) return;
     // Wait for the ack; gdb answers '+' (or '-': send again).  A client that never answers is
     // given kAckTimeoutMs, then taken as gone (the run's end must not wait for it for ever).
+    // A client that sends its next packet instead has this one: the packet stays in rx_.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kAckTimeoutMs);
+    char c = 0;
     for (;;) {
-      pollfd p{client_, POLLIN, 0};
-      if (::poll(&p, 1, kAckTimeoutMs) != 1) {
+      if (rx_begin_ == rx_end_ && fill(ms_until(deadline)) != Fill::data) {
         close_client();
         return;
       }
-      if (::recv(client_, &c, 1, 0) != 1) {
-        close_client();
-        return;
-      }
+      c = rx_[rx_begin_];
+      if (c == '$') return;
+      ++rx_begin_;
       if (c == '+' || c == '-') break;
     }
     if (c != '-') return;
@@ -234,15 +288,36 @@ void GdbStub::send_packet(const std::string& body) {
 
 bool GdbStub::interrupt_requested() {
   if (client_ < 0) return false;
-  pollfd p{client_, POLLIN, 0};
-  while (::poll(&p, 1, 0) == 1 && (p.revents & (POLLIN | POLLHUP))) {
-    char c;
-    const ssize_t n = ::recv(client_, &c, 1, 0);
-    if (n <= 0) {
+  for (;;) {
+    if (take_interrupt()) return true;
+    const Fill f = fill(0);
+    if (f == Fill::none) return false;
+    if (f == Fill::gone) {
       close_client();  // gdb went away: the run goes on without it
       return false;
     }
-    if (c == 0x03) return true;
+  }
+}
+
+bool GdbStub::take_interrupt() {
+  // Acks and noise before any packet go, as read_packet would skip them.
+  while (rx_begin_ < rx_end_ && rx_[rx_begin_] != '$')
+    if (rx_[rx_begin_++] == 0x03) return true;
+  // A packet sent early stays for read_packet; a Ctrl-C after it is taken out from between.
+  bool in_body = false;
+  int sum_left = 0;
+  for (std::size_t i = rx_begin_; i < rx_end_; ++i) {
+    if (sum_left > 0) {
+      --sum_left;
+    } else if (in_body) {
+      if (rx_[i] == '#') in_body = false, sum_left = 2;
+    } else if (rx_[i] == '$') {
+      in_body = true;
+    } else if (rx_[i] == 0x03) {
+      std::memmove(rx_ + i, rx_ + i + 1, rx_end_ - i - 1);
+      --rx_end_;
+      return true;
+    }
   }
   return false;
 }
@@ -255,13 +330,11 @@ void GdbStub::exited(int code) {
   close_client();
 }
 
-GdbStub::Resume GdbStub::stopped(GdbTarget& t, int signal, bool breakpoint) {
+GdbStub::Resume GdbStub::stopped(GdbTarget& t, const StopReason& why) {
   if (client_ < 0) return Resume::detach;
-  last_signal_ = signal;
+  last_stop_ = why;
   if (running_) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, breakpoint ? "T%02xswbreak:;" : "S%02x", signal);
-    send_packet(buf);
+    send_packet(stop_reply(why));
     running_ = false;
   }
   std::string p;
@@ -283,16 +356,15 @@ GdbStub::Resume GdbStub::stopped(GdbTarget& t, int signal, bool breakpoint) {
       return r;
     }
     send_packet(reply);
+    if (p == "QStartNoAckMode") no_ack_ = true;  // its OK went with an ack; nothing after it does
   }
 }
 
 std::string GdbStub::handle(GdbTarget& t, const std::string& p, Resume& resume, bool& resumed) {
   if (p.empty()) return "";
-  char buf[16];
   switch (p[0]) {
     case '?':
-      std::snprintf(buf, sizeof buf, "S%02x", last_signal_);
-      return buf;
+      return stop_reply(last_stop_);
     case 'g': {
       std::string s;
       for (unsigned n = 0; n <= 32; ++n) {
@@ -341,6 +413,7 @@ std::string GdbStub::handle(GdbTarget& t, const std::string& p, Resume& resume, 
         std::uint32_t pc = static_cast<std::uint32_t>(std::strtoul(p.c_str() + 1, nullptr, 16));
         t.write_register(32, pc);
       }
+      resume_signal_ = 0;
       resume = p[0] == 'c' ? Resume::run : Resume::step;
       resumed = true;
       return "";
@@ -350,7 +423,24 @@ std::string GdbStub::handle(GdbTarget& t, const std::string& p, Resume& resume, 
         t.set_breakpoint(static_cast<std::uint32_t>(std::strtoul(p.c_str() + 3, nullptr, 16)), p[0] == 'Z');
         return "OK";
       }
-      return "";  // watchpoints: not supported
+      if (p.size() > 3 && p[1] >= '2' && p[1] <= '4' && p[2] == ',') {  // Z2 write, Z3 read, Z4 access; addr,len
+        std::size_t pos = 3;
+        std::uint32_t addr = 0, len = 0;
+        if (!parse_addr_len(p, pos, addr, len)) return "E01";
+        if (t.set_watchpoint(static_cast<WatchKind>(p[1] - '0'), addr, len, p[0] == 'Z')) return "OK";
+        return t.has_watchpoints() ? "E01" : "";
+      }
+      return "";
+    case 'C':  // Csig[;addr], Ssig[;addr]: what gdb resumes with after a stop with a signal (a
+    case 'S':  // stopped exception: resume_signal() tells the core to take its trap, not run it again)
+    {
+      char* end = nullptr;
+      resume_signal_ = int(std::strtoul(p.c_str() + 1, &end, 16));
+      if (*end == ';') t.write_register(32, static_cast<std::uint32_t>(std::strtoul(end + 1, nullptr, 16)));
+      resume = p[0] == 'C' ? Resume::run : Resume::step;
+      resumed = true;
+      return "";
+    }
     case 'k':
       resume = Resume::kill;
       resumed = true;
@@ -363,6 +453,8 @@ std::string GdbStub::handle(GdbTarget& t, const std::string& p, Resume& resume, 
     case 'H':
     case 'T':
       return "OK";
+    case 'Q':
+      return p == "QStartNoAckMode" ? "OK" : "";
     case 'v':
       if (p.rfind("vKill", 0) == 0) {
         resume = Resume::kill;
@@ -371,7 +463,9 @@ std::string GdbStub::handle(GdbTarget& t, const std::string& p, Resume& resume, 
       }
       return "";
     case 'q':
-      if (p.rfind("qSupported", 0) == 0) return "PacketSize=1000;qXfer:features:read+;swbreak+";
+      static_assert(kPacketSize == 0x1000, "qSupported says PacketSize=1000");
+      if (p.rfind("qSupported", 0) == 0) return "PacketSize=1000;qXfer:features:read+;swbreak+;QStartNoAckMode+";
+      if (p.rfind("qRcmd,", 0) == 0) return monitor(t, p.substr(6));
       if (p == "qAttached") return "1";
       if (p == "qC") return "QC1";
       if (p == "qfThreadInfo") return "m1";
@@ -390,6 +484,18 @@ std::string GdbStub::handle(GdbTarget& t, const std::string& p, Resume& resume, 
     default:
       return "";
   }
+}
+
+std::string GdbStub::monitor(GdbTarget& t, const std::string& hex_command) {
+  std::vector<std::uint8_t> b;
+  if (hex_command.size() % 2 != 0 || !parse_hex_bytes(hex_command, 0, hex_command.size() / 2, b)) return "E01";
+  std::string text = t.monitor(std::string(b.begin(), b.end()));
+  if (text.empty()) text = t.monitor_help();  // not a command: say which there are
+  if (text.empty()) return "";                // no monitor at all
+  // Console output ('O', two hex digits a byte), in packets no longer than gdb was told.
+  constexpr std::size_t kChunk = (kPacketSize - 1) / 2;
+  for (std::size_t at = 0; at < text.size() && client_ >= 0; at += kChunk) send_packet("O" + hex_text(text.substr(at, kChunk)));
+  return "OK";
 }
 
 }  // namespace lensvp::rv32

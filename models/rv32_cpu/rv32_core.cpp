@@ -1,4 +1,5 @@
 #include "rv32_cpu/rv32_core.h"
+#include "rv32_cpu/rv32_ops.h"
 
 #include <algorithm>
 #include <cstring>
@@ -6,19 +7,6 @@
 namespace lensvp::rv32 {
 
 namespace {
-
-// Operations after decoding; compressed instructions decode to the same operations.
-enum Op : std::uint8_t {
-  kNone = 0, kIllegal,
-  kLui, kAuipc, kJal, kJalr,
-  kBeq, kBne, kBlt, kBge, kBltu, kBgeu,
-  kLb, kLh, kLw, kLbu, kLhu, kSb, kSh, kSw,
-  kAddi, kSlti, kSltiu, kXori, kOri, kAndi, kSlli, kSrli, kSrai,
-  kAdd, kSub, kSll, kSlt, kSltu, kXor, kSrl, kSra, kOr, kAnd,
-  kMul, kMulh, kMulhsu, kMulhu, kDiv, kDivu, kRem, kRemu,
-  kFence, kEcall, kEbreak, kMret, kWfi,
-  kCsrrw, kCsrrs, kCsrrc, kCsrrwi, kCsrrsi, kCsrrci,
-};
 
 constexpr std::uint32_t bits(std::uint32_t v, unsigned hi, unsigned lo) { return (v >> lo) & ((1u << (hi - lo + 1)) - 1u); }
 constexpr std::int32_t sext(std::uint32_t v, unsigned width) {
@@ -260,6 +248,11 @@ void Core::set_pending(std::uint32_t bit, bool level) {
 void Core::update_irq_armed() { irq_armed_ = interrupt_enabled_pending(); }
 
 void Core::take_trap(std::uint32_t cause, std::uint32_t tval) {
+  if (stop_on_exception_ && !delivering_ && !(cause & kInterruptBit)) {
+    pending_exception_ = PendingException{cause, tval};  // the debugger decides (deliver or discard)
+    halt();
+    return;
+  }
   mepc_ = pc_;
   mcause_ = cause;
   mtval_ = tval;
@@ -272,6 +265,67 @@ void Core::take_trap(std::uint32_t cause, std::uint32_t tval) {
   last_trap_cycle_ = cycles_;
   update_irq_armed();
   if (on_trap) on_trap(cause, cycles_);
+}
+
+void Core::deliver_exception() {
+  if (!pending_exception_) return;
+  const PendingException p = *pending_exception_;
+  pending_exception_.reset();
+  delivering_ = true;
+  take_trap(p.cause, p.tval);
+  delivering_ = false;
+}
+
+bool Core::add_watchpoint(const Watchpoint& w) {
+  if (watchpoints_.size() >= kMaxWatchpoints) return false;
+  watchpoints_.push_back(w);
+  mem_checks_ = true;
+  return true;
+}
+
+bool Core::remove_watchpoint(const Watchpoint& w) {
+  const auto it = std::find_if(watchpoints_.begin(), watchpoints_.end(), [&](const Watchpoint& v) {
+    return v.addr == w.addr && v.len == w.len && v.on_read == w.on_read && v.on_write == w.on_write;
+  });
+  if (it == watchpoints_.end()) return false;
+  watchpoints_.erase(it);
+  mem_checks_ = !watchpoints_.empty() || !perms_.empty();
+  return true;
+}
+
+void Core::clear_watchpoints() {
+  watchpoints_.clear();
+  mem_checks_ = !perms_.empty();
+}
+
+void Core::resume_over_watchpoint() {
+  skip_watch_instret_ = instret_;
+  skip_watch_pc_ = pc_;
+}
+
+void Core::set_ram_permissions(std::vector<std::uint8_t> granules) {
+  perms_ = std::move(granules);
+  mem_checks_ = !watchpoints_.empty() || !perms_.empty();
+  invalidate_decoded();  // fetch permission is decided when a halfword is decoded
+}
+
+bool Core::checked_access(std::uint32_t addr, unsigned size, bool write) {
+  if (!watchpoints_.empty() && !(instret_ == skip_watch_instret_ && pc_ == skip_watch_pc_)) {
+    for (const Watchpoint& w : watchpoints_)
+      if ((write ? w.on_write : w.on_read) && std::uint64_t(addr) < std::uint64_t(w.addr) + w.len &&
+          std::uint64_t(w.addr) < std::uint64_t(addr) + size) {
+        watch_hit_ = WatchHit{w, addr, write};
+        halt();
+        return false;
+      }
+  }
+  const std::uint32_t off = addr - ram_base_;
+  if (!perms_.empty() && off < ram_size_ && !(perms_[off >> 2] & (write ? kPermW : kPermR))) {
+    last_denial_ = Denial{addr, write ? 'w' : 'r'};
+    take_trap(write ? kStoreAccessFault : kLoadAccessFault, addr);
+    return false;
+  }
+  return true;
 }
 
 // Priority MEI, MSI, MTI (privileged spec 3.1.9).
@@ -298,6 +352,7 @@ bool Core::load(std::uint32_t addr, unsigned size, bool sign, std::uint32_t& val
     take_trap(kLoadMisaligned, addr);
     return false;
   }
+  if (mem_checks_ && !checked_access(addr, size, false)) return false;
   std::uint32_t raw = 0;
   const std::uint32_t off = addr - ram_base_;
   if (off < ram_size_ && size <= ram_size_ - off) {
@@ -322,6 +377,7 @@ bool Core::store(std::uint32_t addr, unsigned size, std::uint32_t value) {
     take_trap(kStoreMisaligned, addr);
     return false;
   }
+  if (mem_checks_ && !checked_access(addr, size, true)) return false;
   const std::uint32_t off = addr - ram_base_;
   if (off < ram_size_ && size <= ram_size_ - off) {
     std::memcpy(ram_ + off, &value, size);
@@ -531,6 +587,10 @@ bool Core::execute(const Decoded& d) {
       if (!csr_op(d)) return true;
       cyc = t_.csr;
       break;
+    case kFetchDenied:
+      last_denial_ = Denial{pc_, 'x'};
+      take_trap(kFetchAccessFault, pc_);
+      return true;
     default:
       take_trap(kIllegalInstruction, d.raw);
       return true;
@@ -545,6 +605,17 @@ bool Core::execute(const Decoded& d) {
 Core::Stop Core::run(std::uint64_t cycle_limit) {
   limit_ = cycle_limit;
   halt_ = stop_wfi_ = false;
+  watch_hit_.reset();
+  pending_exception_.reset();  // resumed without deliver_exception(): discarded, the instruction runs again
+  const Stop s = on_retire ? run_loop<true>() : run_loop<false>();
+  skip_bp_ = false;
+  return s;
+}
+
+// The instruction loop; kHooked calls on_retire after each retired instruction (a separate
+// instantiation, so the loop without it has no test at all).
+template <bool kHooked>
+Core::Stop Core::run_loop() {
   const bool debug = !breakpoints_.empty();
   while (cycles_ < limit_) {
     if (irq_armed_ && take_interrupt()) continue;
@@ -571,10 +642,22 @@ Core::Stop Core::run(std::uint64_t cycle_limit) {
       }
       d = decode(std::uint32_t(lo) | std::uint32_t(hi) << 16);
       if (d.len == 2 && !(misa_ & (1u << ('C' - 'A')))) d = illegal(lo, 2);
+      if (!perms_.empty() && !(perms_[off >> 2] & perms_[(off + d.len - 1) >> 2] & kPermX))
+        d = make(kFetchDenied, 0, 0, 0, 0, d.len, d.raw);
     }
-    if (!execute(d)) break;
+    if constexpr (kHooked) {
+      const Decoded insn = d;  // (a store may overwrite the cached decode)
+      const std::uint32_t pc = pc_;
+      const std::uint64_t n = instret_;
+      const bool go_on = execute(insn);
+      if (instret_ != n) on_retire(pc, insn);
+      if (!go_on) break;
+    } else {
+      if (!execute(d)) break;
+    }
   }
-  skip_bp_ = false;
+  if (pending_exception_) return Stop::exception;
+  if (watch_hit_) return Stop::watchpoint;
   if (halt_) return Stop::halted;
   if (stop_wfi_) return Stop::wfi;
   return Stop::limit;

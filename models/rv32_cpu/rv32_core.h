@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace lensvp::rv32 {
@@ -76,6 +77,8 @@ class Core {
     breakpoint,  // pc reached a debugger breakpoint (not executed)
     step,        // one instruction done (step())
     halted,      // halt() was called (from a bus callback or a debugger)
+    watchpoint,  // an access hit a watchpoint (not done: pc is the accessing instruction)
+    exception,   // stop_on_exception: an exception is pending (not taken: pc is the faulting instruction)
   };
 
   Core(Bus& bus, CycleTable timing = {});
@@ -100,6 +103,49 @@ class Core {
   void remove_breakpoint(std::uint32_t pc);
   void clear_breakpoints() { breakpoints_.clear(); }
   void resume_over_breakpoint() { skip_bp_ = true; }
+
+  // Watchpoints (a debugger's Z2/Z3/Z4): a load (read) or store (write) overlapping
+  // [addr, addr + len) stops the core before the access.  None set: no cost on the memory path.
+  struct Watchpoint {
+    std::uint32_t addr = 0, len = 0;
+    bool on_read = false, on_write = false;
+  };
+  struct WatchHit {
+    Watchpoint watch;
+    std::uint32_t addr = 0;  // the access's address
+    bool write = false;
+  };
+  bool add_watchpoint(const Watchpoint& w);  // false: too many (kMaxWatchpoints)
+  bool remove_watchpoint(const Watchpoint& w);
+  void clear_watchpoints();
+  const std::optional<WatchHit>& watch_hit() const { return watch_hit_; }
+  void resume_over_watchpoint();  // the instruction at pc does its access unwatched, once
+  static constexpr std::size_t kMaxWatchpoints = 8;
+
+  // Exceptions for a debugger: with stop_on_exception, an exception stops the core before its
+  // trap (Stop::exception; pc, registers and memory as the faulting instruction found them);
+  // deliver_exception() then takes the trap, discard_exception() forgets it (the instruction
+  // runs again when resumed).
+  struct PendingException {
+    std::uint32_t cause = 0, tval = 0;
+  };
+  void set_stop_on_exception(bool on) { stop_on_exception_ = on; }
+  const std::optional<PendingException>& pending_exception() const { return pending_exception_; }
+  void deliver_exception();
+  void discard_exception() { pending_exception_.reset(); }
+
+  // Memory protection of the RAM (a PMP-like table): what each 4-byte granule allows, kPermR |
+  // kPermW | kPermX.  A load, store or fetch the table refuses is an access fault (load 5,
+  // store 7, instruction 1); last_denial() says which.  Empty: everything allowed (the reset state).
+  static constexpr std::uint8_t kPermR = 1, kPermW = 2, kPermX = 4;
+  void set_ram_permissions(std::vector<std::uint8_t> granules);
+  struct Denial {
+    std::uint32_t addr = 0;
+    char access = 'r';  // 'r', 'w' or 'x'
+  };
+  const std::optional<Denial>& last_denial() const { return last_denial_; }
+  void clear_denial() { last_denial_.reset(); }
+
   void invalidate_decoded();  // after the RAM was written behind the core's back
 
   std::uint32_t reg(unsigned i) const { return x_[i & 31]; }
@@ -146,6 +192,10 @@ class Core {
   static Decoded decode(std::uint32_t insn);
   static bool is_illegal(const Decoded& d);
 
+  // Retired instructions, for traces and coverage: called after each one with its pc and
+  // decoded form (the registers already written).  Unset: the instruction loop has no hook at all.
+  std::function<void(std::uint32_t pc, const Decoded& d)> on_retire;
+
  private:
   void take_trap(std::uint32_t cause, std::uint32_t tval);
   bool take_interrupt();
@@ -155,6 +205,9 @@ class Core {
   bool store(std::uint32_t addr, unsigned size, std::uint32_t value);
   bool csr_op(const Decoded& d);
   bool jump_to(std::uint32_t target);  // false: misaligned (trap taken)
+  template <bool kHooked>
+  Stop run_loop();
+  bool checked_access(std::uint32_t addr, unsigned size, bool write);  // watchpoints, protection
   void invalidate_at(std::uint32_t addr, unsigned size);
 
   Bus& bus_;
@@ -165,6 +218,15 @@ class Core {
   std::uint32_t ram_base_ = 0, ram_size_ = 0;
   std::vector<Decoded> decoded_;  // per halfword of the RAM
   std::vector<std::uint32_t> breakpoints_;
+  std::vector<Watchpoint> watchpoints_;
+  std::optional<WatchHit> watch_hit_;
+  std::uint64_t skip_watch_instret_ = ~std::uint64_t(0);  // resume_over_watchpoint: at this instret, pc
+  std::uint32_t skip_watch_pc_ = 0;
+  std::vector<std::uint8_t> perms_;  // per 4-byte granule of the RAM; empty: no protection
+  std::optional<Denial> last_denial_;
+  bool mem_checks_ = false;  // watchpoints or protection: the memory path looks
+  bool stop_on_exception_ = false, delivering_ = false;
+  std::optional<PendingException> pending_exception_;
   bool skip_bp_ = false, halt_ = false, irq_armed_ = false, stop_wfi_ = false;
   std::uint64_t cycles_ = 0, instret_ = 0, traps_ = 0, limit_ = 0;
   std::uint64_t cycle_offset_ = 0, instret_offset_ = 0;  // mcycle/minstret writes

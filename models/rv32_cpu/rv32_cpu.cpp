@@ -149,8 +149,8 @@ void Rv32Cpu::on_mret() {
 
 void Rv32Cpu::stop_on(const std::string& why) {
   if (fault_) return;
-  fault_ = Fault{last_trap_.cause, last_trap_.pc,  last_trap_.mtval, last_trap_.ra, exception_name(last_trap_.cause),
-                 why,               p_.clock.cycles(core_.cycles())};
+  fault_ = Fault{last_trap_.cause,  last_trap_.pc, last_trap_.mtval, last_trap_.ra, exception_name(last_trap_.cause),
+                 last_trap_.detail, why,           p_.clock.cycles(core_.cycles())};
   core_.halt();  // the run loop stops the simulation once the core's time is synchronised
 }
 
@@ -173,12 +173,25 @@ void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
   core_.read_csr(rv32::kCsrMtval, mtval);
   ++traps_;
   const Trap before = last_trap_;
-  last_trap_ = {cause, mepc, mtval, core_.reg(1)};
+  last_trap_ = {cause, mepc, mtval, core_.reg(1), ""};
+  if (core_.last_denial() && (cause == rv32::kLoadAccessFault || cause == rv32::kStoreAccessFault ||
+                              cause == rv32::kFetchAccessFault)) {
+    last_trap_.detail = describe_denial ? describe_denial(*core_.last_denial()) : std::string("memory protection");
+    core_.clear_denial();
+  }
+  if (!nested) outer_exception_ = last_trap_;
   if (p_.stop_on_trap == TrapStop::any) {
     stop_on("--fail-on-trap=any: every exception ends the run");
   } else if (p_.stop_on_trap == TrapStop::unhandled) {
-    if (nested)
-      stop_on("an exception inside the exception handler");
+    if (nested) {  // the culprit is the first exception; its handler could not run
+      std::ostringstream why;
+      why << "its handler faulted too (" << exception_name(cause) << " at pc 0x" << std::hex << std::setw(8)
+          << std::setfill('0') << mepc << ")";
+      const Trap inner = last_trap_;
+      last_trap_ = outer_exception_;
+      stop_on(why.str());
+      last_trap_ = inner;
+    }
     else if (traps_ > 1 && before.cause == cause && before.pc == mepc && core_.instructions() <= instret_at_mret_ + 1)
       stop_on("the handler returned to the instruction, which faulted again");
   }
@@ -188,6 +201,7 @@ void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
   std::ostringstream m;
   m << name() << ": " << exception_name(cause) << " at pc 0x" << std::hex << std::setw(8) << std::setfill('0') << mepc
     << ", mtval 0x" << std::setw(8) << mtval;
+  if (!last_trap_.detail.empty()) m << " (" << last_trap_.detail << ")";
   if (traps_ == kReportedTraps) m << " (further traps counted, not reported)";
   SC_REPORT_WARNING(kMsgId, m.str().c_str());
 }
@@ -298,14 +312,62 @@ void Rv32Cpu::set_breakpoint(std::uint32_t addr, bool on) {
     core_.remove_breakpoint(addr);
 }
 
-void Rv32Cpu::debug_stop(int signal, bool breakpoint) {
+bool Rv32Cpu::set_watchpoint(rv32::WatchKind kind, std::uint32_t addr, std::uint32_t len, bool on) {
+  const rv32::Core::Watchpoint w{addr, len, kind != rv32::WatchKind::write, kind != rv32::WatchKind::read};
+  return on ? core_.add_watchpoint(w) : core_.remove_watchpoint(w);
+}
+
+std::string Rv32Cpu::monitor_help() {
+  return "monitor commands:\n"
+         "  cpu             the core: pc, instructions, cycles, traps, interrupts, latency\n"
+         "  reset-counters  zero the core's counters of traps, device accesses and interrupt latency\n" +
+         (on_monitor ? on_monitor("help") : std::string());
+}
+
+std::string Rv32Cpu::monitor(const std::string& command) {
+  std::ostringstream m;
+  if (command == "help") return monitor_help();
+  if (command == "cpu") {
+    m << "pc 0x" << std::hex << std::setw(8) << std::setfill('0') << core_.pc() << std::dec << ", " << instructions()
+      << " instructions, " << cycles() << " cycles (" << busy_cycles() << " not in wfi) at " << p_.clock.mhz << " MHz, "
+      << traps_ << " exceptions, " << external_interrupts() << " external interrupts, " << device_accesses()
+      << " device accesses, interrupt latency worst " << worst_latency().to_seconds() * 1e9 << " ns\n";
+    if (traps_)
+      m << "last exception: " << exception_name(last_trap_.cause) << " at pc 0x" << std::hex << std::setw(8)
+        << std::setfill('0') << last_trap_.pc << ", mtval 0x" << std::setw(8) << last_trap_.mtval << "\n";
+    return m.str();
+  }
+  if (command == "reset-counters") {
+    traps_ = device_accesses_ = latency_n_ = 0;
+    latency_worst_ = latency_sum_ = sc_core::SC_ZERO_TIME;
+    return "the core's counters of exceptions, device accesses and interrupt latency are zero\n";
+  }
+  return on_monitor ? on_monitor(command) : std::string();
+}
+
+namespace {
+// The signal gdb is told for an exception (its own numbers, gdb_stub.h).
+int signal_of(std::uint32_t cause) {
+  switch (cause) {
+    case rv32::kFetchAccessFault: case rv32::kLoadAccessFault: case rv32::kStoreAccessFault:
+      return rv32::GdbStub::kSigsegv;
+    case rv32::kFetchMisaligned: case rv32::kLoadMisaligned: case rv32::kStoreMisaligned: return rv32::GdbStub::kSigbus;
+    case rv32::kIllegalInstruction: return rv32::GdbStub::kSigill;
+    default: return rv32::GdbStub::kSigtrap;  // ebreak
+  }
+}
+}  // namespace
+
+void Rv32Cpu::debug_stop(const rv32::GdbStub::StopReason& why) {
   if (!gdb_ || mode_ == Mode::free) return;
-  switch (gdb_->stopped(*this, signal, breakpoint)) {
+  switch (gdb_->stopped(*this, why)) {
     case rv32::GdbStub::Resume::run: mode_ = Mode::run; break;
     case rv32::GdbStub::Resume::step: mode_ = Mode::step; break;
     case rv32::GdbStub::Resume::detach:
       mode_ = Mode::free;
       core_.clear_breakpoints();
+      core_.clear_watchpoints();
+      core_.set_stop_on_exception(false);
       break;
     case rv32::GdbStub::Resume::kill:
       mode_ = Mode::free;
@@ -315,14 +377,37 @@ void Rv32Cpu::debug_stop(int signal, bool breakpoint) {
       sc_core::wait();  // never resumed
       break;
   }
-  if (breakpoint && mode_ == Mode::run) core_.resume_over_breakpoint();
+  if (why.swbreak && mode_ == Mode::run) core_.resume_over_breakpoint();
+  if (why.watch) core_.resume_over_watchpoint();  // (gdb steps over it itself; harmless then)
+}
+
+// An exception the core stopped at for gdb: resumed with the signal (gdb's "pass", the default
+// for SIGSEGV, SIGBUS, SIGILL), the firmware's trap handler takes it; without it, the
+// instruction runs again (the debugger may have fixed what it needed), except an ebreak,
+// which is stepped over as a breakpoint is.
+void Rv32Cpu::exception_stop() {
+  const rv32::Core::PendingException e = *core_.pending_exception();
+  rv32::GdbStub::StopReason why;
+  why.signal = signal_of(e.cause);
+  debug_stop(why);
+  if (mode_ == Mode::free || gdb_->resume_signal() != 0) {
+    core_.deliver_exception();
+  } else if (e.cause == rv32::kBreakpoint) {
+    core_.discard_exception();
+    std::uint16_t lo = 0;
+    debug_read(core_.pc(), reinterpret_cast<std::uint8_t*>(&lo), 2);
+    core_.set_pc(core_.pc() + ((lo & 3) == 3 ? 4 : 2));
+  } else {
+    core_.discard_exception();
+  }
 }
 
 void Rv32Cpu::run() {
   acquire_dmi();
   core_.reset(p_.reset_pc);
   if (gdb_ && gdb_->wait_for_client()) {
-    debug_stop(rv32::GdbStub::kSigtrap, false);
+    core_.set_stop_on_exception(true);  // exceptions stop at the faulting instruction for gdb
+    debug_stop(rv32::GdbStub::StopReason{});
   } else if (gdb_) {  // interrupted while waiting: no debugger; the run stops at once, as interrupted
     mode_ = Mode::free;
     SC_REPORT_INFO(kMsgId, "interrupted while waiting for gdb");
@@ -359,18 +444,34 @@ void Rv32Cpu::run() {
       sc_core::sc_stop();
       sc_core::wait();  // never resumed
     }
-    if (s == rv32::Core::Stop::breakpoint) {
-      debug_stop(rv32::GdbStub::kSigtrap, true);
+    if (s == rv32::Core::Stop::exception) {
+      exception_stop();
+    } else if (s == rv32::Core::Stop::watchpoint) {
+      const rv32::Core::WatchHit& h = *core_.watch_hit();
+      rv32::GdbStub::StopReason why;
+      why.watch = h.watch.on_read && h.watch.on_write ? rv32::WatchKind::access
+                  : h.watch.on_read                   ? rv32::WatchKind::read
+                                                      : rv32::WatchKind::write;
+      why.watch_addr = h.addr;
+      debug_stop(why);
+    } else if (s == rv32::Core::Stop::breakpoint) {
+      rv32::GdbStub::StopReason why;
+      why.swbreak = true;
+      debug_stop(why);
     } else if (mode_ == Mode::step) {
-      debug_stop(rv32::GdbStub::kSigtrap, false);
+      debug_stop(rv32::GdbStub::StopReason{});
     } else if (mode_ == Mode::run && gdb_->interrupt_requested()) {
-      debug_stop(rv32::GdbStub::kSigint, false);
+      rv32::GdbStub::StopReason why;
+      why.signal = rv32::GdbStub::kSigint;
+      debug_stop(why);
     }
   }
 }
 
 void Rv32Cpu::declare_params(params::ParamTree& t, const std::string& prefix) {
   t.real(prefix + ".mhz", 1.0, 1000.0, 50.0, "MHz", "rv32 image: the RV32 core's clock");
+  t.flag(prefix + ".memory_protection", true,
+         "rv32 image: the RAM's permissions from the ELF's segment flags and a stack guard (false: all RWX)");
 }
 
 void Rv32Cpu::publish(nlohmann::json& out) const {

@@ -60,8 +60,9 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   struct Fault {
     std::uint32_t mcause = 0, pc = 0, mtval = 0;
     std::uint32_t ra = 0;  // x1 when the exception was taken (a leaf function's caller)
-    std::string cause;  // "store access fault"
-    std::string why;    // "an exception in the exception handler", "--fail-on-trap=any"
+    std::string cause;   // "store access fault"
+    std::string detail;  // memory protection's reason ("" for none): "a stack overflow: ..."
+    std::string why;    // "its handler faulted too (...)", "--fail-on-trap=any: ..."
     sc_core::sc_time at;
   };
   // One device access as the bus saw it (for traces): issue time, direction, address, value.
@@ -80,6 +81,12 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   sc_core::sc_in<bool> msip;  // machine software interrupt (CLINT)
 
   std::function<void(const Access&)> on_device_access;
+  // Memory protection refused an access (core().set_ram_permissions): the board says what the
+  // address is ("a stack overflow: 0x17fc is in the stack guard ...") for the trap's message.
+  std::function<std::string(const rv32::Core::Denial&)> describe_denial;
+  // gdb's `monitor CMD` beyond the core's own (cpu, reset-counters): the board's answer ("":
+  // unknown); asked "help", the lines of its commands.
+  std::function<std::string(const std::string&)> on_monitor;
   std::function<void()> on_first_wfi;  // the core went to sleep for the first time
   // Run traces: the core enters wfi (asleep) or wakes from it, at that simulated time.
   std::function<void(bool asleep, sc_core::sc_time at)> on_sleep_state;
@@ -129,7 +136,8 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   void stop_on(const std::string& why);  // records the fault (the last exception) and halts the core
   std::uint64_t cycle_at(const sc_core::sc_time& t) const;  // first cycle at or after t
   bool access(tlm::tlm_command cmd, std::uint32_t addr, unsigned size, std::uint32_t& value, std::uint64_t& cycles);
-  void debug_stop(int signal, bool breakpoint);
+  void debug_stop(const rv32::GdbStub::StopReason& why);
+  void exception_stop();  // Core::Stop::exception with gdb attached
 
   // rv32::Bus
   bool load(std::uint32_t addr, unsigned size, std::uint32_t& value, std::uint64_t& cycles) override;
@@ -142,6 +150,10 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
     return debug_write(addr, in, len);
   }
   void set_breakpoint(std::uint32_t addr, bool on) override;
+  bool set_watchpoint(rv32::WatchKind kind, std::uint32_t addr, std::uint32_t len, bool on) override;
+  bool has_watchpoints() const override { return true; }
+  std::string monitor(const std::string& command) override;
+  std::string monitor_help() override;
 
   Params p_;
   rv32::Core core_;
@@ -158,10 +170,12 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   std::uint64_t traps_ = 0;
   struct Trap {
     std::uint32_t cause = 0, pc = 0, mtval = 0, ra = 0;
+    std::string detail;
   } last_trap_;
   // Trap handlers entered and not yet returned from (true: an exception's), for stop_on_trap.
   bool in_exception_handler() const;
   std::vector<std::uint32_t> open_handlers_;  // mcause of each, innermost last
+  Trap outer_exception_;                      // the exception whose handler is open outermost
   std::uint64_t awake_since_ = 0, interrupts_at_wake_ = 0;  // cycle of the last wake-up (or reset)
   std::optional<Hang> hang_;
   std::uint64_t instret_at_mret_ = ~std::uint64_t(0);

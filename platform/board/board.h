@@ -28,6 +28,11 @@ class DisplayFrames;
 struct DisplayedFrame;
 }  // namespace lensvp::models
 
+namespace lensvp::rv32 {
+class Core;
+struct ElfImage;
+}  // namespace lensvp::rv32
+
 namespace lensvp::platform {
 
 // What a run asks of a board that is not part of its design (and so not a parameter): where
@@ -74,6 +79,12 @@ struct CpuProbes {
   // Running (true: woken, or the boot) or asleep, and when.
   models::Probe<bool, sc_core::sc_time>* state = nullptr;
   const sc_core::sc_signal<bool, sc_core::SC_MANY_WRITERS>* irq = nullptr;  // the interrupt line
+  // The rv32 image's core (its on_retire hook: --itrace, --coverage), image and clock; null for
+  // the host-compiled firmware.
+  rv32::Core* core = nullptr;
+  const rv32::ElfImage* image = nullptr;
+  models::Clock cpu_clock;
+  std::uint32_t ram_base = 0, ram_size = 0;  // the core's RAM (what coverage counts over)
 };
 
 // What the views inside a run (--series, --timeline, --vcd, --quality) see of a board.

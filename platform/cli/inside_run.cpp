@@ -57,10 +57,15 @@ void add_inside_run_options(CLI::App& cmd, InsideRunOptions& o) {
   cmd.add_option("--vcd", o.vcd,
                  "VCD waveforms (GTKWave): hsync, vsync, read/write bank, line ready, underrun, the unit's line, FIFO "
                  "fill, irq, IRQ status, CPU running (bounded by --trace-window)");
+  cmd.add_option("--itrace", o.itrace,
+                 "rv32 image: one line per retired instruction - time, pc, bits, symbol+offset, disassembly, the "
+                 "register written (bounded by --trace-window)");
+  cmd.add_option("--coverage", o.coverage,
+                 "rv32 image: the firmware's execution counts per source line, an lcov tracefile (genhtml renders it)");
   cmd.add_option("--trace-window", o.trace_window,
-                 "what --timeline and --vcd cover: T0:T1 simulated ms, or fA:B output frames (default f0:3)");
+                 "what --timeline, --vcd and --itrace cover: T0:T1 simulated ms, or fA:B output frames (default f0:3)");
   cmd.add_option("--trace-max-mb", o.trace_max_mb,
-                 "the most --timeline and --vcd each write, MB: past it the rest of the window is left out, "
+                 "the most --timeline, --vcd and --itrace each write, MB: past it the rest of the window is left out, "
                  "said once and in the stats (truncated)")
       ->check(range(1.0, 1e6))
       ->capture_default_str();
@@ -121,8 +126,9 @@ InsideRun::InsideRun(const InsideRunOptions& o) : o_(o) {
   if (!o_.vcd.empty()) vcd_path_ = vcd_file(o_.vcd);  // (checked with the run's other outputs: check_run_outputs)
   if (!o_.series_frames.empty() && o_.series.empty() && o_.frame_series.empty())
     throw UsageError("--series-frames bounds --series / --frame-series: give one of them");
-  if (!o_.trace_window.empty() && o_.timeline.empty() && o_.vcd.empty())
-    throw UsageError("--trace-window bounds --timeline / --vcd: give one of them");
+  if (!o_.trace_window.empty() && o_.timeline.empty() && o_.vcd.empty() && o_.itrace.empty())
+    throw UsageError("--trace-window bounds --timeline / --vcd / --itrace: give one of them");
+  if (!o_.itrace.empty() || !o_.coverage.empty()) firmware_ = std::make_unique<FirmwareViews>(o_.itrace, o_.coverage);
 }
 
 InsideRun::~InsideRun() = default;
@@ -212,6 +218,11 @@ void InsideRun::attach(const platform::BoardView& b) {
   }
   hook(*b.store, *b.display);
   if (b.cpu) hook_firmware(*b.cpu);
+  if (firmware_) {
+    if (!b.cpu) throw UsageError(std::string(o_.itrace.empty() ? "--coverage" : "--itrace") + " needs the rv32 image: --firmware [FILE.elf]");
+    const trace::TraceWindow w = trace_window();
+    firmware_->attach(*b.cpu, w.t0_us, w.t1_us, std::uint64_t(o_.trace_max_mb * 1e6));
+  }
 }
 
 trace::TraceWindow InsideRun::trace_window() const {
@@ -428,6 +439,7 @@ void InsideRun::finish(nlohmann::json& j) {
   }
   // Every trace flushed, closed and checked first, then all put in place: one that cannot be
   // written (a full disk, a file-size limit, /dev/full) leaves none written and fails the run.
+  if (firmware_) firmware_->finish(t, j);
   const char* option = "";
   try {
     if (lines_) option = "--series", lines_->finish();
@@ -437,6 +449,7 @@ void InsideRun::finish(nlohmann::json& j) {
     if (frames_) option = "--frame-series", frames_->commit();
     if (timeline_) option = "--timeline", timeline_->commit();
     if (vcd_) option = "--vcd", vcd_->commit();
+    if (firmware_) firmware_->commit();
   } catch (const std::runtime_error& e) {
     lines_.reset(), frames_.reset(), timeline_.reset();
     throw UsageError(std::string(option) + ": " + e.what());

@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/firmware_views.h"
 #include "cli/run_options.h"
 #include "run_trace/frame_quality.h"
 #include "run_trace/series.h"
@@ -44,7 +45,8 @@ class InsideRun {
   explicit InsideRun(const InsideRunOptions& o);
   ~InsideRun();
   bool any() const {
-    return !o_.series.empty() || !o_.frame_series.empty() || !o_.timeline.empty() || !o_.vcd.empty() || o_.quality;
+    return !o_.series.empty() || !o_.frame_series.empty() || !o_.timeline.empty() || !o_.vcd.empty() || o_.quality ||
+           !o_.itrace.empty() || !o_.coverage.empty();
   }
 
   // Attaches the views to the board's probes (nothing when none is asked for).
@@ -72,6 +74,7 @@ class InsideRun {
   std::unique_ptr<trace::QualityMeter> quality_;
   std::string quality_note_;
   std::unique_ptr<Line> view_;
+  std::unique_ptr<FirmwareViews> firmware_;  // --itrace, --coverage
 };
 
 }  // namespace lensvp::cli

@@ -12,6 +12,7 @@ namespace lensvp::cli {
 // Views inside a run (issue #11; cli/inside_run.h).
 struct InsideRunOptions {
   std::string series, frame_series, series_frames, timeline, vcd, trace_window;
+  std::string itrace, coverage;  // rv32 image: instruction trace, lcov coverage
   double trace_max_mb = 1024;  // --trace-max-mb: the most --timeline and --vcd each write
   bool quality = false;
 };

@@ -6,6 +6,9 @@
 #include "lensvp_regs.h"
 #include "rc100/bus_trace.h"
 
+#include <elf.h>
+
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <cstring>
@@ -203,6 +206,22 @@ void Rc100::load_image(const Rc100Config& c, std::ostream* trace) {
   p.stop_on_trap = c.fail_on_trap;
   p.hang_after = sc_core::sc_time(c.fail_on_hang_ms, sc_core::SC_MS);
   rv32 = std::make_unique<models::Rv32Cpu>("rv32", p);
+  if (c.memory_protection) protect_ram();
+  rv32->on_monitor = [this](const std::string& cmd) -> std::string {
+    if (cmd == "help")
+      return "  frames          the board's frames so far: output, underruns, input, dropped, torn\n"
+             "  stats           every model's published counters so far (as --stats counters)\n";
+    if (cmd == "frames") {
+      std::ostringstream m;
+      m << "at " << std::fixed << std::setprecision(3) << sc_core::sc_time_stamp().to_seconds() * 1e3 << " ms: "
+        << regs.peek(LENSVP_REG_OUT_FRAMES) << " output frames, " << dac.underruns() << " underrun pixels, "
+        << decoder.frames_written() << " input frames, " << decoder.frames_dropped() << " dropped, "
+        << regs.peek(LENSVP_REG_TORN_FRAMES) << " torn\n";
+      return m.str();
+    }
+    if (cmd == "stats") return published_counters(*this).dump(2) + "\n";
+    return "";
+  };
   finisher = std::make_unique<models::TestFinisher>("finisher", p.clock);
   uart = std::make_unique<models::Uart>("uart", p.clock);
   watchdog = std::make_unique<models::Watchdog>("watchdog", models::Clock{"mtime", 1.0}, p.clock);
@@ -281,6 +300,9 @@ FirmwareReport Rc100::firmware_report() const {
     r.boot_accesses = image_boot_accesses_;
     r.interrupts = rv32->external_interrupts();
     read("lensvp_fw", &r.state, sizeof r.state);
+    lensvp_trap_record t{};
+    read("lensvp_last_trap", &t, sizeof t);
+    if (t.mcause || t.mepc || t.mtval) r.last_trap = t;
   }
   return r;
 }
@@ -304,6 +326,44 @@ void Rc100::finish() {
         throw std::runtime_error(std::string(option) + ": " + e.what());
       }
     }
+}
+
+// The RAM's permissions from the image's segments (PF_R/W/X); RAM outside them is data (RW-);
+// with the shipped linker script's __stack_bottom, the RAM from the end of the segments below
+// it up to it is the stack guard (no access), so an overflow faults before it reaches .bss.
+void Rc100::protect_ram() {
+  constexpr std::uint8_t r = rv32::Core::kPermR, w = rv32::Core::kPermW, x = rv32::Core::kPermX;
+  std::vector<std::uint8_t> g((kCodeRamSize + 3) / 4, std::uint8_t(r | w));
+  std::vector<bool> in_segment(g.size(), false);
+  for (const auto& seg : image->segments) {
+    const std::uint8_t perm = std::uint8_t(((seg.flags & PF_R) ? r : 0) | ((seg.flags & PF_W) ? w : 0) | ((seg.flags & PF_X) ? x : 0));
+    for (std::uint32_t a = (seg.addr - kCodeRamBase) / 4; a < (seg.addr - kCodeRamBase + seg.mem_size + 3) / 4; ++a) {
+      g[a] = in_segment[a] ? std::uint8_t(g[a] | perm) : perm;  // a granule two segments share: both
+      in_segment[a] = true;
+    }
+  }
+  if (const rv32::ElfImage::Symbol* bottom = image->find("__stack_bottom")) {
+    std::uint32_t top = 0;  // the end of the last segment below the stack
+    for (const auto& seg : image->segments)
+      if (seg.addr + seg.mem_size <= bottom->addr) top = std::max(top, seg.addr + seg.mem_size);
+    guard_ = {(top + 3) & ~3u, bottom->addr};
+    for (std::uint32_t a = guard_.first; a < guard_.second && a - kCodeRamBase < kCodeRamSize; a += 4) g[(a - kCodeRamBase) / 4] = 0;
+  }
+  rv32->core().set_ram_permissions(std::move(g));
+  rv32->describe_denial = [this](const rv32::Core::Denial& d) {
+    std::ostringstream m;
+    m << std::hex;
+    if (d.addr >= guard_.first && d.addr < guard_.second)
+      m << "a stack overflow: 0x" << d.addr << " is in the stack guard [0x" << guard_.first << ", 0x" << guard_.second
+        << ") below the stack";
+    else if (d.access == 'x')
+      m << "0x" << d.addr << (image->section_at(d.addr).empty() ? "" : " in " + image->section_at(d.addr))
+        << " is not executable (memory protection: only code segments are)";
+    else
+      m << "0x" << d.addr << (image->section_at(d.addr).empty() ? "" : " in " + image->section_at(d.addr))
+        << (d.access == 'w' ? " is read-only" : " is not readable") << " (memory protection, from the ELF's segment flags)";
+    return m.str();
+  };
 }
 
 std::string Rc100::where(std::uint32_t pc, std::optional<std::uint32_t> ra) const {
@@ -341,11 +401,13 @@ std::optional<RunEnd> Rc100::run_end() const {
     e.result = "trap";
     e.exit_status = kExitTrap;
     std::ostringstream m;
-    m << "firmware trap: " << f.cause << " at pc " << where(f.pc) << ", mcause " << f.mcause << ", mtval "
-      << hex(f.mtval) << " - " << f.why << " [at " << ms(f.at) << "]";
+    m << "firmware trap: " << f.cause << " at pc " << where(f.pc, f.ra) << ", mcause " << f.mcause << ", mtval "
+      << hex(f.mtval);
+    if (!f.detail.empty()) m << " (" << f.detail << ")";
+    m << " - " << f.why << " [at " << ms(f.at) << "]";
     e.line = m.str();
-    e.detail = {{"cause", f.cause}, {"mcause", f.mcause}, {"pc", hex(f.pc)},   {"symbol", symbol(f.pc)},
-                {"mtval", hex(f.mtval)}, {"why", f.why}, {"at_ms", f.at.to_seconds() * 1e3}};
+    e.detail = {{"cause", f.cause}, {"mcause", f.mcause}, {"pc", hex(f.pc)},     {"symbol", symbol(f.pc)},
+                {"mtval", hex(f.mtval)}, {"why", f.why},   {"detail", f.detail}, {"at_ms", f.at.to_seconds() * 1e3}};
     return e;
   }
   if (rv32 && rv32->hang()) {

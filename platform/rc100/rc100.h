@@ -24,6 +24,7 @@
 
 #include "block_ram/block_ram.h"
 #include "lensvp_board.h"
+#include "lensvp_boot.h"
 #include "board/board.h"
 #include "board/board_registry.h"
 #include "common/tie_off.h"
@@ -86,6 +87,7 @@ struct Rc100Config {
   bool fail_on_error = false;    // a STATUS.ERR_* bit, or the unit never ran
   bool require_verdict = false;  // image: no PASS/FAIL by the end is a failure
   double fail_on_hang_ms = 0;    // image: the core awake this long ends the run (0: never)
+  bool memory_protection = true;  // image: permissions from the ELF's segments, a stack guard
 };
 
 // What the firmware did, whichever CPU ran it.
@@ -97,6 +99,7 @@ struct FirmwareReport {
   std::uint64_t boot_accesses = 0;     // of them, during the boot
   std::uint64_t interrupts = 0;        // interrupt handler entries
   lensvp_fw_state state{};             // the firmware's own counters (image: read from its RAM)
+  std::optional<lensvp_trap_record> last_trap;  // image: lensvp_last_trap, when it recorded one
 };
 
 // The firmware's boot configuration for a board configuration (k, centre, interpolator...).
@@ -202,6 +205,8 @@ class Rc100 : public sc_core::sc_module, public Board {
     std::optional<std::uint32_t> handler;  // the trap handler the core was in
   };
   std::optional<Expiry> watchdog_expiry_;
+  void protect_ram();                                  // the rv32 image's memory protection
+  std::pair<std::uint32_t, std::uint32_t> guard_{0, 0};  // the stack guard [first, second)
   std::string in_handler(std::optional<std::uint32_t> mcause) const;  // ", in the ... handler" or ", not in a handler"
   // "0x00000123 (main+0x1a)", and ", ra lensvp_drv_enable+0x8" when x1 is in another function.
   std::string where(std::uint32_t pc, std::optional<std::uint32_t> ra = std::nullopt) const;

@@ -163,6 +163,7 @@ Rc100Config rc100_config(const params::ParamSet& p, const RunContext& run) {
   c.fw_boot_block = p.flag("firmware.boot_config");
   c.gdb_port = run.gdb_port;
   c.cpu_mhz = p.real("cpu.mhz");
+  c.memory_protection = p.flag("cpu.memory_protection");
   c.k_step = p.real("firmware.k_step");
   c.trace_bus = run.trace_bus;
   // Firmware tests: the console and the test finisher are the rv32 image's devices.
@@ -226,6 +227,12 @@ BoardView Rc100::view() {
     c.access = &cpu_access_;
     c.state = &cpu_state_;
     c.irq = &irq;
+    if (rv32) {
+      c.core = &rv32->core();
+      c.image = image.get();
+      c.cpu_clock = rv32->clock();
+      c.ram_base = kCodeRamBase, c.ram_size = kCodeRamSize;
+    }
     v.cpu = c;
   }
   return v;
@@ -322,6 +329,17 @@ void Rc100::report(nlohmann::json& j) const {
     f["cycles"] = rv32->busy_cycles();
     // (the core may have run up to a quantum past the run's end: its load is at most 1)
     f["cpu_load"] = total ? std::min(1.0, double(rv32->busy_cycles()) / double(total)) : 0.0;
+    // The firmware's own record of the exception that stopped it (sw/include/lensvp_boot.h).
+    auto hex = [](std::uint32_t v) {
+      std::ostringstream m;
+      m << "0x" << std::hex << std::setw(8) << std::setfill('0') << v;
+      return m.str();
+    };
+    f["last_trap"] = fw.last_trap ? nlohmann::json{{"mcause", fw.last_trap->mcause},
+                                                   {"mepc", hex(fw.last_trap->mepc)},
+                                                   {"mtval", hex(fw.last_trap->mtval)}}
+                                  : nlohmann::json(nullptr);
+    f["unit_ran"] = regs.ever_running();
     f["irq_latency_ns"] = {{"worst", rv32->worst_latency().to_seconds() * 1e9},
                            {"mean", rv32->mean_latency().to_seconds() * 1e9},
                            {"samples", rv32->latency_samples()}};
@@ -376,6 +394,26 @@ void Rc100::summary_tail(std::ostream& os, const nlohmann::json& j) const {
      << " interrupts, " << f["keys"].get<std::uint64_t>() << " keys, " << f["k_refused"].get<std::uint64_t>()
      << " k refused, k now " << std::setprecision(4) << f["k_final"].get<double>() << "\n";
   if (rv32) {
+    // What went wrong, said without any --fail-on-* (those end the run with their own line).
+    std::string wrong;
+    const std::uint32_t status = f["status"].get<std::uint32_t>();
+    for (const auto& [mask, name] : {std::pair{LENSVP_STATUS_ERR_KR2_RANGE, "ERR_KR2_RANGE"},
+                                     std::pair{LENSVP_STATUS_ERR_NO_LUT, "ERR_NO_LUT"},
+                                     std::pair{LENSVP_STATUS_ERR_CONFIG, "ERR_CONFIG"}})
+      if (status & mask) wrong += std::string(wrong.empty() ? "" : "; ") + "STATUS." + name + " set";
+    if (!f["unit_ran"].get<bool>() && image->find("lensvp_fw"))  // (a test image need not run it)
+      wrong += std::string(wrong.empty() ? "" : "; ") + "the correction unit never ran";
+    const double frames = std::max(1.0, double(j["output_frames"].get<std::uint64_t>()));
+    if (f["interrupts"].get<std::uint64_t>() / frames > kStormInterrupts && f["cpu_load"].get<double>() > 0.5)
+      wrong += std::string(wrong.empty() ? "" : "; ") + "an interrupt storm (" +
+               std::to_string(f["interrupts"].get<std::uint64_t>()) + " interrupts, load " +
+               std::to_string(int(100 * f["cpu_load"].get<double>())) + " %)";
+    if (!f["last_trap"].is_null())
+      wrong += std::string(wrong.empty() ? "" : "; ") + "it stopped at an exception (lensvp_last_trap: mcause " +
+               std::to_string(f["last_trap"]["mcause"].get<std::uint32_t>()) + ", mepc " +
+               f["last_trap"]["mepc"].get<std::string>() + ")";
+    if (!wrong.empty())
+      os << "  firmware trouble: " << wrong << " (--fail-on-trap / --fail-on-error / --fail-on-hang end a run on these)\n";
     os << "  rv32 core (" << image->path << "): " << f["instructions"].get<std::uint64_t>() << " instructions, "
        << f["cycles"].get<std::uint64_t>() << " cycles at " << std::setprecision(2) << cfg.cpu_mhz << " MHz, load "
        << std::setprecision(3) << 100.0 * f["cpu_load"].get<double>() << " %, interrupt latency worst "

@@ -3,7 +3,12 @@
  *   0x02000000  CLINT (machine timer, software interrupt)
  *   0x40000000  correction hardware (sw/include/lensvp_regs.h)
  * One RAM holds code and data: the loader puts every segment in place, so .data needs no
- * copy (its load address is its run address); the stack is the top 2 KiB. */
+ * copy (its load address is its run address); the stack is the top 2 KiB.
+ * Four program headers with their own flags - code R-X, read-only data R--, data and bss
+ * RW-, the stack RW- - so the platform's memory protection (models/rv32_cpu/README.md) makes
+ * .text and .rodata read-only and nothing but .text executable; the RAM between the end of
+ * .bss and the stack's bottom is the stack guard (an overflow faults there, before it
+ * reaches .bss). */
 OUTPUT_ARCH(riscv)
 ENTRY(_start)
 
@@ -13,14 +18,21 @@ MEMORY {
 
 __stack_size = 2K;
 
+PHDRS {
+  text PT_LOAD FLAGS(5);    /* R-X */
+  rodata PT_LOAD FLAGS(4);  /* R-- */
+  data PT_LOAD FLAGS(6);    /* RW- */
+  stack PT_LOAD FLAGS(6);   /* RW- */
+}
+
 SECTIONS {
   .text : {
     KEEP(*(.text.start))
     *(.text .text.*)
-  } > RAM
+  } > RAM :text
   .rodata : ALIGN(4) {
     *(.rodata .rodata.*)
-  } > RAM
+  } > RAM :rodata
   .data : ALIGN(4) {
     __data_start = .;
     *(.data .data.*)
@@ -30,7 +42,7 @@ SECTIONS {
     *(.sdata .sdata.*)
     . = ALIGN(4);
     __data_end = .;
-  } > RAM
+  } > RAM :data
   __data_load = LOADADDR(.data);
   .bss (NOLOAD) : ALIGN(4) {
     __bss_start = .;
@@ -39,13 +51,14 @@ SECTIONS {
     *(COMMON)
     . = ALIGN(4);
     __bss_end = .;
-  } > RAM
+  } > RAM :data
   .boot_block (NOLOAD) : ALIGN(4) {
     KEEP(*(.boot_block))
-  } > RAM
-  .stack (NOLOAD) : ALIGN(16) {
+  } > RAM :data
+  .stack ORIGIN(RAM) + LENGTH(RAM) - __stack_size (NOLOAD) : {
+    __stack_bottom = .;
     . += __stack_size;
     __stack_top = .;
-  } > RAM
+  } > RAM :stack
   /DISCARD/ : { *(.comment) *(.riscv.attributes) *(.note*) }
 }

@@ -1,7 +1,8 @@
 /* Planted bug: the vsync handler reads IRQ_STATUS as if the read acknowledged it; it is
  * write-1-to-clear, so the interrupt line stays high after the first vsync and the handler is
  * re-entered at once, for ever - an interrupt storm in which main never runs again.
- * Expected: no verdict (the platform's interrupt-storm check); fixed, it passes after 3 vsyncs. */
+ * Expected: exit 7 with --fail-on-hang (an interrupt storm: thousands of interrupts, no
+ * sleep); fixed, it passes after 3 vsyncs. */
 #include "lensvp_hal.h"
 #include "lensvp_regs.h"
 #include "lensvp_test.h"

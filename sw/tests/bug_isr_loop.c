@@ -1,7 +1,8 @@
 /* Planted bug: the vsync handler hands each frame to main and waits, spinning, until main has
  * taken it - but main runs only when the handler returns (interrupts do not nest), so the
- * first vsync's handler spins for ever inside the trap.  Expected: no verdict (the platform's
- * handler-time / watchdog check); fixed, it passes after 3 vsyncs. */
+ * first vsync's handler spins for ever inside the trap.  Expected: exit 7 with --fail-on-hang,
+ * at a pc in lensvp_test_isr, inside the machine external interrupt handler; fixed, it passes
+ * after 3 vsyncs. */
 #include "lensvp_hal.h"
 #include "lensvp_regs.h"
 #include "lensvp_test.h"

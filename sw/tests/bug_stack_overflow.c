@@ -1,10 +1,10 @@
 /* Planted bug: a recursive walk of the board's device tree (a const table) that keeps each
  * node's path in a local buffer; the tree has a cycle - the LUT node lists its parent as a
- * child, a copy-paste slip - so the walk recurses for ever.  The stack (2 KiB, just above
- * .bss: [__stack_top - __stack_size, __stack_top)) is left after about 32 calls of walk(), 64 bytes
- * each; the calls go on over .bss and the tree's nodes in .data.  Expected: no verdict; today a
- * load address misaligned in walk() (mtval: path bytes taken for a node pointer), exit 4 with
- * --fail-on-trap. */
+ * child, a copy-paste slip - so the walk recurses for ever.  The stack (2 KiB at the top of the
+ * RAM: [__stack_bottom, __stack_top)) is left after about 32 calls of walk(), 64 bytes each, into
+ * the stack guard below it.  Expected: exit 4 with --fail-on-trap, "store access fault at pc ...
+ * (walk+...) ... (a stack overflow: ... in the stack guard ...)"; without memory protection the
+ * calls would go on over .bss and the tree's nodes in .data. */
 #include "lensvp_test.h"
 
 #define PATH_LEN 48 /* longer paths are cut here */

@@ -1,7 +1,7 @@
 # The firmware-test options as a user meets them: --console to a file (the bytes as sent, no
 # prefix, stdout without them), --fail-on-trap any on a firmware without exceptions, and
 # every misuse refused in one line with exit 2 before anything runs.
-#   -DLENSVP= -DWORK= -DHELLO=<sw/tests/hello.elf>
+#   -DLENSVP= -DWORK= -DHELLO=<sw/tests/hello.elf> -DSTORE_BUG=<sw/tests/bug_store_unmapped.elf>
 include(${CMAKE_CURRENT_LIST_DIR}/../cli/lensvp_cli.cmake)
 
 run(TRUE run --firmware ${HELLO} --frames 3 --quiet --require-verdict --console con.txt)
@@ -40,3 +40,13 @@ run(FALSE run --firmware ${HELLO} --frames 3 --console in.txt --console-in in.tx
 expect_error("in.txt")
 run(FALSE run --firmware ${HELLO} --frames 3 --console same.json --stats same.json)
 expect_error("same")
+
+# Without any --fail-on-*: exit 0, but the summary and --stats say what went wrong.
+run(TRUE run --firmware ${STORE_BUG} --frames 2 --stats bug.json)
+expect_match("${OUT}" "firmware trouble: it stopped at an exception \\(lensvp_last_trap: mcause 7" "the summary")
+file(READ ${WORK}/bug.json stats)
+string(JSON mcause GET "${stats}" firmware last_trap mcause)
+string(JSON mtval GET "${stats}" firmware last_trap mtval)
+if(NOT mcause EQUAL 7 OR NOT mtval STREQUAL "0x4010000c")
+  message(FATAL_ERROR "firmware.last_trap: mcause ${mcause}, mtval ${mtval}")
+endif()

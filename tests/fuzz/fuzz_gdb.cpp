@@ -1,7 +1,8 @@
 // libFuzzer: the GDB remote-serial-protocol stub (rv32::GdbStub) on a real loopback socket:
 // the input is what a client sends (packets, acks, Ctrl-C, garbage), the stub serves it to a
-// small fake hart (tests/support/fake_hart.h) until the input ends.  Every reply must be sent and nothing may crash, hang
-// or grow without bound.  Seeded with recorded gdb-multiarch exchanges.
+// small fake hart (tests/support/fake_hart.h, with a monitor command and watchpoints) until the
+// input ends, stopping for each reason in turn.  Every reply must be sent and nothing may crash,
+// hang or grow without bound.  Seeded with recorded gdb-multiarch exchanges.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -9,9 +10,43 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 
 #include "rv32_cpu/gdb_stub.h"
 #include "support/fake_hart.h"
+
+namespace {
+
+using lensvp::rv32::GdbStub;
+using lensvp::rv32::WatchKind;
+
+struct FuzzHart : lensvp::test::FakeHart {
+  int watchpoints = 0;
+  std::string monitor(const std::string& command) override {
+    return command.rfind("echo ", 0) == 0 ? command.substr(5) + "\n" : "";  // any length: split into O packets
+  }
+  std::string monitor_help() override { return "monitor commands: echo TEXT\n"; }
+  bool set_watchpoint(WatchKind, std::uint32_t, std::uint32_t, bool on) override {
+    if (on && watchpoints == 4) return false;
+    if (on) ++watchpoints;
+    else if (watchpoints > 0) --watchpoints;
+    return true;
+  }
+  bool has_watchpoints() const override { return true; }
+};
+
+GdbStub::StopReason reason(int k) {
+  GdbStub::StopReason r;
+  switch (k % 5) {
+    case 1: r.swbreak = true; break;
+    case 2: r.watch = WatchKind(2 + k % 3), r.watch_addr = 0x1000u + unsigned(k); break;
+    case 3: r.signal = GdbStub::kSigsegv; break;
+    case 4: r.signal = GdbStub::kSigint; break;
+  }
+  return r;
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static lensvp::rv32::GdbStub stub(0);  // one listening socket for every input
@@ -29,12 +64,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   ::shutdown(fd, SHUT_WR);
   if (!stub.wait_for_client()) std::abort();
-  lensvp::test::FakeHart hart;
-  using Resume = lensvp::rv32::GdbStub::Resume;
-  // Serve until gdb detaches, kills or goes (a continue or a step: stopped again at once).
+  FuzzHart hart;
+  using Resume = GdbStub::Resume;
+  // Serve until gdb detaches, kills or goes (a continue or a step: stopped again at once,
+  // after one look for a Ctrl-C among what follows).
   for (int stops = 0; stub.connected() && stops < 100000; ++stops) {
-    const Resume r = stub.stopped(hart, lensvp::rv32::GdbStub::kSigtrap);
+    const Resume r = stub.stopped(hart, reason(stops));
     if (r == Resume::detach || r == Resume::kill) break;
+    if (r == Resume::run) stub.interrupt_requested();
   }
   ::close(fd);
   return 0;

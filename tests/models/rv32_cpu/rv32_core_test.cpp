@@ -433,3 +433,97 @@ TEST(Rv32Debug, BreakpointStopsBeforeTheInstructionAndResumes) {
   h.core.run(h.core.cycles() + 2);
   EXPECT_EQ(h.core.reg(1), 3u);
 }
+
+// Memory protection (set_ram_permissions): what the granules refuse is an access fault at the
+// access, with the denial recorded; what they allow runs as before.
+TEST(Rv32Protection, ReadOnlyCodeNoExecuteDataAndAGuard) {
+  TrapHart h;
+  std::vector<std::uint8_t> perm(h.ram.size() / 4, Core::kPermR | Core::kPermW);
+  for (std::uint32_t a = 0; a < 0x100; a += 4) perm[a / 4] = Core::kPermR | Core::kPermX;    // code
+  for (std::uint32_t a = kHandler; a < kHandler + 0x40; a += 4) perm[a / 4] = Core::kPermR | Core::kPermX;
+  for (std::uint32_t a = 0x3000; a < 0x3100; a += 4) perm[a / 4] = 0;                         // guard
+  h.core.set_ram_permissions(perm);
+  h.core.set_reg(2, 0x2000);
+  h.core.set_reg(3, 0x3010);
+  h.put(0, {e::sw(1, 2, 0), e::lw(4, 2, 0), e::sw(1, 0, 0x40), e::lw(5, 3, 0), e::jal(0, 0x2000 - 0x10)});
+  h.steps(2);  // RW data: allowed
+  EXPECT_EQ(h.core.pc(), 8u);
+  h.steps(1);  // a store into the code
+  EXPECT_EQ(h.csr(kCsrMcause), kStoreAccessFault);
+  EXPECT_EQ(h.csr(kCsrMtval), 0x40u);
+  ASSERT_TRUE(h.core.last_denial());
+  EXPECT_EQ(h.core.last_denial()->access, 'w');
+  EXPECT_EQ(h.word(0x40), 0u) << "the store did not happen";
+  h.core.set_pc(0xC);
+  h.steps(1);  // a load from the guard
+  EXPECT_EQ(h.csr(kCsrMcause), kLoadAccessFault);
+  EXPECT_EQ(h.csr(kCsrMtval), 0x3010u);
+  EXPECT_EQ(h.core.last_denial()->access, 'r');
+  h.core.set_pc(0x10);
+  h.steps(2);  // jump into data, which does not execute
+  EXPECT_EQ(h.csr(kCsrMcause), kFetchAccessFault);
+  EXPECT_EQ(h.csr(kCsrMepc), 0x2000u);
+  EXPECT_EQ(h.core.last_denial()->access, 'x');
+  h.core.set_ram_permissions({});
+  h.core.set_pc(0x2000);  // (0x2000 holds the word stored above: 0 - illegal, but fetched)
+  h.steps(1);
+  EXPECT_EQ(h.csr(kCsrMcause), kIllegalInstruction) << "no protection: the data executes";
+}
+
+TEST(Rv32Watch, ALoadOrStoreOnAWatchedRangeStopsBeforeTheAccess) {
+  Hart h;
+  h.core.set_reg(2, 0x2000);
+  h.core.set_reg(1, 0x55);
+  h.put(0, {e::lw(4, 2, 0), e::sw(1, 2, 4), e::sw(1, 2, 8), e::addi(6, 0, 1), e::kWfi});
+  ASSERT_TRUE(h.core.add_watchpoint({0x2004, 4, false, true}));  // write
+  ASSERT_TRUE(h.core.add_watchpoint({0x2000, 2, true, false}));  // read, 2 bytes of a word
+  EXPECT_EQ(h.core.run(1000), Core::Stop::watchpoint);
+  EXPECT_EQ(h.core.pc(), 0u) << "stopped before the load";
+  EXPECT_EQ(h.core.instructions(), 0u);
+  EXPECT_EQ(h.core.watch_hit()->addr, 0x2000u);
+  EXPECT_FALSE(h.core.watch_hit()->write);
+  h.core.resume_over_watchpoint();
+  EXPECT_EQ(h.core.run(1000), Core::Stop::watchpoint);
+  EXPECT_EQ(h.core.pc(), 4u) << "the load went, the store stopped";
+  EXPECT_TRUE(h.core.watch_hit()->write);
+  EXPECT_EQ(h.word(0x2004), 0u);
+  h.core.resume_over_watchpoint();
+  EXPECT_EQ(h.core.run(1000), Core::Stop::wfi) << "0x2008 is not watched";
+  EXPECT_EQ(h.word(0x2004), 0x55u);
+  EXPECT_TRUE(h.core.remove_watchpoint({0x2004, 4, false, true}));
+  EXPECT_FALSE(h.core.remove_watchpoint({0x2004, 4, false, true}));
+  for (std::size_t i = 1; i < Core::kMaxWatchpoints; ++i) EXPECT_TRUE(h.core.add_watchpoint({0x100, 4, true, true}));
+  EXPECT_FALSE(h.core.add_watchpoint({0x100, 4, true, true})) << "at most kMaxWatchpoints";
+}
+
+TEST(Rv32Debug, StopOnExceptionHoldsTheFaultUntilDeliveredOrDiscarded) {
+  TrapHart h;
+  h.core.set_stop_on_exception(true);
+  h.core.set_reg(2, 0x20000000);  // unmapped
+  h.put(0, {e::addi(1, 0, 7), e::sw(1, 2, 0), e::addi(3, 0, 1)});
+  EXPECT_EQ(h.core.run(1000), Core::Stop::exception);
+  EXPECT_EQ(h.core.pc(), 4u) << "at the faulting store, its trap not taken";
+  EXPECT_EQ(h.csr(kCsrMcause), 0u);
+  EXPECT_EQ(h.core.pending_exception()->cause, kStoreAccessFault);
+  EXPECT_EQ(h.core.pending_exception()->tval, 0x20000000u);
+  EXPECT_EQ(h.core.run(1000), Core::Stop::exception) << "not delivered: the store runs again and faults again";
+  h.core.deliver_exception();
+  EXPECT_EQ(h.core.pc(), kHandler);
+  EXPECT_EQ(h.csr(kCsrMcause), kStoreAccessFault);
+  EXPECT_EQ(h.csr(kCsrMepc), 4u);
+  EXPECT_EQ(h.core.traps_taken(), 1u);
+}
+
+TEST(Rv32Retire, TheHookSeesEveryRetiredInstructionAndNoTrap) {
+  TrapHart h;
+  std::vector<std::uint32_t> pcs;
+  h.core.on_retire = [&](std::uint32_t pc, const Core::Decoded&) { pcs.push_back(pc); };
+  h.put(0, {e::addi(1, 0, 1), e::kEcall, e::addi(2, 0, 2)});
+  h.put(kHandler, {e::kMret});
+  h.core.write_csr(kCsrMepc, 8);
+  h.steps(4);  // addi, ecall (a trap: not retired), the handler's mret, then... the mret returns to 4 (ecall again)
+  ASSERT_GE(pcs.size(), 2u);
+  EXPECT_EQ(pcs[0], 0u);
+  EXPECT_EQ(pcs[1], kHandler) << "the ecall did not retire";
+  EXPECT_EQ(pcs.size(), h.core.instructions());
+}

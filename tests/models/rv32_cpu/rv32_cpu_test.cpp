@@ -234,9 +234,11 @@ TEST(Rv32Cpu, FailOnTrapUnhandledStopsAnExceptionInsideTheHandler) {
   b.put(0x200, {e::lw(t4, t1, 0), e::kMret});  // the handler touches the bad address too
   sc_core::sc_start(sc_core::sc_time(50, sc_core::SC_US));
   ASSERT_TRUE(b.cpu.fault());
-  EXPECT_EQ(b.cpu.fault()->mcause, rv32::kLoadAccessFault);
-  EXPECT_EQ(b.cpu.fault()->pc, 0x200u);
-  EXPECT_NE(b.cpu.fault()->why.find("inside the exception handler"), std::string::npos);
+  // The culprit is the first exception (the store at 0x10); the why names the handler's own.
+  EXPECT_EQ(b.cpu.fault()->mcause, rv32::kStoreAccessFault);
+  EXPECT_EQ(b.cpu.fault()->pc, 0x10u);
+  EXPECT_NE(b.cpu.fault()->why.find("its handler faulted too (load access fault at pc 0x00000200)"), std::string::npos)
+      << b.cpu.fault()->why;
 }
 
 TEST(Rv32Cpu, FailOnTrapAnyStopsAtTheFirstExceptionEvenAHandledOne) {
