@@ -24,7 +24,7 @@ if(LENSVP_RV32_CC)
     COMMAND ${LENSVP_RV32_CC} ${rv32_flags} -T ${rv32_ld} ${rv32_srcs} -o ${rv32_elf}
     DEPENDS ${rv32_srcs} ${rv32_ld} ${CMAKE_CURRENT_SOURCE_DIR}/include/lensvp_regs.h
             ${CMAKE_CURRENT_SOURCE_DIR}/include/lensvp_fw.h ${CMAKE_CURRENT_SOURCE_DIR}/include/lensvp_hal.h
-            ${CMAKE_CURRENT_SOURCE_DIR}/include/lensvp_boot.h
+            ${CMAKE_CURRENT_SOURCE_DIR}/include/lensvp_boot.h ${CMAKE_CURRENT_SOURCE_DIR}/hal/stop_at_exception.h
     COMMENT "Firmware image for the rv32imc core (bare metal)" VERBATIM)
   add_custom_target(firmware_rv32 ALL DEPENDS ${rv32_elf})
   add_test(NAME FirmwareRv32.CompilesBareMetal

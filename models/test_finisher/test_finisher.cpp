@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/word_register.h"
+
 namespace lensvp::models {
 
 TestFinisher::TestFinisher(sc_core::sc_module_name name, Clock bus_clock)
@@ -10,27 +12,16 @@ TestFinisher::TestFinisher(sc_core::sc_module_name name, Clock bus_clock)
 }
 
 void TestFinisher::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
-  if (trans.get_data_length() != 4 || trans.get_byte_enable_ptr() || trans.get_streaming_width() != 4) {
-    trans.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
-    return;
-  }
+  if (!word_access(trans)) return;
   if (trans.get_address() != 0) {
     trans.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
     return;
   }
   delay += clk_.cycles(1);
-  const unsigned char* p = trans.get_data_ptr();
-  if (trans.get_command() == tlm::TLM_READ_COMMAND) {
-    trans.get_data_ptr()[0] = trans.get_data_ptr()[1] = trans.get_data_ptr()[2] = trans.get_data_ptr()[3] = 0;
-    trans.set_response_status(tlm::TLM_OK_RESPONSE);
-    return;
-  }
-  if (trans.get_command() != tlm::TLM_WRITE_COMMAND) {
-    trans.set_response_status(tlm::TLM_OK_RESPONSE);
-    return;
-  }
-  const std::uint32_t v = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
-                          std::uint32_t(p[3]) << 24;
+  trans.set_response_status(tlm::TLM_OK_RESPONSE);
+  if (trans.get_command() == tlm::TLM_READ_COMMAND) put_word(trans.get_data_ptr(), 0);
+  if (trans.get_command() != tlm::TLM_WRITE_COMMAND) return;
+  const std::uint32_t v = get_word(trans.get_data_ptr());
   const std::uint32_t kind = v & 0xFFFF;
   if (verdict_ || (kind != kPass && kind != kFail) || (kind == kPass && v != kPass)) {
     trans.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);

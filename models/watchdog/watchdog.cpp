@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/word_register.h"
+
 namespace lensvp::models {
 
 Watchdog::Watchdog(sc_core::sc_module_name name, Clock timebase, Clock bus_clock)
@@ -35,30 +37,17 @@ void Watchdog::restart(const sc_core::sc_time& at, const sc_core::sc_time& delay
 
 void Watchdog::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
   const std::uint64_t off = trans.get_address();
-  if (trans.get_data_length() != 4 || off % 4 || trans.get_byte_enable_ptr() || trans.get_streaming_width() != 4) {
-    trans.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
-    return;
-  }
+  if (!word_access(trans)) return;
   if (off > kRemaining) {
     trans.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
     return;
   }
   delay += clk_.cycles(1);
   const sc_core::sc_time at = sc_core::sc_time_stamp() + delay;
-  unsigned char* p = trans.get_data_ptr();
-  if (trans.get_command() == tlm::TLM_READ_COMMAND) {
-    const std::uint32_t v = value(off, at);
-    for (int i = 0; i < 4; ++i) p[i] = static_cast<unsigned char>(v >> (8 * i));
-    trans.set_response_status(tlm::TLM_OK_RESPONSE);
-    return;
-  }
-  if (trans.get_command() != tlm::TLM_WRITE_COMMAND) {
-    trans.set_response_status(tlm::TLM_OK_RESPONSE);
-    return;
-  }
-  const std::uint32_t v = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
-                          std::uint32_t(p[3]) << 24;
   trans.set_response_status(tlm::TLM_OK_RESPONSE);
+  if (trans.get_command() == tlm::TLM_READ_COMMAND) put_word(trans.get_data_ptr(), value(off, at));
+  if (trans.get_command() != tlm::TLM_WRITE_COMMAND) return;
+  const std::uint32_t v = get_word(trans.get_data_ptr());
   switch (off) {
     case kCtrl:
       if ((v & 1) && !running_) {
@@ -85,8 +74,7 @@ unsigned int Watchdog::transport_dbg(tlm::tlm_generic_payload& trans) {
   for (unsigned n = 0; n < trans.get_data_length(); n += 4) {
     const std::uint64_t off = trans.get_address() + n;
     if (off > kRemaining) return n;
-    const std::uint32_t v = value(off, sc_core::sc_time_stamp());
-    for (int i = 0; i < 4; ++i) p[n + i] = static_cast<unsigned char>(v >> (8 * i));
+    put_word(p + n, value(off, sc_core::sc_time_stamp()));
   }
   return trans.get_data_length();
 }

@@ -7,6 +7,7 @@
 #include "lensvp_boot.h"
 #include "lensvp_fw.h"
 #include "lensvp_hal.h"
+#include "stop_at_exception.h"
 #ifdef LENSVP_FW_CALIBRATED
 #include LENSVP_FW_CALIBRATED
 #ifndef LENSVP_FW_CALIBRATED_APPLY
@@ -48,12 +49,6 @@ uint32_t lensvp_trap(uint32_t mcause, uint32_t mepc, uint32_t mtval) {
     lensvp_fw_isr();
     return mepc;
   }
-  /* An exception is a firmware bug: keep what happened for the debugger and stop serving
-   * (every interrupt disabled, so wfi sleeps for good). */
-  lensvp_last_trap.mcause = mcause;
-  lensvp_last_trap.mepc = mepc;
-  lensvp_last_trap.mtval = mtval;
-  __asm__ volatile("csrw mie, zero");
-  for (;;) hal_wait_for_interrupt();
+  lensvp_stop_at_exception(&lensvp_last_trap, mcause, mepc, mtval);  /* (an exception is a firmware bug) */
   return mepc;
 }

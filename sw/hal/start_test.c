@@ -4,6 +4,7 @@
  * does, leaving the diagnosis to the platform. */
 #include "lensvp_board.h"
 #include "lensvp_hal.h"
+#include "stop_at_exception.h"
 #include "lensvp_test.h"
 
 #define MCAUSE_INTERRUPT UINT32_C(0x80000000)
@@ -50,13 +51,7 @@ uint32_t lensvp_trap(uint32_t mcause, uint32_t mepc, uint32_t mtval) {
     lensvp_test_isr();
     return mepc;
   }
-  /* An exception (or an interrupt the test enabled but nothing serves) is a firmware bug, not
-   * a verdict: keep what happened and sleep inside the handler, as the shipped firmware does,
-   * so the platform reports pc, mcause and mtval. */
-  lensvp_last_trap.mcause = mcause;
-  lensvp_last_trap.mepc = mepc;
-  lensvp_last_trap.mtval = mtval;
-  __asm__ volatile("csrw mie, zero");
-  for (;;) hal_wait_for_interrupt();
+  /* An exception (or an interrupt the test enabled but nothing serves) is a bug, not a verdict. */
+  lensvp_stop_at_exception(&lensvp_last_trap, mcause, mepc, mtval);
   return mepc;
 }

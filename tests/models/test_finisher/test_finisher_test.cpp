@@ -3,38 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
-#include <tlm_utils/simple_initiator_socket.h>
+#include "support/word_writer.h"
 
 #include "test_finisher/test_finisher.h"
 
 using namespace lensvp;
 
 namespace {
-struct Writer : sc_core::sc_module {
-  tlm_utils::simple_initiator_socket<Writer> bus{"bus"};
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> script;  // address, value; 10 us apart
-  std::vector<tlm::tlm_response_status> answers;
-  SC_HAS_PROCESS(Writer);
-  explicit Writer(sc_core::sc_module_name n) : sc_module(n) { SC_THREAD(run); }
-  void run() {
-    for (const auto& [addr, v] : script) {
-      wait(10, sc_core::SC_US);
-      std::uint32_t value = v;
-      tlm::tlm_generic_payload gp;
-      gp.set_command(tlm::TLM_WRITE_COMMAND);
-      gp.set_address(addr);
-      gp.set_data_ptr(reinterpret_cast<unsigned char*>(&value));
-      gp.set_data_length(4);
-      gp.set_streaming_width(4);
-      sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-      bus->b_transport(gp, d);
-      answers.push_back(gp.get_response_status());
-    }
-  }
-};
+sc_core::sc_time us(double n) { return sc_core::sc_time(n, sc_core::SC_US); }
 
 struct Bench {
-  Writer w{"w"};
+  test::WordWriter w{"w"};
   models::TestFinisher f{"finisher", models::Clock{"cpu", 50}};
   Bench() { w.bus.bind(f.bus); }
 };
@@ -42,7 +21,7 @@ struct Bench {
 
 TEST(TestFinisher, FailWithACodeStopsTheRunWhereItIsWritten) {
   Bench b;
-  b.w.script = {{0, 0x1234}, {4, 0x5555}, {0, (42u << 16) | 0x3333}, {0, 0x5555}};
+  b.w.script = {{us(10), 0, 0x1234}, {us(20), 4, 0x5555}, {us(30), 0, (42u << 16) | 0x3333}, {us(40), 0, 0x5555}};
   sc_core::sc_start(sc_core::sc_time(1, sc_core::SC_MS));
   ASSERT_TRUE(b.f.verdict());
   EXPECT_FALSE(b.f.verdict()->pass);
@@ -60,7 +39,7 @@ TEST(TestFinisher, FailWithACodeStopsTheRunWhereItIsWritten) {
 
 TEST(TestFinisher, PassStopsTheRunAndAPassWithHighBitsIsRefused) {
   Bench b;
-  b.w.script = {{0, 0x10005555}, {0, 0x5555}};
+  b.w.script = {{us(10), 0, 0x10005555}, {us(20), 0, 0x5555}};
   sc_core::sc_start(sc_core::sc_time(1, sc_core::SC_MS));
   ASSERT_TRUE(b.f.verdict());
   EXPECT_TRUE(b.f.verdict()->pass);

@@ -3,7 +3,7 @@
 // Each test is its own process (ctest).
 #include <gtest/gtest.h>
 
-#include <tlm_utils/simple_initiator_socket.h>
+#include "support/word_writer.h"
 
 #include "watchdog/watchdog.h"
 
@@ -11,37 +11,10 @@ using namespace lensvp;
 using models::Watchdog;
 
 namespace {
-// Writes (at, offset, value) in order, waiting until each `at`.
-struct Writer : sc_core::sc_module {
-  struct Step {
-    sc_core::sc_time at;
-    std::uint32_t offset, value;
-  };
-  tlm_utils::simple_initiator_socket<Writer> bus{"bus"};
-  std::vector<Step> script;
-  std::vector<tlm::tlm_response_status> answers;
-  SC_HAS_PROCESS(Writer);
-  explicit Writer(sc_core::sc_module_name n) : sc_module(n) { SC_THREAD(run); }
-  void run() {
-    for (const Step& s : script) {
-      if (s.at > sc_core::sc_time_stamp()) wait(s.at - sc_core::sc_time_stamp());
-      std::uint32_t v = s.value;
-      tlm::tlm_generic_payload gp;
-      gp.set_command(tlm::TLM_WRITE_COMMAND);
-      gp.set_address(s.offset);
-      gp.set_data_ptr(reinterpret_cast<unsigned char*>(&v));
-      gp.set_data_length(4);
-      gp.set_streaming_width(4);
-      sc_core::sc_time d = sc_core::SC_ZERO_TIME;
-      bus->b_transport(gp, d);
-      answers.push_back(gp.get_response_status());
-    }
-  }
-};
 sc_core::sc_time us(double n) { return sc_core::sc_time(n, sc_core::SC_US); }
 
 struct Bench {
-  Writer w{"w"};
+  test::WordWriter w{"w"};
   Watchdog wdt{"wdt", models::Clock{"mtime", 1.0}, models::Clock{"cpu", 50}};
   Bench() { w.bus.bind(wdt.bus); }
 };
