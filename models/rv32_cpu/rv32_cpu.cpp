@@ -195,6 +195,21 @@ void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
     else if (traps_ > 1 && before.cause == cause && before.pc == mepc && core_.instructions() <= instret_at_mret_ + 1)
       stop_on("the handler returned to the instruction, which faulted again");
   }
+  // A handler that cannot even save its registers (its stack gone) faults again at every entry:
+  // after kMaxNestedExceptions of them without an mret the hart stops, as in the critical-error
+  // state of RISC-V's double-trap extension (Smdbltrp), instead of trapping for the rest of the run.
+  if (!locked_up_ && std::size_t(std::count_if(open_handlers_.begin(), open_handlers_.end(), [](std::uint32_t c) {
+        return !(c & rv32::kInterruptBit);
+      })) >= kMaxNestedExceptions) {
+    locked_up_ = true;
+    core_.halt();
+    std::ostringstream m;
+    m << name() << ": " << kMaxNestedExceptions << " nested exceptions without an mret (the handler itself faults: "
+      << "a double trap), the core stops here, as a hart's critical-error state; the first was "
+      << exception_name(outer_exception_.cause) << " at pc 0x" << std::hex << std::setw(8) << std::setfill('0')
+      << outer_exception_.pc;
+    SC_REPORT_WARNING(kMsgId, m.str().c_str());
+  }
   // The first few each say where; a storm after them is one counted line at the end (834,000
   // warnings made a run 40 times slower and drowned what mattered).
   if (traps_ > kReportedTraps) return;
@@ -440,6 +455,10 @@ void Rv32Cpu::run() {
       sc_core::sc_stop();
       sc_core::wait();  // never resumed
     }
+    if (locked_up_ && !fault_) {
+      if (on_sleep_state) on_sleep_state(true, p_.clock.cycles(core_.cycles()));
+      sc_core::wait(stopped_for_good_);  // never notified: the board runs on without its CPU
+    }
     if (fault_) {  // --fail-on-trap: the board reports it; nothing runs after it
       sc_core::sc_stop();
       sc_core::wait();  // never resumed
@@ -482,6 +501,7 @@ void Rv32Cpu::publish(nlohmann::json& out) const {
   out["external_interrupts"] = external_interrupts();
   out["irq_latency_samples"] = latency_samples();
   out["traps"] = traps_;
+  out["locked_up"] = locked_up_;
   if (traps_) {
     std::ostringstream pc, tval;
     pc << "0x" << std::hex << std::setw(8) << std::setfill('0') << last_trap_.pc;

@@ -102,6 +102,7 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   const std::optional<Hang>& hang() const { return hang_; }
   // The mcause of the innermost trap handler the core is in (entered, no mret yet); none: none.
   std::optional<std::uint32_t> handler_cause() const;
+  bool locked_up() const { return locked_up_; }  // nested exceptions stopped the hart (README)
   static std::string cause_name(std::uint32_t mcause);  // "store access fault", "machine timer interrupt"
 
   rv32::Core& core() { return core_; }
@@ -178,6 +179,9 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   Trap outer_exception_;                      // the exception whose handler is open outermost
   std::uint64_t awake_since_ = 0, interrupts_at_wake_ = 0;  // cycle of the last wake-up (or reset)
   std::optional<Hang> hang_;
+  static constexpr std::size_t kMaxNestedExceptions = 16;
+  bool locked_up_ = false;            // a double trap stopped the hart
+  sc_core::sc_event stopped_for_good_;
   std::uint64_t instret_at_mret_ = ~std::uint64_t(0);
   std::optional<Fault> fault_;
 };

@@ -340,6 +340,7 @@ void Rc100::report(nlohmann::json& j) const {
                                                    {"mtval", hex(fw.last_trap->mtval)}}
                                   : nlohmann::json(nullptr);
     f["unit_ran"] = regs.ever_running();
+    f["locked_up"] = rv32->locked_up();
     f["irq_latency_ns"] = {{"worst", rv32->worst_latency().to_seconds() * 1e9},
                            {"mean", rv32->mean_latency().to_seconds() * 1e9},
                            {"samples", rv32->latency_samples()}};
@@ -408,6 +409,9 @@ void Rc100::summary_tail(std::ostream& os, const nlohmann::json& j) const {
       wrong += std::string(wrong.empty() ? "" : "; ") + "an interrupt storm (" +
                std::to_string(f["interrupts"].get<std::uint64_t>()) + " interrupts, load " +
                std::to_string(int(100 * f["cpu_load"].get<double>())) + " %)";
+    if (f["locked_up"].get<bool>())
+      wrong += std::string(wrong.empty() ? "" : "; ") +
+               "the core stopped at a double trap (nested exceptions: the trap handler itself faults; counters.rv32.last_trap)";
     if (!f["last_trap"].is_null())
       wrong += std::string(wrong.empty() ? "" : "; ") + "it stopped at an exception (lensvp_last_trap: mcause " +
                std::to_string(f["last_trap"]["mcause"].get<std::uint32_t>()) + ", mepc " +

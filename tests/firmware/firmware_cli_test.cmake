@@ -84,9 +84,11 @@ run(FALSE run --frames 1 --keys ${WORK}/keys.txt)  # needs --firmware
 # trap storm is ten reported traps and one counted line, not one warning each.
 if(RV32_CC)
   file(WRITE ${WORK}/loop.c "void _start(void) { for (;;) __asm__ volatile(\"\"); }\n")
-  file(WRITE ${WORK}/storm.c "void _start(void) { __asm__ volatile(\".word 0\"); }\n")  # illegal; mtvec 0: again
+  # illegal, and a handler that returns to it unchanged: a storm (not nested: each trap has its mret)
+  file(WRITE ${WORK}/storm.c
+       "void _start(void) { __asm__ volatile(\"la t0, 1f\\n csrw mtvec, t0\\n .word 0\\n .balign 4\\n1: mret\"); }\n")
   foreach(fw loop storm)
-    execute_process(COMMAND ${RV32_CC} -march=rv32imc -mabi=ilp32 -nostdlib -O2 -Wl,-Ttext=0x0 ${WORK}/${fw}.c
+    execute_process(COMMAND ${RV32_CC} -march=rv32imc_zicsr -mabi=ilp32 -nostdlib -O2 -Wl,-Ttext=0x0 ${WORK}/${fw}.c
                             -o ${WORK}/${fw}.elf RESULT_VARIABLE rc)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "could not build ${fw}.elf")

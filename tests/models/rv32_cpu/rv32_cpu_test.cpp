@@ -259,3 +259,14 @@ TEST(Rv32Cpu, WithoutFailOnTrapAnUnhandledExceptionLeavesTheRunGoing) {
   EXPECT_FALSE(b.cpu.fault());
   EXPECT_EQ(sc_core::sc_time_stamp(), sc_core::sc_time(50, sc_core::SC_US));
 }
+
+TEST(Rv32Cpu, ADoubleTrapStopsTheHartAfterSixteenNestedExceptions) {
+  Bench b;
+  store_fault_then_probe(b);
+  b.put(0x200, {e::sw(0, t1, 0), e::kMret});  // the handler faults as its first act, for ever
+  sc_core::sc_start(sc_core::sc_time(50, sc_core::SC_US));
+  EXPECT_TRUE(b.cpu.locked_up());
+  EXPECT_EQ(b.cpu.core().traps_taken(), 16u) << "stopped at the 16th, not trapping to the end";
+  EXPECT_FALSE(b.cpu.fault()) << "without --fail-on-trap the run goes on";
+  EXPECT_EQ(sc_core::sc_time_stamp(), sc_core::sc_time(50, sc_core::SC_US)) << "the board runs on without its CPU";
+}
