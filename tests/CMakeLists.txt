@@ -210,7 +210,7 @@ if(fw_tests)
   lensvp_add_fw_test(bug_irq_not_acked 7
                      "firmware hang: the core has not slept \\(wfi\\) for 100.0 ms - at ${pc} .*in the machine external interrupt handler; [0-9]+ interrupts taken meanwhile \\(an interrupt storm" "")
   lensvp_add_fw_test(bug_isr_loop 7
-                     "firmware hang: .* at ${pc} \\(lensvp_test_isr\\+0x[0-9a-f]+\\), in the machine external interrupt handler; 1 interrupts" "")
+                     "firmware hang: .* at ${pc} \\(lensvp_test_isr\\+0x[0-9a-f]+\\), in the machine external interrupt handler; 1 interrupt taken" "")
   lensvp_add_fw_test(bug_wdt_stuck 8 "watchdog expired: not kicked for 5000 us \\(TIMEOUT\\) - the core at ${pc} \\(hal_read32\\+0x0, ra wait_running\\+" "")
   lensvp_add_fw_test(bug_stack_overflow 4
                      "firmware trap: store access fault at ${pc} \\(walk\\+0x[0-9a-f]+(, ra [a-z_]+\\+0x[0-9a-f]+)?\\), mcause 7, mtval 0x[0-9a-f]+ \\(a stack overflow: 0x[0-9a-f]+ is in the stack guard .* below the stack\\) - its handler faulted too" "")

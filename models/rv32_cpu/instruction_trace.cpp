@@ -1,5 +1,6 @@
 #include "rv32_cpu/instruction_trace.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "rv32_cpu/rv32_disasm.h"
@@ -12,7 +13,7 @@ InstructionTrace::InstructionTrace(std::ostream& out, const ElfImage* image, dou
   out_ << "# time_us pc insn symbol disassembly written\n";
 }
 
-std::string InstructionTrace::symbol(std::uint32_t pc) {
+const std::string& InstructionTrace::function(std::uint32_t pc) {
   if (!(pc >= fn_lo_ && pc < fn_hi_)) {  // a linear search of the symbols only when the function changes
     fn_name_.clear();
     fn_lo_ = 1, fn_hi_ = 0;
@@ -22,34 +23,33 @@ std::string InstructionTrace::symbol(std::uint32_t pc) {
           fn_name_ = name, fn_lo_ = s.addr, fn_hi_ = s.addr + s.size;
           break;
         }
-    if (fn_name_.empty()) return "";
   }
-  char buf[24];
-  std::snprintf(buf, sizeof buf, "+0x%x", pc - fn_lo_);
-  return fn_name_ + buf;
+  return fn_name_;
 }
 
 void InstructionTrace::retired(const Core& core, std::uint32_t pc, const Core::Decoded& d) {
   const std::uint64_t c = core.cycles();
   if (c < first_ || c > last_ || truncated_) return;
-  char head[64], tail[40] = "";
-  std::snprintf(head, sizeof head, "%12.3f 0x%08x %0*x ", double(c) * cycle_us_, pc, d.len == 2 ? 4 : 8,
-                d.len == 2 ? d.raw & 0xFFFF : d.raw);
-  if (const unsigned rd = written_register(d))
-    std::snprintf(tail, sizeof tail, " %s=0x%08x", abi_name(rd), core.reg(rd));
-  std::string sym = symbol(pc);
-  if (sym.size() < 24) sym.resize(24, ' ');
-  std::string dis = disassemble(d, pc);
-  if (tail[0] && dis.size() < 26) dis.resize(26, ' ');  // (no trailing blanks on a line that writes none)
-  const std::string line = std::string(head) + sym + " " + dis + tail + "\n";
-  if (bytes_ + line.size() > max_bytes_) {
+  char sym[64] = "", dis[80], line[256];
+  if (const std::string& fn = function(pc); !fn.empty()) std::snprintf(sym, sizeof sym, "%s+0x%x", fn.c_str(), pc - fn_lo_);
+  disassemble(d, pc, dis, sizeof dis);
+  const unsigned rd = written_register(d);
+  const unsigned bits = d.len == 2 ? d.raw & 0xFFFF : d.raw;
+  // The time as integers (printf's floating point was a quarter of the trace's cost): us.ns
+  const auto ns = static_cast<unsigned long long>(double(c) * cycle_us_ * 1e3 + 0.5);
+  const int n = rd ? std::snprintf(line, sizeof line, "%8llu.%03llu 0x%08x %0*x %-24s %-26s %s=0x%08x\n", ns / 1000,
+                                   ns % 1000, pc, d.len == 2 ? 4 : 8, bits, sym, dis, abi_name(rd), core.reg(rd))
+                   : std::snprintf(line, sizeof line, "%8llu.%03llu 0x%08x %0*x %-24s %s\n", ns / 1000, ns % 1000, pc,
+                                   d.len == 2 ? 4 : 8, bits, sym, dis);
+  const std::size_t len = n < 0 ? 0 : std::min<std::size_t>(std::size_t(n), sizeof line - 1);
+  if (bytes_ + len > max_bytes_) {
     truncated_ = true;
     out_ << "# truncated: --trace-max-mb reached\n";
     return;
   }
-  bytes_ += line.size();
+  bytes_ += len;
   ++lines_;
-  out_ << line;
+  out_.write(line, std::streamsize(len));
 }
 
 }  // namespace lensvp::rv32

@@ -25,7 +25,7 @@ class InstructionTrace {
   bool truncated() const { return truncated_; }
 
  private:
-  std::string symbol(std::uint32_t pc);  // "fn+0x1a" (the last function found, cached)
+  const std::string& function(std::uint32_t pc);  // the sized symbol holding pc (the last one found, cached)
 
   std::ostream& out_;
   const ElfImage* image_;

@@ -208,6 +208,7 @@ void Core::set_ram(std::uint8_t* data, std::uint32_t base, std::uint32_t size) {
   ram_base_ = base;
   ram_size_ = data ? size : 0;
   decoded_.assign(ram_size_ / 2 + 1, Decoded{});
+  pad_permissions();
 }
 
 void Core::reset(std::uint32_t pc) {
@@ -305,8 +306,14 @@ void Core::resume_over_watchpoint() {
 
 void Core::set_ram_permissions(std::vector<std::uint8_t> granules) {
   perms_ = std::move(granules);
+  pad_permissions();
   mem_checks_ = !watchpoints_.empty() || !perms_.empty();
   invalidate_decoded();  // fetch permission is decided when a halfword is decoded
+}
+
+// A table shorter than the RAM (or set before it): the rest is data, read/write, not executable.
+void Core::pad_permissions() {
+  if (!perms_.empty() && perms_.size() < (ram_size_ + 3) / 4) perms_.resize((ram_size_ + 3) / 4, kPermR | kPermW);
 }
 
 bool Core::checked_access(std::uint32_t addr, unsigned size, bool write) {

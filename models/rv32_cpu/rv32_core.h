@@ -208,6 +208,7 @@ class Core {
   template <bool kHooked>
   Stop run_loop();
   bool checked_access(std::uint32_t addr, unsigned size, bool write);  // watchpoints, protection
+  void pad_permissions();
   void invalidate_at(std::uint32_t addr, unsigned size);
 
   Bus& bus_;

@@ -175,7 +175,7 @@ void Rc100::load_image(const Rc100Config& c, std::ostream* trace) {
   code_ram = std::make_unique<models::CodeRam>("code_ram", kCodeRamSize, models::Clock{"cpu", c.cpu_mhz});
   for (const auto& seg : image->segments) {
     std::uint8_t* at = code_ram->data() + (seg.addr - kCodeRamBase);
-    std::memcpy(at, seg.bytes.data(), seg.bytes.size());
+    if (!seg.bytes.empty()) std::memcpy(at, seg.bytes.data(), seg.bytes.size());  // (a NOLOAD segment has none)
     std::memset(at + seg.bytes.size(), 0, seg.mem_size - seg.bytes.size());
   }
   if (c.fw_boot_block) {
@@ -417,7 +417,7 @@ std::optional<RunEnd> Rc100::run_end() const {
     std::ostringstream m;
     m << std::fixed << std::setprecision(1) << "firmware hang: the core has not slept (wfi) for "
       << h.awake.to_seconds() * 1e3 << " ms - at pc " << where(h.pc, h.ra) << in_handler(h.handler) << "; "
-      << h.interrupts << " interrupts taken meanwhile";
+      << h.interrupts << (h.interrupts == 1 ? " interrupt" : " interrupts") << " taken meanwhile";
     if (h.interrupts >= kStormInterrupts) m << " (an interrupt storm: one never acknowledged is taken again at once)";
     m << " [at " << ms(h.at) << "]";
     e.line = m.str();
