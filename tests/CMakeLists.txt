@@ -26,7 +26,7 @@ function(lensvp_add_sc_test name)
   endif()
 endfunction()
 
-# Video clips (MJPG and XVID, PAL and VGA, a corrupt and a truncated one) for the video-input
+# Video clips (MJPG and XVID, PAL and VGA, a corrupt and a truncated one, one of empty frames) for the video-input
 # tests and scripts/bench-video: build/tests/make_clips DIR [FRAMES].
 add_executable(make_clips support/make_clips.cpp)
 target_link_libraries(make_clips PRIVATE lensvp_core)
@@ -34,7 +34,7 @@ target_link_libraries(make_clips PRIVATE lensvp_core)
 # displayed frames of a run that decodes in the simulation thread; SIGINT and short runs.
 add_test(NAME cli.video_clips COMMAND make_clips ${CMAKE_CURRENT_BINARY_DIR}/video_clips 48)
 set_tests_properties(cli.video_clips PROPERTIES FIXTURES_SETUP video_clips)
-foreach(t mjpg_pal mjpg_vga xvid_pal xvid_vga mjpg_pal_corrupt xvid_pal_truncated stop)
+foreach(t mjpg_pal mjpg_vga xvid_pal xvid_vga mjpg_pal_corrupt xvid_pal_truncated blank stop)
   add_test(NAME cli.video_input.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/video_input_test.py
            $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/video_clips ${CMAKE_CURRENT_BINARY_DIR}/video_input_${t} ${t})
   set_tests_properties(cli.video_input.${t} PROPERTIES FIXTURES_REQUIRED video_clips TIMEOUT 900)

@@ -11,6 +11,23 @@
 #include "core/correction.h"
 
 namespace lensvp::models {
+namespace {
+
+// True when every pixel of `f` is the same: its channels in `colour`.
+bool flat_colour(const cv::Mat& f, cv::Scalar& colour) {
+  if (f.empty()) return false;
+  std::vector<cv::Mat> channels;
+  cv::split(f, channels);
+  for (std::size_t i = 0; i < channels.size() && i < 4; ++i) {
+    double lo, hi;
+    cv::minMaxLoc(channels[i], &lo, &hi);
+    if (lo != hi) return false;
+    colour[int(i)] = lo;
+  }
+  return true;
+}
+
+}  // namespace
 
 cv::Rect capture_window(int width, int height) {
   if (width > kPalActiveWidth || height > kPalActiveHeight)
@@ -59,8 +76,35 @@ void FrameSource::open_video() {
     description_ = "video " + spec + " (" + std::to_string(first.cols) + "x" + std::to_string(first.rows) + ", one frame)";
     return;
   }
+  // A file of empty frames (a header and zeros, say) decodes to frames of one colour, and
+  // every frame of the run would show nothing: say so.
+  int flat = 0;  // frames from the first on, all of `colour`
+  bool clip_ended = false;
+  cv::Scalar colour;
+  if (flat_colour(first, colour)) {
+    cv::Scalar c;
+    for (cv::Mat f = second; ++flat < kFlatFramesToWarn && flat_colour(f, c) && c == colour;) {
+      if (!video_->read(f) || f.empty()) {
+        clip_ended = ++flat < kFlatFramesToWarn;
+        break;
+      }
+    }
+  }
   video_->rewind();
   description_ = "video " + spec + " (" + std::to_string(first.cols) + "x" + std::to_string(first.rows) + ")";
+  if (flat >= kFlatFramesToWarn || clip_ended) {
+    std::string rgb;
+    for (int i = std::min(first.channels(), 3) - 1; i >= 0; --i)
+      rgb += std::to_string(int(colour[i])) + (i ? "," : "");
+    const std::string which = clip_ended ? "all " + std::to_string(flat) + " of its frames are"
+                                         : "its first " + std::to_string(flat) + " frames are all";
+    description_ += ", " + which + " one colour";
+    SC_REPORT_WARNING("lensvp/video_decoder",
+                      ("input '" + spec + "': " + which + " one colour (" +
+                       (first.channels() >= 3 ? "R,G,B " : "grey ") + rgb +
+                       "): the file holds no picture, or is damaged")
+                          .c_str());
+  }
 }
 
 void FrameSource::fit_to_raster(const cv::Mat& picture, cv::Mat& out) const {

@@ -30,6 +30,9 @@ constexpr int kPalActiveHeight = 576;
 // Video frames decoded ahead by default: enough to ride out a slow frame, ~1.2 MB each (PAL) or
 // 2.7 MB (720p).
 constexpr int kDefaultInputAhead = 3;
+// A video whose first this many frames (or all of them, if fewer) are one and the same flat
+// colour is reported as holding no picture (a warning): a header and zeros decodes so.
+constexpr int kFlatFramesToWarn = 8;
 
 class FrameSource {
  public:

@@ -168,7 +168,7 @@ Rc100::Rc100(sc_core::sc_module_name name, const Rc100Config& c)
 // The rv32 image in the code RAM (program headers), the run's configuration in its boot block,
 // the core wired to the bus and the interrupt lines.
 void Rc100::load_image(const Rc100Config& c, std::ostream* trace) {
-  static_assert(sizeof(lensvp_boot_block) == 44 && sizeof(lensvp_fw_state) == 28,
+  static_assert(sizeof(lensvp_boot_block) == 44 && sizeof(lensvp_fw_state) == 32,
                 "the image's structs (ilp32) have the host's layout: 32-bit fields only");
   image = std::make_unique<rv32::ElfImage>(rv32::ElfImage::read(c.firmware_image));
   image->check_fits(kCodeRamBase, kCodeRamSize);
@@ -290,6 +290,7 @@ FirmwareReport Rc100::firmware_report() const {
   } else if (rv32) {
     auto read = [this](const char* name, void* out, std::size_t n) {
       const rv32::ElfImage::Symbol* s = image->find(name);
+      if (s && s->size && s->size < n) n = s->size;  // (an image of an older, shorter struct: the rest 0)
       if (s && s->addr >= kCodeRamBase && s->addr - kCodeRamBase + n <= kCodeRamSize)
         std::memcpy(out, code_ram->data() + (s->addr - kCodeRamBase), n);
     };

@@ -314,6 +314,7 @@ void Rc100::report(nlohmann::json& j) const {
                      {"vsyncs", fw.state.vsyncs},
                      {"input_frames", fw.state.in_frames},
                      {"keys", fw.state.keys},
+                     {"keys_ignored", fw.state.keys_ignored},
                      {"k_refused", fw.state.k_refused},
                      {"k_final", fw.state.k_q16 / 65536.0},
                      {"fw_status", regs.peek(LENSVP_REG_FW_STATUS)},
@@ -392,7 +393,10 @@ void Rc100::summary_tail(std::ostream& os, const nlohmann::json& j) const {
     os << "  firmware: did NOT boot (FW_STATUS 0x" << std::hex << f["fw_status"].get<std::uint32_t>() << std::dec
        << ", BOOTED never set; the unit was never configured) (";
   os << std::fixed << f["bus_accesses"].get<std::uint64_t>() << " bus accesses in all), " << f["interrupts"].get<std::uint64_t>()
-     << " interrupts, " << f["keys"].get<std::uint64_t>() << " keys, " << f["k_refused"].get<std::uint64_t>()
+     << " interrupts, " << f["keys"].get<std::uint64_t>() << " keys";
+  if (const auto ignored = f["keys_ignored"].get<std::uint64_t>())
+    os << " (" << ignored << " neither + nor -: ignored)";
+  os << ", " << f["k_refused"].get<std::uint64_t>()
      << " k refused, k now " << std::setprecision(4) << f["k_final"].get<double>() << "\n";
   if (rv32) {
     // What went wrong, said without any --fail-on-* (those end the run with their own line).

@@ -89,6 +89,8 @@ void lensvp_fw_isr(void) {
         (void)request_k(lensvp_fw.k_q16 + g_k_step);
       } else if (key == '-') {
         (void)request_k(lensvp_fw.k_q16 > g_k_step ? lensvp_fw.k_q16 - g_k_step : 0u);
+      } else {
+        ++lensvp_fw.keys_ignored;
       }
     }
   }

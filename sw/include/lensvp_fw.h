@@ -61,6 +61,7 @@ struct lensvp_fw_state {
   uint32_t in_frames, vsyncs, keys, k_refused, errors;
   uint32_t k_q16;            /* the k running (last accepted) */
   uint32_t last_status;
+  uint32_t keys_ignored;     /* keys that are neither '+' nor '-' (counted in keys too) */
 };
 extern struct lensvp_fw_state lensvp_fw;
 

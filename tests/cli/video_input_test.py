@@ -7,6 +7,9 @@ the displayed frames are the same as when the simulation thread decodes them its
                                                        boards: --input-ahead 0, 1 and the default give the
                                                        same checksums of every displayed frame, the same
                                                        summary and stderr; the clip moves and loops
+  video_input_test.py LENSVP CLIPS WORKDIR blank  a clip of empty frames (raw_blank: all of one colour)
+                                                       is run, with one warning that it holds no picture;
+                                                       the other clips get none
   video_input_test.py LENSVP CLIPS WORKDIR stop   SIGINT stops a video run at a frame boundary (the
                                                        worker joined: exit 130, the summary, --stats); a run
                                                        shorter than the clip ends normally
@@ -23,6 +26,7 @@ CLIP_FRAMES = 48  # make_clips' default
 # Output frames a board needs to show more than the clip: rc100 shows 25 input frames a second at
 # 59.94, hd720 50 at 50.
 FRAMES = {"rc100": 130, "hd720": 60}
+NO_PICTURE = "the file holds no picture"
 
 
 def fail(msg):
@@ -49,6 +53,8 @@ def check_clip(lensvp, clips, work, name):
     clip = os.path.join(clips, name + ".avi")
     for board in ("rc100", "hd720"):
         base, base_summary, base_err = run(lensvp, work, board, clip, 0, "inline")
+        if NO_PICTURE in base_err:
+            fail(f"{name} {board}: a clip with a picture is reported as none: {base_err}")
         if " @ 0x" in base_err:
             fail(f"{name} {board}: the codec's messages reached stderr: {base_err}")
         if base["input_frames"] <= CLIP_FRAMES:
@@ -79,6 +85,19 @@ def check_clip(lensvp, clips, work, name):
             fail(f"{name} {board}: the clip does not loop every {CLIP_FRAMES} frames (period {period})")
         print(f"{name} {board}: {len(base['output_checksums'])} frames equal with --input-ahead 0, 1 and 3; "
               f"loops every {period} input frames")
+
+
+def check_blank(lensvp, clips, work):
+    clip = os.path.join(clips, "raw_blank.avi")
+    for board in ("rc100", "hd720"):
+        p = subprocess.run([lensvp, "run", "--platform", board, "--input", clip, "--frames", "3"],
+                           capture_output=True, text=True, cwd=work, timeout=120)
+        if p.returncode != 0:
+            fail(f"{board}: raw_blank exited {p.returncode}: {p.stderr}")
+        warned = [l for l in p.stderr.splitlines() if NO_PICTURE in l]
+        if len(warned) != 1 or "its first 8 frames are all one colour (R,G,B " not in warned[0] or "In file" in p.stderr:
+            fail(f"{board}: raw_blank: expected one warning that the clip holds no picture, got: {p.stderr!r}")
+        print(f"blank {board}: {warned[0]}")
 
 
 def check_stop(lensvp, clips, work):
@@ -117,6 +136,8 @@ def main():
     os.makedirs(work, exist_ok=True)
     if case == "stop":
         check_stop(lensvp, clips, work)
+    elif case == "blank":
+        check_blank(lensvp, clips, work)
     else:
         check_clip(lensvp, clips, work, case)
 

@@ -240,6 +240,7 @@ TEST_P(FirmwareKeys, MinusStepsDownAndStopsAtZero) {
   run(c, r);
   const platform::FirmwareReport fw = r.board->firmware_report();
   EXPECT_EQ(fw.state.keys, 4u);
+  EXPECT_EQ(fw.state.keys_ignored, 1u) << "'x' is neither + nor -";
   EXPECT_EQ(fw.state.k_refused, 0u);
   EXPECT_EQ(fw.state.k_q16, kStep);
   ASSERT_EQ(r.latched_k.size(), 3u);  // frames 1..3

@@ -5,6 +5,7 @@
 //   DIR/mjpg_pal.avi  mjpg_vga.avi  xvid_pal.avi  xvid_vga.avi   720x576 (PAL) and 640x480 (VGA)
 //   DIR/mjpg_pal_corrupt.avi   mjpg_pal.avi with 4 KiB of its middle overwritten
 //   DIR/xvid_pal_truncated.avi  xvid_pal.avi cut at 60 % of its bytes
+//   DIR/raw_blank.avi   12 raw (I420) frames of zeros: what a header and zeros decodes to
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -83,6 +84,14 @@ int main(int argc, char** argv) {
   const cv::Size pal(720, 576), vga(640, 480);
   bool ok = write_clip(dir + "/mjpg_pal.avi", "MJPG", pal, frames) && write_clip(dir + "/mjpg_vga.avi", "MJPG", vga, frames) &&
             write_clip(dir + "/xvid_pal.avi", "XVID", pal, frames) && write_clip(dir + "/xvid_vga.avi", "XVID", vga, frames);
+  // Uncompressed, so that empty frames still decode: every byte of the picture 0 (Y = U = V = 0).
+  if (ok) {
+    cv::VideoWriter w(dir + "/raw_blank.avi", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('I', '4', '2', '0'), 25, vga);
+    ok = w.isOpened();
+    cv::Mat zeros(vga.height * 3 / 2, vga.width, CV_8UC1, cv::Scalar(0)), bgr;
+    cv::cvtColor(zeros, bgr, cv::COLOR_YUV2BGR_I420);
+    for (int i = 0; ok && i < 12; ++i) w.write(bgr);
+  }
   if (!ok) return 1;
   std::vector<char> bytes = read_bytes(dir + "/mjpg_pal.avi");
   for (std::size_t i = bytes.size() / 2, end = std::min(bytes.size(), i + 4096); i < end; ++i) bytes[i] = char(i * 37);
