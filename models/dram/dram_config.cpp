@@ -128,6 +128,14 @@ const char* to_string(Mapping m) {
 const char* to_string(PagePolicy p) { return p == PagePolicy::open ? "open" : "closed"; }
 const char* to_string(Scheduling s) { return s == Scheduling::fr_fcfs ? "fr-fcfs" : "in-order"; }
 const char* to_string(Arbitration a) { return a == Arbitration::round_robin ? "round-robin" : "fixed"; }
+Mapping mapping_from_string(const std::string& name) { return parse_enum(name, {Mapping::rbc, Mapping::rcb, Mapping::brc}); }
+PagePolicy policy_from_string(const std::string& name) { return parse_enum(name, {PagePolicy::open, PagePolicy::closed}); }
+Scheduling scheduling_from_string(const std::string& name) {
+  return parse_enum(name, {Scheduling::fr_fcfs, Scheduling::in_order});
+}
+Arbitration arbitration_from_string(const std::string& name) {
+  return parse_enum(name, {Arbitration::round_robin, Arbitration::fixed});
+}
 
 const std::vector<std::string>& preset_names() {
   static const std::vector<std::string> names = {"ddr3-1600-x16", "ddr4-2400-x64", "ddr4-3200-x64", "lpddr4-4266-x32"};
@@ -198,10 +206,10 @@ DramConfig read_params(const params::ParamView& v, const std::string& preset_nam
   cfg.t.tCK_ps = v.real("tCK_ps");
   for (const IntField& f : int_fields()) cfg.t.*f.member = int(v.integer(f.name));
   ControllerConfig& c = cfg.c;
-  c.mapping = parse_enum(v.text("mapping"), {Mapping::rbc, Mapping::rcb, Mapping::brc});
-  c.policy = parse_enum(v.text("policy"), {PagePolicy::open, PagePolicy::closed});
-  c.scheduling = parse_enum(v.text("scheduler"), {Scheduling::fr_fcfs, Scheduling::in_order});
-  c.arbitration = parse_enum(v.text("arbiter"), {Arbitration::round_robin, Arbitration::fixed});
+  c.mapping = mapping_from_string(v.text("mapping"));
+  c.policy = policy_from_string(v.text("policy"));
+  c.scheduling = scheduling_from_string(v.text("scheduler"));
+  c.arbitration = arbitration_from_string(v.text("arbiter"));
   c.queue_depth = int(v.integer("queue_depth"));
   c.hit_cap = int(v.integer("hit_cap"));
   c.rw_batch = int(v.integer("rw_batch"));

@@ -85,6 +85,11 @@ const char* to_string(Mapping m);
 const char* to_string(PagePolicy p);
 const char* to_string(Scheduling s);
 const char* to_string(Arbitration a);
+// The inverse of to_string, for a name the parameter layer has checked (else std::logic_error).
+Mapping mapping_from_string(const std::string& name);
+PagePolicy policy_from_string(const std::string& name);
+Scheduling scheduling_from_string(const std::string& name);
+Arbitration arbitration_from_string(const std::string& name);
 
 // The presets' names, in the order they are listed.
 const std::vector<std::string>& preset_names();

@@ -295,11 +295,9 @@ std::optional<FrameDram> FrameStore::memory_from_params(const params::ParamSet& 
   FrameDram fd;
   dram::DramConfig& cfg = fd.cfg;
   cfg = dram::preset(d.text("preset"));
-  const std::string mapping = d.text("mapping"), policy = d.text("policy"), scheduler = d.text("scheduler");
-  if (mapping != "preset")
-    cfg.c.mapping = mapping == "rbc" ? dram::Mapping::rbc : mapping == "brc" ? dram::Mapping::brc : dram::Mapping::rcb;
-  cfg.c.policy = policy == "closed" ? dram::PagePolicy::closed : dram::PagePolicy::open;
-  cfg.c.scheduling = scheduler == "in-order" ? dram::Scheduling::in_order : dram::Scheduling::fr_fcfs;
+  if (d.text("mapping") != "preset") cfg.c.mapping = dram::mapping_from_string(d.text("mapping"));
+  cfg.c.policy = dram::policy_from_string(d.text("policy"));
+  cfg.c.scheduling = dram::scheduling_from_string(d.text("scheduler"));
   cfg.c.queue_depth = int(d.integer("queue_depth"));
   fd.read_ahead_ns = d.real("read_ahead_ns");
   dram::check(cfg, prefix + ".dram");

@@ -10,29 +10,29 @@ namespace lensvp::trace {
 
 namespace {
 constexpr std::uint64_t kBytesPerChange = 20;  // a change and its time stamp, about, in SystemC's VCD
-std::string with_vcd(const std::string& path) {
-  return path.size() > 4 && path.compare(path.size() - 4, 4, ".vcd") == 0 ? path : path + ".vcd";
-}
 fileio::ForeignOutput vcd_output(const std::string& path) {
   try {
-    return fileio::ForeignOutput(with_vcd(path), ".vcd");
+    return fileio::ForeignOutput(vcd_path(path), ".vcd");
   } catch (const std::runtime_error& e) {
     throw std::invalid_argument(e.what());
   }
 }
 }  // namespace
 
+std::string vcd_path(const std::string& path) {
+  return path.size() > 4 && path.compare(path.size() - 4, 4, ".vcd") == 0 ? path : path + ".vcd";
+}
+
 SignalTrace::SignalTrace(sc_core::sc_module_name name, const std::string& path, TraceWindow window,
                          std::uint64_t max_bytes)
     : sc_module(name), output_(vcd_output(path)), window_(window), max_changes_(max_bytes / kBytesPerChange) {
   // SystemC adds ".vcd" to the name it is given.
   const std::string& where = output_.write_path();
-  const bool vcd_named = where.size() > 4 && where.compare(where.size() - 4, 4, ".vcd") == 0;
   // (a device written in place: SystemC would add ".vcd" to its name; such a path is refused)
-  if (!vcd_named) throw std::invalid_argument("cannot write a VCD to '" + where + "': a device or FIFO must end in .vcd");
+  if (vcd_path(where) != where) throw std::invalid_argument("cannot write a VCD to '" + where + "': a device or FIFO must end in .vcd");
   const std::string base = where.substr(0, where.size() - 4);
   // SystemC's VCD writer fails late (and hard) on a file it cannot open: check first.
-  if (!std::ofstream(where, std::ios::app)) throw std::invalid_argument("cannot write '" + with_vcd(path) + "'");
+  if (!std::ofstream(where, std::ios::app)) throw std::invalid_argument("cannot write '" + vcd_path(path) + "'");
   // (SystemC's note about the default timescale, 1 ps, says nothing the README does not)
   sc_core::sc_report_handler::set_actions("default timescale unit used for tracing", sc_core::SC_INFO,
                                           sc_core::SC_DO_NOTHING);

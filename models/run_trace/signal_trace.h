@@ -19,6 +19,10 @@
 
 namespace lensvp::trace {
 
+// The file a VCD named `path` is written to: `path`, with ".vcd" added unless it ends so
+// (sc_create_vcd_trace_file's rule).
+std::string vcd_path(const std::string& path);
+
 class SignalTrace : public sc_core::sc_module {
  public:
   // path: the VCD file (".vcd" is added when missing).  SystemC writes a temporary beside it

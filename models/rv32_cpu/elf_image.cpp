@@ -1,5 +1,6 @@
 #include "rv32_cpu/elf_image.h"
 
+#include "common/hex.h"
 #include "fileio/safe_file.h"
 
 #include <elf.h>
@@ -15,11 +16,7 @@ namespace lensvp::rv32 {
 
 namespace {
 
-std::string hex(std::uint64_t v) {
-  std::ostringstream s;
-  s << "0x" << std::hex << std::setw(8) << std::setfill('0') << v;
-  return s.str();
-}
+using models::hex32;
 
 template <typename T>
 T at(const std::vector<std::uint8_t>& file, std::uint64_t off, const std::string& path, const char* what) {
@@ -54,7 +51,7 @@ ElfImage ElfImage::read(const std::string& path) {
                                 ", not RISC-V (243): the core runs rv32imc");
   if (eh.e_type != ET_EXEC) throw std::invalid_argument(path + ": not an executable ELF (link it with sw/hal/lensvp_rv32.ld)");
   if ((eh.e_flags & EF_RISCV_FLOAT_ABI) != EF_RISCV_FLOAT_ABI_SOFT || (eh.e_flags & EF_RISCV_RVE))
-    throw std::invalid_argument(path + ": built for another ABI (flags " + hex(eh.e_flags) +
+    throw std::invalid_argument(path + ": built for another ABI (flags " + hex32(eh.e_flags) +
                                 "); the core runs -march=rv32imc -mabi=ilp32");
   if (eh.e_phnum == 0 || eh.e_phentsize != sizeof(Elf32_Phdr))
     throw std::invalid_argument(path + ": no program headers to load");
@@ -121,17 +118,17 @@ ElfImage ElfImage::read(const std::string& path) {
 }
 
 void ElfImage::check_fits(std::uint32_t base, std::uint32_t size) const {
-  const std::string ram = "the RAM [" + hex(base) + ", " + hex(std::uint64_t(base) + size - 1) + "] (" +
+  const std::string ram = "the RAM [" + hex32(base) + ", " + hex32(std::uint64_t(base) + size - 1) + "] (" +
                           std::to_string(size / 1024) + " KiB)";
   for (const Segment& s : segments) {
     if (s.addr < base || s.mem_size > size || s.addr - base > size - s.mem_size)
-      throw std::invalid_argument(path + ": segment at " + hex(s.addr) + " (" + std::to_string(s.mem_size) +
+      throw std::invalid_argument(path + ": segment at " + hex32(s.addr) + " (" + std::to_string(s.mem_size) +
                                   " bytes) does not fit " + ram);
   }
   if (entry < base || entry - base >= size)
-    throw std::invalid_argument(path + ": entry point " + hex(entry) + " is outside " + ram);
+    throw std::invalid_argument(path + ": entry point " + hex32(entry) + " is outside " + ram);
   if (entry & 1)
-    throw std::invalid_argument(path + ": entry point " + hex(entry) +
+    throw std::invalid_argument(path + ": entry point " + hex32(entry) +
                                 " is odd (rv32imc instructions are at even addresses)");
 }
 

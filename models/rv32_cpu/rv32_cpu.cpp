@@ -1,4 +1,5 @@
 #include "rv32_cpu/rv32_cpu.h"
+#include "common/hex.h"
 
 #include <nlohmann/json.hpp>
 
@@ -52,8 +53,7 @@ void Rv32Cpu::end_of_simulation() {
   if (traps_ > kReportedTraps) {
     std::ostringstream m;
     m << name() << ": " << traps_ << " exceptions in all (the first " << kReportedTraps << " reported; the last "
-      << exception_name(last_trap_.cause) << " at pc 0x" << std::hex << std::setw(8) << std::setfill('0')
-      << last_trap_.pc << ")";
+      << exception_name(last_trap_.cause) << " at pc " << hex32(last_trap_.pc) << ")";
     SC_REPORT_WARNING(kMsgId, m.str().c_str());
   }
   if (gdb_) gdb_->exited(0);
@@ -108,7 +108,7 @@ void Rv32Cpu::sleep() {
     if (on_first_wfi) on_first_wfi();
   }
   if (p_.stop_on_trap != TrapStop::off && in_exception_handler()) {
-    stop_on("the exception handler stopped the firmware (wfi before its mret)");
+    stop_on(last_trap_, "the exception handler stopped the firmware (wfi before its mret)");
     return;
   }
   if (on_sleep_state) on_sleep_state(true, p_.clock.cycles(core_.cycles()));
@@ -121,8 +121,7 @@ void Rv32Cpu::sleep() {
   sleep_cycles_ += wake - core_.cycles();
   core_.set_cycles(wake);
   awake_since_ = wake;
-  interrupts_at_wake_ = core_.interrupts_taken(rv32::kMachineExternal) + core_.interrupts_taken(rv32::kMachineTimer) +
-                        core_.interrupts_taken(rv32::kMachineSoftware);
+  interrupts_at_wake_ = interrupts_taken();
   if (on_sleep_state) on_sleep_state(false, p_.clock.cycles(wake));
 }
 
@@ -147,10 +146,10 @@ void Rv32Cpu::on_mret() {
   instret_at_mret_ = core_.instructions();
 }
 
-void Rv32Cpu::stop_on(const std::string& why) {
+void Rv32Cpu::stop_on(const Trap& trap, const std::string& why) {
   if (fault_) return;
-  fault_ = Fault{last_trap_.cause,  last_trap_.pc, last_trap_.mtval, last_trap_.ra, exception_name(last_trap_.cause),
-                 last_trap_.detail, why,           p_.clock.cycles(core_.cycles())};
+  fault_ = Fault{trap.cause,  trap.pc, trap.mtval, trap.ra, exception_name(trap.cause),
+                 trap.detail, why,     p_.clock.cycles(core_.cycles())};
   core_.halt();  // the run loop stops the simulation once the core's time is synchronised
 }
 
@@ -181,19 +180,14 @@ void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
   }
   if (!nested) outer_exception_ = last_trap_;
   if (p_.stop_on_trap == TrapStop::any) {
-    stop_on("--fail-on-trap=any: every exception ends the run");
+    stop_on(last_trap_, "--fail-on-trap=any: every exception ends the run");
   } else if (p_.stop_on_trap == TrapStop::unhandled) {
     if (nested) {  // the culprit is the first exception; its handler could not run
-      std::ostringstream why;
-      why << "its handler faulted too (" << exception_name(cause) << " at pc 0x" << std::hex << std::setw(8)
-          << std::setfill('0') << mepc << ")";
-      const Trap inner = last_trap_;
-      last_trap_ = outer_exception_;
-      stop_on(why.str());
-      last_trap_ = inner;
+      stop_on(outer_exception_,
+              std::string("its handler faulted too (") + exception_name(cause) + " at pc " + hex32(mepc) + ")");
     }
     else if (traps_ > 1 && before.cause == cause && before.pc == mepc && core_.instructions() <= instret_at_mret_ + 1)
-      stop_on("the handler returned to the instruction, which faulted again");
+      stop_on(last_trap_, "the handler returned to the instruction, which faulted again");
   }
   // A handler that cannot even save its registers (its stack gone) faults again at every entry:
   // after kMaxNestedExceptions of them without an mret the hart stops, as in the critical-error
@@ -206,16 +200,14 @@ void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
     std::ostringstream m;
     m << name() << ": " << kMaxNestedExceptions << " nested exceptions without an mret (the handler itself faults: "
       << "a double trap), the core stops here, as a hart's critical-error state; the first was "
-      << exception_name(outer_exception_.cause) << " at pc 0x" << std::hex << std::setw(8) << std::setfill('0')
-      << outer_exception_.pc;
+      << exception_name(outer_exception_.cause) << " at pc " << hex32(outer_exception_.pc);
     SC_REPORT_WARNING(kMsgId, m.str().c_str());
   }
   // The first few each say where; a storm after them is one counted line at the end (834,000
   // warnings made a run 40 times slower and drowned what mattered).
   if (traps_ > kReportedTraps) return;
   std::ostringstream m;
-  m << name() << ": " << exception_name(cause) << " at pc 0x" << std::hex << std::setw(8) << std::setfill('0') << mepc
-    << ", mtval 0x" << std::setw(8) << mtval;
+  m << name() << ": " << exception_name(cause) << " at pc " << hex32(mepc) << ", mtval " << hex32(mtval);
   if (!last_trap_.detail.empty()) m << " (" << last_trap_.detail << ")";
   if (traps_ == kReportedTraps) m << " (further traps counted, not reported)";
   SC_REPORT_WARNING(kMsgId, m.str().c_str());
@@ -343,13 +335,13 @@ std::string Rv32Cpu::monitor(const std::string& command) {
   std::ostringstream m;
   if (command == "help") return monitor_help();
   if (command == "cpu") {
-    m << "pc 0x" << std::hex << std::setw(8) << std::setfill('0') << core_.pc() << std::dec << ", " << instructions()
+    m << "pc " << hex32(core_.pc()) << ", " << instructions()
       << " instructions, " << cycles() << " cycles (" << busy_cycles() << " not in wfi) at " << p_.clock.mhz << " MHz, "
       << traps_ << " exceptions, " << external_interrupts() << " external interrupts, " << device_accesses()
       << " device accesses, interrupt latency worst " << worst_latency().to_seconds() * 1e9 << " ns\n";
     if (traps_)
-      m << "last exception: " << exception_name(last_trap_.cause) << " at pc 0x" << std::hex << std::setw(8)
-        << std::setfill('0') << last_trap_.pc << ", mtval 0x" << std::setw(8) << last_trap_.mtval << "\n";
+      m << "last exception: " << exception_name(last_trap_.cause) << " at pc " << hex32(last_trap_.pc) << ", mtval "
+        << hex32(last_trap_.mtval) << "\n";
     return m.str();
   }
   if (command == "reset-counters") {
@@ -447,10 +439,7 @@ void Rv32Cpu::run() {
     if (s == rv32::Core::Stop::wfi) sleep();
     if (p_.hang_after > sc_core::SC_ZERO_TIME && !hang_ &&
         p_.clock.cycles(core_.cycles() - awake_since_) >= p_.hang_after) {
-      hang_ = Hang{core_.pc(), core_.reg(1), handler_cause(), core_.interrupts_taken(rv32::kMachineExternal) +
-                                                                  core_.interrupts_taken(rv32::kMachineTimer) +
-                                                                  core_.interrupts_taken(rv32::kMachineSoftware) -
-                                                                  interrupts_at_wake_,
+      hang_ = Hang{core_.pc(), core_.reg(1), handler_cause(), interrupts_taken() - interrupts_at_wake_,
                    p_.clock.cycles(core_.cycles() - awake_since_), p_.clock.cycles(core_.cycles())};
       sc_core::sc_stop();
       sc_core::wait();  // never resumed
@@ -503,11 +492,8 @@ void Rv32Cpu::publish(nlohmann::json& out) const {
   out["traps"] = traps_;
   out["locked_up"] = locked_up_;
   if (traps_) {
-    std::ostringstream pc, tval;
-    pc << "0x" << std::hex << std::setw(8) << std::setfill('0') << last_trap_.pc;
-    tval << "0x" << std::hex << std::setw(8) << std::setfill('0') << last_trap_.mtval;
-    out["last_trap"] = {{"cause", exception_name(last_trap_.cause)}, {"mcause", last_trap_.cause}, {"pc", pc.str()},
-                        {"mtval", tval.str()}};
+    out["last_trap"] = {{"cause", exception_name(last_trap_.cause)}, {"mcause", last_trap_.cause},
+                        {"pc", hex32(last_trap_.pc)}, {"mtval", hex32(last_trap_.mtval)}};
   } else {
     out["last_trap"] = nullptr;
   }

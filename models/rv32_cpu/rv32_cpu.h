@@ -134,7 +134,16 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   void meip_rose();      // SC_METHOD: starts a latency measurement
   void on_trap(std::uint32_t cause, std::uint64_t cycle);
   void on_mret();
-  void stop_on(const std::string& why);  // records the fault (the last exception) and halts the core
+  struct Trap {  // an exception as taken: mcause, mepc, mtval, ra, and what memory protection said
+    std::uint32_t cause = 0, pc = 0, mtval = 0, ra = 0;
+    std::string detail;
+  };
+  // Interrupts of every kind taken since reset (the hang's count is of those since the last wake-up).
+  std::uint64_t interrupts_taken() const {
+    return core_.interrupts_taken(rv32::kMachineExternal) + core_.interrupts_taken(rv32::kMachineTimer) +
+           core_.interrupts_taken(rv32::kMachineSoftware);
+  }
+  void stop_on(const Trap& trap, const std::string& why);  // records `trap` as the fault and halts the core
   std::uint64_t cycle_at(const sc_core::sc_time& t) const;  // first cycle at or after t
   bool access(tlm::tlm_command cmd, std::uint32_t addr, unsigned size, std::uint32_t& value, std::uint64_t& cycles);
   void debug_stop(const rv32::GdbStub::StopReason& why);
@@ -169,10 +178,7 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   // Exceptions (not interrupts): how many, the last one's cause, pc and mtval.
   static constexpr std::uint64_t kReportedTraps = 10;
   std::uint64_t traps_ = 0;
-  struct Trap {
-    std::uint32_t cause = 0, pc = 0, mtval = 0, ra = 0;
-    std::string detail;
-  } last_trap_;
+  Trap last_trap_;
   // Trap handlers entered and not yet returned from (true: an exception's), for stop_on_trap.
   bool in_exception_handler() const;
   std::vector<std::uint32_t> open_handlers_;  // mcause of each, innermost last

@@ -37,10 +37,6 @@ bool parse_range(const std::string& s, double& a, double& b) {
 
 }  // namespace
 
-std::string vcd_file(const std::string& path) {
-  return path.size() > 4 && path.compare(path.size() - 4, 4, ".vcd") == 0 ? path : path + ".vcd";
-}
-
 void add_inside_run_options(CLI::App& cmd, InsideRunOptions& o) {
   cmd.add_option("--series", o.series,
                  "CSV, one row an output line: slack of its pixels against their display times, late pixels, "
@@ -123,7 +119,7 @@ InsideRun::InsideRun(const InsideRunOptions& o) : o_(o) {
     else w.t0_us = a * 1e3, w.t1_us = b * 1e3;
     trace_window_ = w;
   }
-  if (!o_.vcd.empty()) vcd_path_ = vcd_file(o_.vcd);  // (checked with the run's other outputs: check_run_outputs)
+  if (!o_.vcd.empty()) vcd_path_ = trace::vcd_path(o_.vcd);  // (checked with the run's other outputs: check_run_outputs)
   if (!o_.series_frames.empty() && o_.series.empty() && o_.frame_series.empty())
     throw UsageError("--series-frames bounds --series / --frame-series: give one of them");
   if (!o_.trace_window.empty() && o_.timeline.empty() && o_.vcd.empty() && o_.itrace.empty())

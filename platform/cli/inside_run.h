@@ -33,8 +33,6 @@ struct CpuProbes;
 namespace lensvp::cli {
 
 void add_inside_run_options(CLI::App& cmd, InsideRunOptions& o);
-// The file --vcd FILE writes: FILE, with ".vcd" added unless it ends so (sc_trace's rule).
-std::string vcd_file(const std::string& path);
 
 class InsideRun {
  public:

@@ -75,7 +75,7 @@ void check_run_outputs(const RunOptions& o, const CLI::App& cmd, const params::P
   if (given("--series")) out.file("--series", o.inside.series);
   if (given("--frame-series")) out.file("--frame-series", o.inside.frame_series);
   if (given("--timeline")) out.file("--timeline", o.inside.timeline);
-  if (given("--vcd")) out.file("--vcd", vcd_file(o.inside.vcd));
+  if (given("--vcd")) out.file("--vcd", trace::vcd_path(o.inside.vcd));  // (the file --vcd FILE writes)
   if (given("--itrace")) out.file("--itrace", o.inside.itrace);
   if (given("--coverage")) out.file("--coverage", o.inside.coverage);
   if (given("--out")) out.directory("--out", o.out, "frame_00000.png");

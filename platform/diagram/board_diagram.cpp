@@ -22,6 +22,7 @@
 #include <tlm>
 #include <tlm_utils/multi_socket_bases.h>
 
+#include "common/hex.h"
 #include "router/router.h"
 #include "tlm_check/tlm_checker.h"
 
@@ -48,12 +49,6 @@ std::string class_name(const sc_core::sc_object& o) {
 template <class T>
 const void* identity(T* p) {
   return dynamic_cast<const void*>(p);
-}
-
-std::string hex(std::uint64_t v) {
-  std::ostringstream s;
-  s << "0x" << std::hex << std::setw(8) << std::setfill('0') << v;
-  return s.str();
 }
 
 struct Walk {
@@ -144,7 +139,7 @@ BoardDiagram draw_board(const sc_core::sc_module& board, const std::vector<Clock
       e.label = e.from_socket + " -> " + e.to_socket;
       if (router)
         for (const auto& r : router->regions())
-          if (r.target_index == i) e.label += "\\n" + r.name + " " + hex(r.base) + "-" + hex(r.last());
+          if (r.target_index == i) e.label += "\\n" + r.name + " " + models::hex32(r.base) + "-" + models::hex32(r.last());
       d.edges.push_back(e);
     }
   }

@@ -1,5 +1,6 @@
 #include "rc100/rc100.h"
 #include "output_fifo/couple_display.h"
+#include "common/hex.h"
 #include "common/quantum.h"
 
 #include "lensvp_boot.h"
@@ -367,9 +368,18 @@ void Rc100::protect_ram() {
   };
 }
 
+std::vector<std::string> status_error_names(std::uint32_t status) {
+  std::vector<std::string> names;
+  for (const auto& [mask, name] : {std::pair{LENSVP_STATUS_ERR_KR2_RANGE, "STATUS.ERR_KR2_RANGE"},
+                                   std::pair{LENSVP_STATUS_ERR_NO_LUT, "STATUS.ERR_NO_LUT"},
+                                   std::pair{LENSVP_STATUS_ERR_CONFIG, "STATUS.ERR_CONFIG"}})
+    if (status & mask) names.push_back(name);
+  return names;
+}
+
 std::string Rc100::where(std::uint32_t pc, std::optional<std::uint32_t> ra) const {
   std::ostringstream m;
-  m << "0x" << std::hex << std::setw(8) << std::setfill('0') << pc;
+  m << models::hex32(pc);
   const std::string fn = image ? image->function_at(pc) : "";
   const std::string caller = image && ra ? image->function_at(*ra) : "";
   if (!fn.empty()) {
@@ -390,11 +400,7 @@ std::optional<RunEnd> Rc100::run_end() const {
     m << std::fixed << std::setprecision(3) << t.to_seconds() * 1e3 << " ms";
     return m.str();
   };
-  auto hex = [](std::uint32_t v) {
-    std::ostringstream m;
-    m << "0x" << std::hex << std::setw(8) << std::setfill('0') << v;
-    return m.str();
-  };
+  using models::hex32;
   auto symbol = [this](std::uint32_t pc) { return image ? image->function_at(pc) : std::string(); };
   RunEnd e;
   if (rv32 && rv32->fault()) {
@@ -403,12 +409,12 @@ std::optional<RunEnd> Rc100::run_end() const {
     e.exit_status = kExitTrap;
     std::ostringstream m;
     m << "firmware trap: " << f.cause << " at pc " << where(f.pc, f.ra) << ", mcause " << f.mcause << ", mtval "
-      << hex(f.mtval);
+      << hex32(f.mtval);
     if (!f.detail.empty()) m << " (" << f.detail << ")";
     m << " - " << f.why << " [at " << ms(f.at) << "]";
     e.line = m.str();
-    e.detail = {{"cause", f.cause}, {"mcause", f.mcause}, {"pc", hex(f.pc)},     {"symbol", symbol(f.pc)},
-                {"mtval", hex(f.mtval)}, {"why", f.why},   {"detail", f.detail}, {"at_ms", f.at.to_seconds() * 1e3}};
+    e.detail = {{"cause", f.cause}, {"mcause", f.mcause}, {"pc", hex32(f.pc)},     {"symbol", symbol(f.pc)},
+                {"mtval", hex32(f.mtval)}, {"why", f.why},   {"detail", f.detail}, {"at_ms", f.at.to_seconds() * 1e3}};
     return e;
   }
   if (rv32 && rv32->hang()) {
@@ -422,7 +428,7 @@ std::optional<RunEnd> Rc100::run_end() const {
     if (h.interrupts >= kStormInterrupts) m << " (an interrupt storm: one never acknowledged is taken again at once)";
     m << " [at " << ms(h.at) << "]";
     e.line = m.str();
-    e.detail = {{"pc", hex(h.pc)},
+    e.detail = {{"pc", hex32(h.pc)},
                 {"symbol", symbol(h.pc)},
                 {"handler", h.handler ? nlohmann::json(models::Rv32Cpu::cause_name(*h.handler)) : nlohmann::json(nullptr)},
                 {"interrupts", h.interrupts},
@@ -438,7 +444,7 @@ std::optional<RunEnd> Rc100::run_end() const {
     if (watchdog_expiry_) m << " - the core at pc " << where(watchdog_expiry_->at) << in_handler(watchdog_expiry_->handler);
     m << " [at " << ms(*watchdog->expired()) << "]";
     e.line = m.str();
-    e.detail = {{"pc", watchdog_expiry_ ? nlohmann::json(hex(watchdog_expiry_->at.pc)) : nlohmann::json(nullptr)},
+    e.detail = {{"pc", watchdog_expiry_ ? nlohmann::json(hex32(watchdog_expiry_->at.pc)) : nlohmann::json(nullptr)},
                 {"symbol", watchdog_expiry_ ? nlohmann::json(symbol(watchdog_expiry_->at.pc)) : nlohmann::json(nullptr)},
                 {"timeout_us", watchdog->timeout_ticks()},
                 {"kicks", watchdog->kicks()},
@@ -447,10 +453,7 @@ std::optional<RunEnd> Rc100::run_end() const {
   }
   if (hw_error_) {
     std::string bits;
-    for (const auto& [mask, name] : {std::pair{LENSVP_STATUS_ERR_KR2_RANGE, "ERR_KR2_RANGE"},
-                                     std::pair{LENSVP_STATUS_ERR_NO_LUT, "ERR_NO_LUT"},
-                                     std::pair{LENSVP_STATUS_ERR_CONFIG, "ERR_CONFIG"}})
-      if (hw_error_->bits & mask) bits += (bits.empty() ? "STATUS." : ", STATUS.") + std::string(name);
+    for (const std::string& name : status_error_names(hw_error_->bits)) bits += (bits.empty() ? "" : ", ") + name;
     e.result = "error";
     e.exit_status = kExitHwError;
     std::ostringstream m;
@@ -458,8 +461,8 @@ std::optional<RunEnd> Rc100::run_end() const {
       << ms(hw_error_->at) << "]";
     if (ctrl_write_at_) m << "; the last CTRL write was at pc " << where(*ctrl_write_at_);
     e.line = m.str();
-    e.detail = {{"status_bits", bits}, {"status", hex(regs.peek(LENSVP_REG_STATUS))}, {"at_ms", hw_error_->at.to_seconds() * 1e3},
-                {"ctrl_write_pc", ctrl_write_at_ ? nlohmann::json(hex(ctrl_write_at_->pc)) : nlohmann::json(nullptr)}};
+    e.detail = {{"status_bits", bits}, {"status", hex32(regs.peek(LENSVP_REG_STATUS))}, {"at_ms", hw_error_->at.to_seconds() * 1e3},
+                {"ctrl_write_pc", ctrl_write_at_ ? nlohmann::json(hex32(ctrl_write_at_->pc)) : nlohmann::json(nullptr)}};
     return e;
   }
   if (finisher && finisher->verdict()) {
@@ -473,7 +476,7 @@ std::optional<RunEnd> Rc100::run_end() const {
     m << " [at " << ms(v.at) << "]";
     e.line = m.str();
     e.detail = {{"code", v.code}, {"at_ms", v.at.to_seconds() * 1e3},
-                {"pc", finisher_at_ ? nlohmann::json(hex(finisher_at_->pc)) : nlohmann::json(nullptr)}};
+                {"pc", finisher_at_ ? nlohmann::json(hex32(finisher_at_->pc)) : nlohmann::json(nullptr)}};
     return e;
   }
   if (cfg.require_verdict) {
@@ -492,7 +495,7 @@ std::optional<RunEnd> Rc100::run_end() const {
              std::string(ctrl_write_at_ ? "written, last at pc " + where(*ctrl_write_at_) + ", but never with a good configuration"
                                         : "never written") +
              ")";
-    e.detail = {{"status", hex(regs.peek(LENSVP_REG_STATUS))}, {"never_ran", true}};
+    e.detail = {{"status", hex32(regs.peek(LENSVP_REG_STATUS))}, {"never_ran", true}};
     return e;
   }
   return std::nullopt;

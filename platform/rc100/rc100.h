@@ -112,6 +112,9 @@ Rc100Config rc100_config(const params::ParamSet& p, const RunContext& run);
 // --platform rc100 in the registry.
 BoardInfo rc100_board_info();
 
+// The STATUS.ERR_* bits set in `status`, by name ("STATUS.ERR_NO_LUT", ...).
+std::vector<std::string> status_error_names(std::uint32_t status);
+
 class Rc100 : public sc_core::sc_module, public Board {
  public:
   static constexpr int kWidth = 640, kHeight = 480;
@@ -140,7 +143,7 @@ class Rc100 : public sc_core::sc_module, public Board {
   models::DistortionUnit pipeline;
   models::Router bus;
   std::unique_ptr<BootMaster> boot;  // without firmware
-  std::unique_ptr<fileio::OutputFile> trace_file;  // --trace-bus FILE (written whole at finish_trace)
+  std::unique_ptr<fileio::OutputFile> trace_file;  // --trace-bus FILE (written whole at finish())
   std::unique_ptr<FirmwareCpu> cpu;  // with the host-compiled firmware
   // With an rv32 image: the image, the core, its code RAM and timer.
   std::unique_ptr<rv32::ElfImage> image;
@@ -163,11 +166,6 @@ class Rc100 : public sc_core::sc_module, public Board {
   // Which clock drives which module, as wired above (for --diagram); the output FIFO, the
   // bus, the boot master and the keyboard are in none.
   std::vector<ClockDomain> clock_domains() const;
-  // --trace-bus FILE: after the simulation, writes it into place (std::runtime_error when a
-  // write or the close failed; nothing is left then).
-  void finish_trace() {
-    if (trace_file) trace_file->commit();
-  }
 
   // Board (rc100_board.cpp).
   sc_core::sc_module& module() override { return *this; }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "board/board_params.h"
+#include "common/hex.h"
 #include "board/report.h"
 #include "board/resources_json.h"
 #include "interp_cache/interp_counters_json.h"
@@ -331,14 +332,9 @@ void Rc100::report(nlohmann::json& j) const {
     // (the core may have run up to a quantum past the run's end: its load is at most 1)
     f["cpu_load"] = total ? std::min(1.0, double(rv32->busy_cycles()) / double(total)) : 0.0;
     // The firmware's own record of the exception that stopped it (sw/include/lensvp_boot.h).
-    auto hex = [](std::uint32_t v) {
-      std::ostringstream m;
-      m << "0x" << std::hex << std::setw(8) << std::setfill('0') << v;
-      return m.str();
-    };
     f["last_trap"] = fw.last_trap ? nlohmann::json{{"mcause", fw.last_trap->mcause},
-                                                   {"mepc", hex(fw.last_trap->mepc)},
-                                                   {"mtval", hex(fw.last_trap->mtval)}}
+                                                   {"mepc", models::hex32(fw.last_trap->mepc)},
+                                                   {"mtval", models::hex32(fw.last_trap->mtval)}}
                                   : nlohmann::json(nullptr);
     f["unit_ran"] = regs.ever_running();
     f["locked_up"] = rv32->locked_up();
@@ -401,25 +397,20 @@ void Rc100::summary_tail(std::ostream& os, const nlohmann::json& j) const {
   if (rv32) {
     // What went wrong, said without any --fail-on-* (those end the run with their own line).
     std::string wrong;
-    const std::uint32_t status = f["status"].get<std::uint32_t>();
-    for (const auto& [mask, name] : {std::pair{LENSVP_STATUS_ERR_KR2_RANGE, "ERR_KR2_RANGE"},
-                                     std::pair{LENSVP_STATUS_ERR_NO_LUT, "ERR_NO_LUT"},
-                                     std::pair{LENSVP_STATUS_ERR_CONFIG, "ERR_CONFIG"}})
-      if (status & mask) wrong += std::string(wrong.empty() ? "" : "; ") + "STATUS." + name + " set";
+    const auto also = [&wrong](const std::string& what) { wrong += (wrong.empty() ? "" : "; ") + what; };
+    for (const std::string& name : status_error_names(f["status"].get<std::uint32_t>())) also(name + " set");
     if (!f["unit_ran"].get<bool>() && image->find("lensvp_fw"))  // (a test image need not run it)
-      wrong += std::string(wrong.empty() ? "" : "; ") + "the correction unit never ran";
+      also("the correction unit never ran");
     const double frames = std::max(1.0, double(j["output_frames"].get<std::uint64_t>()));
     if (f["interrupts"].get<std::uint64_t>() / frames > kStormInterrupts && f["cpu_load"].get<double>() > 0.5)
-      wrong += std::string(wrong.empty() ? "" : "; ") + "an interrupt storm (" +
-               std::to_string(f["interrupts"].get<std::uint64_t>()) + " interrupts, load " +
-               std::to_string(int(100 * f["cpu_load"].get<double>())) + " %)";
+      also("an interrupt storm (" + std::to_string(f["interrupts"].get<std::uint64_t>()) + " interrupts, load " +
+           std::to_string(int(100 * f["cpu_load"].get<double>())) + " %)");
     if (f["locked_up"].get<bool>())
-      wrong += std::string(wrong.empty() ? "" : "; ") +
-               "the core stopped at a double trap (nested exceptions: the trap handler itself faults; counters.rv32.last_trap)";
+      also("the core stopped at a double trap (nested exceptions: the trap handler itself faults; counters.rv32.last_trap)");
     if (!f["last_trap"].is_null())
-      wrong += std::string(wrong.empty() ? "" : "; ") + "it stopped at an exception (lensvp_last_trap: mcause " +
-               std::to_string(f["last_trap"]["mcause"].get<std::uint32_t>()) + ", mepc " +
-               f["last_trap"]["mepc"].get<std::string>() + ")";
+      also("it stopped at an exception (lensvp_last_trap: mcause " +
+           std::to_string(f["last_trap"]["mcause"].get<std::uint32_t>()) + ", mepc " +
+           f["last_trap"]["mepc"].get<std::string>() + ")");
     if (!wrong.empty())
       os << "  firmware trouble: " << wrong << " (--fail-on-trap / --fail-on-error / --fail-on-hang end a run on these)\n";
     os << "  rv32 core (" << image->path << "): " << f["instructions"].get<std::uint64_t>() << " instructions, "

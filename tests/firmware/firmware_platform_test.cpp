@@ -84,7 +84,7 @@ void run(platform::Rc100Config c, Sim& r) {
     r.latched_frame.push_back(int(b.regs.peek(LENSVP_REG_OUT_FRAMES)));
   });
   sc_core::sc_start();
-  b.finish_trace();
+  b.finish();  // (writes the --trace-bus file into place)
   std::ofstream frames(record_name() + ".frames");
   for (const auto& f : b.dac.frames()) frames << f.frame << " " << f.source_frame << " " << std::hex << f.checksum << std::dec << "\n";
 }
