@@ -78,6 +78,10 @@ class _Prober:
         return r
 
 
+def _what_fails(run):
+    return f"is refused ({run['error']})" if run["error"] else f"has {run['underruns']} underruns"
+
+
 def search_clock(lensvp, point, workdir):
     s = point["search"]
     os.makedirs(workdir, exist_ok=True)
@@ -124,6 +128,18 @@ def search_clock(lensvp, point, workdir):
         best = p.run(hi)
         above = p.run(hi + tol)
         below = p.run(hi - tol) if hi - tol > 0 else None
+    # A minimum that the runs around it do not confirm is no minimum: the underruns are not
+    # monotone in the clock (rc100 without an output FIFO holds only at whole multiples of the
+    # pixel clock), and the bisection's answer is an artefact of where it probed.
+    step = f"{s['grid']} MHz grid step" if "grid" in s else f"tolerance ({tol} MHz)"
+    if not above["valid"]:
+        raise PointFailed(f"the search did not bracket a minimum clock: {best['clock']} MHz has no underruns but one "
+                          f"{step} above, {above['clock']} MHz, " + _what_fails(above) + " - what holds is not "
+                          "monotone in the clock (a display path without an output FIFO holds only at whole multiples "
+                          "of the pixel clock: search it with grid: 25.175, or give it an output_fifo)")
+    if below is not None and below["valid"]:
+        raise PointFailed(f"the search did not bracket a minimum clock: one {step} below {best['clock']} MHz, "
+                          f"{below['clock']} MHz, has no underruns either - what holds is not monotone in the clock")
     result = {
         "option": s["option"], "tolerance": tol, "grid": s.get("grid"),
         "min_clock_mhz": best["clock"],

@@ -286,6 +286,21 @@ parts:
     check(any(p["exit"] == 2 and p["clock_mhz"] == 0.5 and "clock-mhz" in p["error"] for p in probes), f"refused probe: {probes}")
     check(ref["status"] == "ok" and abs(float(ref["min_clock_mhz"]) - float(ref["required_clock_mhz"])) <= 1.0,
           f"search through a refusal: {ref['min_clock_mhz']} vs {ref['required_clock_mhz']}")
+    # A search the runs around its answer do not confirm fails loudly: rc100 without an output FIFO
+    # holds only at whole pixel clocks, so a bisection with a tolerance "finds" its upper bound.
+    study = write("unbracketed.yaml", """name: unbracketed
+platform: rc100
+options: {frames: 3, interp: cache1}
+axes: {k: [0.3]}
+search: {clock_mhz: {low: 20, high: 201.4, tolerance: 1.0}}
+""")
+    out = os.path.join(WORK, "out_unbracketed")
+    p = lensvp("sweep", study, "--out", out, "--quiet", expect=1)
+    check("0 of 1 points done" in p.stdout and "1 failed" in p.stdout, p.stdout)
+    [row] = read_csv(os.path.join(out, "results.csv"))
+    check(row["status"] == "failed" and "did not bracket a minimum clock: 201.4 MHz has no underruns" in row["error"]
+          and "202.4 MHz, is refused" in row["error"] and "grid: 25.175" in row["error"], f"the reason: {row}")
+    check(not row.get("min_clock_mhz"), f"no minimum reported: {row}")
     print("search: ok")
 
 
