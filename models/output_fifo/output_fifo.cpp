@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "common/pixel_times.h"
 #include "output_fifo/display_path.h"
 #include "common/scanline_target.h"
@@ -38,6 +40,7 @@ void OutputFifo::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& del
   const double step = ext->pixel_interval_ps;
   pixel_times::line_times(first, step, ext->ready_ps, w, exit_.data());  // first + (ready_ps[x] or step·x)
   const double hold = timing_.push_line(ext->row, exit_.data(), w, ready_.data());
+  if (hold > 0) backpressure_cycles_ += std::uint64_t(std::ceil(hold / write_ps_ - 1e-9));
 
   // Downstream: the same pixels, with when the display can have each.
   const double ready0 = ready_[0];

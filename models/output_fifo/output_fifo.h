@@ -54,8 +54,10 @@ class OutputFifo : public sc_core::sc_module, public Published {
   int max_fill() const { return timing_.max_fill(); }
   // Pixels held when the last line's last pixel went in (run traces).
   int line_fill() const { return timing_.fill_after_last_line(); }
-  // Producer time lost to a full FIFO over the run, in write-clock cycles.
-  double backpressure_cycles() const { return timing_.backpressure_ps() / write_ps_; }
+  // Producer time lost to a full FIFO over the run, in whole write-clock cycles: a line's hold,
+  // continuous in the timing, stalls the producer's pipeline for the clock edges it covers
+  // (rounded up per line).
+  std::uint64_t backpressure_cycles() const { return backpressure_cycles_; }
   int bram_blocks() const { return footprint_.blocks; }
   const BramFootprint& footprint() const { return footprint_; }
   int width_bits() const { return 8 * channels_; }
@@ -70,6 +72,7 @@ class OutputFifo : public sc_core::sc_module, public Published {
   FifoTiming timing_;
   BramFootprint footprint_;
   int frame_ = -1;
+  std::uint64_t backpressure_cycles_ = 0;
   std::vector<double> exit_, ready_;
 };
 

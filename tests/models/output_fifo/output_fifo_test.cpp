@@ -1,5 +1,6 @@
 // The output FIFO: its timing (FifoTiming, plain C++: back-pressure, the synchronisers,
 // underflow, occupancy) and the SystemC module between a producer and the VGA DAC.
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -288,6 +289,10 @@ TEST(OutputFifo, AFastProducerIsHeldBackAndNothingUnderruns) {
   EXPECT_EQ(b.dac.underruns(), 0u);
   EXPECT_EQ(b.fifo.max_fill(), 64);
   EXPECT_GT(e.backpressure, sc_core::SC_ZERO_TIME) << "the producer is told how long it was held";
+  // Counted in whole core clocks: the clock edges the line's hold covers (50 MHz: 20 ns each).
+  const double held_clocks = e.backpressure.to_seconds() * 50e6;
+  EXPECT_EQ(b.fifo.backpressure_cycles(), std::uint64_t(std::ceil(held_clocks - 1e-9)));
+  EXPECT_GT(double(b.fifo.backpressure_cycles()), held_clocks - 1e-9);
   EXPECT_EQ(b.fifo.bram_blocks(), 2) << "64 x 24 bits: two 256 x 16 Spartan-II blocks";
 }
 

@@ -150,7 +150,7 @@ TEST(ResamplingUnit, ThroughTheFifoRowsRunAheadOfTheDisplayAsFarAsItHolds) {
   sc_core::sc_start();
   EXPECT_EQ(b.sink.underruns(), 0u);
   EXPECT_EQ(b.fifo->max_fill(), 512);
-  EXPECT_GT(b.fifo->backpressure_cycles(), 0.0) << "the unit is faster than the display over a frame";
+  EXPECT_GT(b.fifo->backpressure_cycles(), 0u) << "the unit is faster than the display over a frame";
   for (int y : {0, 1, 359, 719}) {
     const auto& e = b.tap.lines[std::size_t(720 + y)];
     const sc_time shown = b.timing.pixel_time(1, y, 0);
