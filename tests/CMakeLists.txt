@@ -85,6 +85,9 @@ add_test(NAME docs.register_map COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_
 foreach(board rc100 hd720)
   add_test(NAME docs.param_table.${board} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_test.py param_table
            $<TARGET_FILE:lensvp> ${board} ${PROJECT_SOURCE_DIR}/platform/${board}/README.md)
+  # Its sample summary is what the default run prints, figure for figure (they had gone stale).
+  add_test(NAME docs.sample_summary.${board} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_test.py
+           sample_summary $<TARGET_FILE:lensvp> ${PROJECT_SOURCE_DIR}/platform/${board}/README.md)
 endforeach()
 # The diagrams README shows are the boards as elaborated today (scripts/figures remakes them).
 add_test(NAME cli.diagram COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_diagram

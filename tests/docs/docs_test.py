@@ -8,11 +8,17 @@
       each README's register table (offset, name, access, named bits) is sw/include/lensvp_regs.h;
   docs_test.py param_table LENSVP BOARD README [--write]
       the README's parameter table (between the <!-- params BOARD --> markers) is, row for row,
-      what `lensvp params --platform BOARD --json` declares (--write: rewrites it so).
+      what `lensvp params --platform BOARD --json` declares (--write: rewrites it so);
+  docs_test.py sample_summary LENSVP README
+      every sample summary the README shows ("The summary of a default run (`build/lensvp run
+      ...`)" and the indented lines after it) is what that command prints today, figure for
+      figure, but for the first line's wall-clock speed (the simulator's, not the board's).
 Exits 1 naming every difference.
 """
 import json
+import os
 import re
+import shlex
 import subprocess
 import sys
 
@@ -152,12 +158,48 @@ def register_map(header, readmes):
     return errors
 
 
+SAMPLE = re.compile(r"The summary of a default run \(`build/lensvp (run [^`]*)`\)")
+WALL = re.compile(r"\([0-9.]+ s wall, [0-9.]+ frames/s, [0-9.]+ Mpix/s\)")
+
+
+def sample_summary(lensvp, readme):
+    """The README's sample summaries against what their commands print now."""
+    errors, lines = [], open(readme).read().splitlines()
+    samples = [(i, m.group(1)) for i, line in enumerate(lines) for m in [SAMPLE.search(line)] if m]
+    if not samples:
+        return [f"{readme}: no sample summary ('The summary of a default run (`build/lensvp run ...`)')"]
+    for at, command in samples:
+        shown = []
+        for line in lines[at + 1:]:
+            if line.startswith("    "):
+                shown.append(line[4:])
+            elif shown:
+                break
+        mask = lambda text: WALL.sub("(WALL)", text.rstrip())
+        p = subprocess.run([lensvp, *shlex.split(command)], capture_output=True, text=True, timeout=300,
+                           cwd=os.path.dirname(os.path.abspath(readme)))
+        printed = [mask(l) for l in p.stdout.splitlines()]
+        if p.returncode != 0:
+            errors.append(f"{readme}:{at + 1}: `lensvp {command}` exited {p.returncode}: {p.stderr.strip()}")
+            continue
+        for n, line in enumerate(shown):
+            if n >= len(printed) or mask(line) != printed[n]:
+                errors.append(f"{readme}:{at + 2 + n}: the sample says\n    {line}\n  `lensvp {command}` prints\n    "
+                              + (printed[n] if n < len(printed) else "(nothing)"))
+        if len(printed) > len(shown):
+            errors.append(f"{readme}:{at + 1}: `lensvp {command}` prints {len(printed) - len(shown)} more line(s): "
+                          f"{printed[len(shown):]}")
+    return errors
+
+
 def main():
     mode = sys.argv[1]
     if mode == "cli_reference":
         errors = cli_reference(*sys.argv[2:4])
     elif mode == "param_table":
         errors = param_table(*sys.argv[2:5], write="--write" in sys.argv[5:])
+    elif mode == "sample_summary":
+        errors = sample_summary(*sys.argv[2:4])
     else:
         errors = register_map(sys.argv[2], sys.argv[3:])
     for e in errors:
