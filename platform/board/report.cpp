@@ -46,6 +46,15 @@ double sustainable_fps(double frame_rate, double clock_mhz, double required_mhz,
   return fps;
 }
 
+std::string sustainable_phrase(const nlohmann::json& j) {
+  const double fps = j["sustainable_fps"].get<double>(), display = j["dac_fps"].get<double>();
+  std::ostringstream m;
+  m << std::fixed << std::setprecision(2) << "sustainable " << fps << " fps";
+  if (fps < display - 0.005)
+    m << " (a display that slow; the " << display << " fps one is not held at this clock: its frames underrun)";
+  return m.str();
+}
+
 void add_input_ahead_stats(nlohmann::json& j, const models::FrameSource& source) {
   j["input_ahead"] = source.is_video() ? source.ahead() : 0;
   j["input_waits"] = source.ahead_waits();

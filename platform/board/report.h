@@ -28,5 +28,8 @@ std::string display_path_line(const models::DisplayPath& path, const models::Out
 // clock does not explain them (bank-port conflicts), output_fps is reported.
 double sustainable_fps(double frame_rate, double clock_mhz, double required_mhz, std::uint64_t underruns,
                        double output_fps);
+// The summary's "sustainable N fps" from --stats (sustainable_fps, dac_fps), saying why when it is
+// below the display's rate: that display is not held at this clock (its frames underrun).
+std::string sustainable_phrase(const nlohmann::json& j);
 
 }  // namespace lensvp::platform

@@ -59,7 +59,8 @@ int run_board(const platform::BoardInfo& info, const params::ParamSet& set, cons
   nlohmann::json j;
   j["platform"] = info.name;
   const int good = add_frame_stats(j, view.display->frames(), *view.store,
-                                   view.core_clock.cycles_in(sc_core::sc_time_stamp()), view.width, view.height, wall);
+                                   view.core_clock.cycles_in(sc_core::sc_time_stamp()), view.width, view.height, wall,
+                                   view.line_period * double(view.lines_per_frame));
   board->report(j);
   j["params"] = set.to_json();
   j["counters"] = platform::published_counters(board->module());

@@ -165,7 +165,8 @@ double simulate(const RunOptions& o, models::Probe<int>& on_frame_done) {
 }
 
 int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>& frames,
-                    const models::FrameStore& store, std::uint64_t elapsed_cycles, int width, int height, double wall_s) {
+                    const models::FrameStore& store, std::uint64_t elapsed_cycles, int width, int height, double wall_s,
+                    const sc_core::sc_time& frame_period) {
   const double sim_s = sc_core::sc_time_stamp().to_seconds();
   int good = 0, torn = 0;
   nlohmann::json sums = nlohmann::json::array(), sources = nlohmann::json::array();
@@ -175,7 +176,9 @@ int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>
   }
   j["sim_time_s"] = sim_s;
   j["output_frames"] = frames.size();
-  j["output_fps"] = good / sim_s;
+  // Over the frames' whole periods: simulated time ends at the last frame's last pixel, before
+  // its blanking (good / sim_s read 60.13 fps of a 60.00 display).
+  j["output_fps"] = frames.empty() ? 0.0 : good / (double(frames.size()) * frame_period.to_seconds());
   j["torn_frames"] = torn;
   nlohmann::json util = nlohmann::json::array(), bursts = nlohmann::json::array();
   std::uint64_t conflict_total = 0;

@@ -39,9 +39,10 @@ std::string interrupted_line();
 // Keys from the displayed frames and the frame store, as README lists them: output_frames,
 // output_fps, torn_frames, output_checksums, output_sources, bank_utilisation, bank_conflicts,
 // sim_time_s, sim_wall_s, sim_mpix_per_s, sim_frames_per_wall_s.  Returns the frames shown
-// without an underrun.
+// without an underrun.  output_fps: those frames per second of their frame periods.
 int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>& frames,
-                    const models::FrameStore& store, std::uint64_t elapsed_cycles, int width, int height, double wall_s);
+                    const models::FrameStore& store, std::uint64_t elapsed_cycles, int width, int height, double wall_s,
+                    const sc_core::sc_time& frame_period);
 
 
 // --max-warnings: prints at most that many of the models' warnings (SC_REPORT_WARNING; default

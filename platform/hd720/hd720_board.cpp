@@ -202,7 +202,7 @@ void Hd720::summary(std::ostream& os, const nlohmann::json& j) const {
   const auto& m = core->mesh();
   os << std::fixed << std::setprecision(2) << "  unit at " << cfg.clock_mhz << " MHz: " << dp.initiation_interval()
      << " clocks/pixel = " << dp.pixel_rate() / 1e6 << " Mpix/s for " << video.active_pixel_rate() / 1e6
-     << " Mpix/s active; sustainable " << j["sustainable_fps"].get<double>() << " fps, needs "
+     << " Mpix/s active; " << sustainable_phrase(j) << ", needs "
      << j["required_clock_mhz"].get<double>() << " MHz\n"
      << "  display path: " << display_path_line(path, fifo.get(), video.pixel_clock.mhz) << "\n"
      << "  latency " << unit.lead_lines() << " lines + " << dp.latency_clocks()

@@ -347,8 +347,8 @@ void Rc100::report(nlohmann::json& j) const {
 void Rc100::summary(std::ostream& os, const nlohmann::json& j) const {
   os << std::fixed << std::setprecision(2) << "  interpolator " << j["interp"].get<std::string>() << ": "
      << std::setprecision(3) << j["framestore_reads_per_pixel"].get<double>() << " frame-store reads/pixel, three-point "
-     << j["three_point_pixels"].get<std::uint64_t>() << "; sustainable " << std::setprecision(2)
-     << j["sustainable_fps"].get<double>() << " fps, needs " << j["required_clock_mhz"].get<double>()
+     << j["three_point_pixels"].get<std::uint64_t>() << "; " << sustainable_phrase(j) << ", needs "
+     << std::setprecision(2) << j["required_clock_mhz"].get<double>()
      << " MHz (runs at " << cfg.clock_mhz << ")\n"
      << "  display path: " << display_path_line(path, fifo.get(), vga.pixel_clock.mhz) << "\n";
   if (const models::DramBanks* d = frame_store.dram()) {

@@ -34,6 +34,19 @@ if(NOT n EQUAL 10)
   message(FATAL_ERROR "by default the first 10 warnings print, got ${n}: ${ERR}")
 endif()
 run(FALSE run --frames 1 --max-warnings -1)
+# Every frame underruns: the sustainable rate below the display's says why, and output_fps is
+# frames over their whole periods (never above the display's rate).
+run(TRUE run --interp four --frames 2 --max-warnings 0 --stats ${WORK}/four.json --force)
+expect_match("${OUT}" "output 0 frames without underrun \\(0.00 fps of 59.94\\)" "four: no good frame")
+expect_match("${OUT}" "sustainable 14.99 fps \\(a display that slow; the 59.94 fps one is not held at this clock"
+             "four: the sustainable rate says why it is below the display's")
+run(TRUE run --frames 3 --stats ${WORK}/good.json --force --quiet)
+file(READ ${WORK}/good.json good)
+string(JSON fps GET "${good}" output_fps)
+# (the display's 59.9404762 fps to the picosecond the line period is held in; by sim time: 60.13)
+if(NOT fps MATCHES "^59\\.94047")
+  message(FATAL_ERROR "3 good frames: output_fps ${fps}, not the display's 59.9404762")
+endif()
 
 # The built-in pattern's marker moves: displayed frames from 3 on (decoded video) differ.
 run(TRUE run --frames 9 --stats ${WORK}/m.json --quiet)
