@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <systemc>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli/commands.h"
@@ -75,7 +76,16 @@ void check_run_outputs(const RunOptions& o, const CLI::App& cmd, const params::P
   if (given("--series")) out.file("--series", o.inside.series);
   if (given("--frame-series")) out.file("--frame-series", o.inside.frame_series);
   if (given("--timeline")) out.file("--timeline", o.inside.timeline);
-  if (given("--vcd")) out.file("--vcd", trace::vcd_path(o.inside.vcd));  // (the file --vcd FILE writes)
+  if (given("--vcd")) {
+    // SystemC adds ".vcd": a device or FIFO named without it would get a new file beside it
+    // (--vcd /dev/full made /dev/full.vcd and exited 0).
+    const std::string& v = o.inside.vcd;
+    struct stat st;
+    if (trace::vcd_path(v) != v && ::stat(v.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
+      throw UsageError("--vcd '" + v + "': is a device or FIFO, and the VCD would go to a new file '" + v +
+                       ".vcd' beside it (SystemC adds .vcd): name a device by a path ending in .vcd (a link to it)");
+    out.file("--vcd", trace::vcd_path(v));  // (the file --vcd FILE writes)
+  }
   if (given("--itrace")) out.file("--itrace", o.inside.itrace);
   if (given("--coverage")) out.file("--coverage", o.inside.coverage);
   if (given("--out")) out.directory("--out", o.out, "frame_00000.png");

@@ -39,6 +39,13 @@ run(FALSE mesh --out /dev/full)
 expect_error("cannot write '/dev/full': no space left on device")
 run(FALSE correct @pattern /dev/full --k 0.2 --force)
 run(TRUE run --frames 1 --quiet --stats /dev/null)
+# --vcd adds .vcd: a device named without it is refused, not given a new file beside it.
+run(FALSE run --frames 1 --quiet --vcd /dev/full --trace-window 0:1)
+expect_error("--vcd '/dev/full': is a device or FIFO, and the VCD would go to a new file '/dev/full.vcd'")
+expect_one_line("run --vcd /dev/full")
+if(EXISTS /dev/full.vcd)
+  message(FATAL_ERROR "--vcd /dev/full made /dev/full.vcd")
+endif()
 
 # A full disk (a file-size limit: writes past it fail with EFBIG) on --out DIR: the run stops
 # at the first frame that cannot be written, says which, exits 2; no empty or partial PNG.
