@@ -279,6 +279,15 @@ foreach(part ${robustness_parts})
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_robustness_${part}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/robustness_${part}_test.cmake)
 endforeach()
+# Issue #28's whole case set (78 hostile inputs, files and signals, by finding: high, medium,
+# low), replayed against this build: tests/robustness/hostile_cases.py, which also runs against
+# any other build (--lensvp, --root) to count what held before.  Not sanitized: its children
+# run under an address-space limit that ASan's shadow memory cannot live in.
+if(NOT LENSVP_SANITIZE AND TARGET firmware_rv32)
+  add_test(NAME robustness.hostile_cases COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/robustness/hostile_cases.py
+           --lensvp $<TARGET_FILE:lensvp> --root ${PROJECT_SOURCE_DIR} --elf ${PROJECT_BINARY_DIR}/sw/lensvp_fw_rv32.elf)
+  set_tests_properties(robustness.hostile_cases PROPERTIES TIMEOUT 900)
+endif()
 # The study-file reader's fuzz findings, replayed (scripts/fuzz also fuzzes it anew).
 add_test(NAME fuzz.study_regressions COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_study.py --seconds 0
          ${CMAKE_SOURCE_DIR}/scripts/studies/papers.yaml ${CMAKE_SOURCE_DIR}/scripts/studies/clock_vs_k.yaml
