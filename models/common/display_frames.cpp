@@ -1,4 +1,5 @@
 #include "common/display_frames.h"
+#include "common/report_limit.h"
 
 #include <algorithm>
 #include <cstring>
@@ -40,10 +41,10 @@ void DisplayFrames::show_row(const ScanlineExt& ext, const std::uint8_t* data, c
       for (int k = 0; k < c; ++k) dst[x * c + k] = c == 3 ? (k == 1 ? 0 : 255) : 255;
   current_.underruns += late.count;
   underruns_ += late.count;
-  if (reports_++ < kMaxReports) {
+  if (reports_++ < max_reports_of_a_kind()) {
     std::ostringstream m;
     m << late.count << " underrun pixel(s) in frame " << ext.frame << " row " << y << " from x=" << late.first
-      << (reports_ == kMaxReports ? " (further underruns counted, not reported)" : "");
+      << (reports_ == max_reports_of_a_kind() ? " (further underruns counted, not reported)" : "");
     SC_REPORT_WARNING(id_.c_str(), m.str().c_str());
   }
 }

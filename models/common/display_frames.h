@@ -44,8 +44,6 @@ struct ShownLine {
 
 class DisplayFrames {
  public:
-  static constexpr int kMaxReports = 10;
-
   DisplayFrames(int width, int height, int channels, std::string report_id);
 
   // Row ext.row of frame ext.frame, `data` its width·channels bytes, `late` its late pixels.

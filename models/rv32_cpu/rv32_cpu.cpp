@@ -1,5 +1,6 @@
 #include "rv32_cpu/rv32_cpu.h"
 #include "common/hex.h"
+#include "common/report_limit.h"
 
 #include <nlohmann/json.hpp>
 
@@ -50,11 +51,11 @@ Rv32Cpu::Rv32Cpu(sc_core::sc_module_name name, const Params& p)
 void Rv32Cpu::start_of_simulation() { qk_.reset(); }
 
 void Rv32Cpu::end_of_simulation() {
-  if (traps_ > kReportedTraps) {
+  if (traps_ > std::uint64_t(max_reports_of_a_kind())) {
     std::ostringstream m;
-    m << name() << ": " << traps_ << " exceptions in all (the first " << kReportedTraps << " reported; the last "
-      << exception_name(last_trap_.cause) << " at pc " << hex32(last_trap_.pc) << ")";
-    SC_REPORT_WARNING(kMsgId, m.str().c_str());
+    m << name() << ": " << traps_ << " exceptions in all (the first " << max_reports_of_a_kind()
+      << " reported; the last " << exception_name(last_trap_.cause) << " at pc " << hex32(last_trap_.pc) << ")";
+    SC_REPORT_WARNING(kReportCountId, m.str().c_str());
   }
   if (gdb_) gdb_->exited(0);
 }
@@ -205,11 +206,11 @@ void Rv32Cpu::on_trap(std::uint32_t cause, std::uint64_t cycle) {
   }
   // The first few each say where; a storm after them is one counted line at the end (834,000
   // warnings made a run 40 times slower and drowned what mattered).
-  if (traps_ > kReportedTraps) return;
+  if (traps_ > std::uint64_t(max_reports_of_a_kind())) return;
   std::ostringstream m;
   m << name() << ": " << exception_name(cause) << " at pc " << hex32(mepc) << ", mtval " << hex32(mtval);
   if (!last_trap_.detail.empty()) m << " (" << last_trap_.detail << ")";
-  if (traps_ == kReportedTraps) m << " (further traps counted, not reported)";
+  if (traps_ == std::uint64_t(max_reports_of_a_kind())) m << " (further traps counted, not reported)";
   SC_REPORT_WARNING(kMsgId, m.str().c_str());
 }
 

@@ -176,7 +176,6 @@ class Rv32Cpu : public sc_core::sc_module, private rv32::Bus, private rv32::GdbT
   sc_core::sc_time raised_at_, latency_worst_, latency_sum_;
   std::uint64_t latency_n_ = 0;
   // Exceptions (not interrupts): how many, the last one's cause, pc and mtval.
-  static constexpr std::uint64_t kReportedTraps = 10;
   std::uint64_t traps_ = 0;
   Trap last_trap_;
   // Trap handlers entered and not yet returned from (true: an exception's), for stop_on_trap.

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "common/report_limit.h"
 #include "cli/version.h"
 #include "cli/inside_run.h"
 #include "cli/outputs.h"
@@ -30,9 +31,11 @@ sc_core::sc_report_handler_proc g_next_handler = nullptr;
 
 void limited_handler(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) {
   sc_core::sc_actions a = actions;
-  // (the firmware's verdict, lensvp/firmware, is shown whatever the limit: even with --quiet)
+  // (the firmware's verdict, lensvp/firmware, and a model's count of what it held back are shown
+  // whatever the limit: even with --quiet)
   if (rep.get_severity() == sc_core::SC_WARNING && (a & sc_core::SC_DISPLAY) &&
-      std::strcmp(rep.get_msg_type(), "lensvp/firmware") != 0) {
+      std::strcmp(rep.get_msg_type(), "lensvp/firmware") != 0 &&
+      std::strcmp(rep.get_msg_type(), models::kReportCountId) != 0) {
     if (g_shown < g_max_warnings) ++g_shown;
     else a &= ~sc_core::sc_actions(sc_core::SC_DISPLAY), ++g_held;
   }
@@ -42,6 +45,8 @@ void limited_handler(const sc_core::sc_report& rep, const sc_core::sc_actions& a
 
 void limit_warnings(const RunOptions& o) {
   g_max_warnings = o.max_warnings >= 0 ? o.max_warnings : (o.quiet ? 0 : 10);
+  // The models report as many of a kind as asked for (their own limit otherwise: 10).
+  if (o.max_warnings > 0) models::set_max_reports_of_a_kind(o.max_warnings);
   g_next_handler = sc_core::sc_report_handler::set_handler(limited_handler);
   if (!g_next_handler) g_next_handler = sc_core::sc_report_handler::default_handler;
   std::atexit([] {

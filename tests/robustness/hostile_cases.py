@@ -926,14 +926,18 @@ def _(t):
 
 @case("medium", "fw_trap_storm")
 def _(t):
-    """a trap storm (handler mret's back to an illegal instruction) printed 834k warnings -> < 50 lines"""
+    """a trap storm (handler mret's back to an illegal instruction) made 834k warnings -> the 20 asked for and a count"""
     words = [auipc(T0, 0), addi(T0, T0, 16), csrw(CSR_MTVEC, T0), ILLEGAL, MRET]  # mtvec = the mret at +16
     image = fw_image(t, "storm.elf", words)
-    p = t.spawn([t.lensvp, "run", "--firmware", image, "--frames", "2", "--max-warnings", "1000"])
+    p = t.spawn([t.lensvp, "run", "--firmware", image, "--frames", "2", "--max-warnings", "20"])
     r = p.wait(t.timeout)
     n = _count_lines(p.err_path) + _count_lines(p.out_path)
     check(not r.hung, f"hung, {n} lines printed so far")
     check(n < 50, f"{n} lines printed ({r.status()})")
+    # The model itself made no more than asked for: nothing (or little) held back by the CLI.
+    with open(p.err_path, errors="replace") as f:
+        held = re.search(r"(\d+) more warning\(s\) not shown", f.read())
+    check(not held or int(held.group(1)) < 50, f"the model made {held.group(1) if held else 0} warnings more than shown")
 
 
 # Study values and names.
