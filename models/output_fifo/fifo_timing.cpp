@@ -43,13 +43,14 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
   double hold = 0;  // M: the producer's accumulated stall on this line
   std::int64_t rd = std::max(read_, p - depth_);
   int fill = max_fill_;
+  int line_min = depth_, line_max = 0;  // (track_line_fill_)
   int x = 0;
   int scalar_until = 0;  // after a pixel held up, the next few one by one (held ones come in runs)
   while (x < n) {
     // Where no pixel is held up, nothing waits on another pixel within `depth` of it and the
     // occupancy is known (the FIFO has been full once): a run of pixels at once, the same
     // arithmetic per pixel as below, up to the end of the ring's slots.
-    if (x >= scalar_until && fill >= depth_ && p - depth_ >= first_) {
+    if (x >= scalar_until && fill >= depth_ && p - depth_ >= first_ && !track_line_fill_) {
       const std::int64_t q = (p - depth_) & mask, w = p & mask, ring = mask + 1;
       const int m = int(std::min<std::int64_t>({n - x, depth_, ring - q, ring - w}));
       const int done = pixel_times::time_unheld(read_at + q, exit_ps + x, m, write_sync_ps_, hold, sync_read,
@@ -73,15 +74,19 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
     read_at[p & mask] = shown > ready ? shown : ready;
     // Occupancy when p goes in: written and not yet read (once it has been full, the most it
     // held is known: the depth).
-    if (fill < depth_) {
+    if (fill < depth_ || track_line_fill_) {
       while (rd < p && read_at[rd & mask] <= write) ++rd;
-      fill = std::max(fill, int(p + 1 - rd));
+      const int held = int(p - rd);  // before p goes in
+      fill = std::max(fill, held + 1);
+      line_min = std::min(line_min, held);
+      line_max = std::max(line_max, held + 1);
     }
     ++x;
     ++p;
   }
   read_ = rd;
   max_fill_ = fill;
+  if (track_line_fill_) line_fill_min_ = n > 0 ? line_min : 0, line_fill_max_ = line_max;
   if (n > 0) last_p_ = p - 1, last_write_ = ready_ps[n - 1] - sync_read;
   backpressure_ps_ += hold;
   return hold;

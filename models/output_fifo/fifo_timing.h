@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace lensvp::models {
@@ -60,6 +61,12 @@ class FifoTiming {
   int fill_after_last_line() const;
   // Producer time lost to a full FIFO, ps, over all frames.
   double backpressure_ps() const { return backpressure_ps_; }
+  // Run traces: the occupancy at every write of a line, so that line_fill_range() has the fewest
+  // pixels held just before one of the last line's pixels went in and the most just after (off:
+  // the occupancy is followed only until the FIFO has been full once, and runs of pixels go at
+  // once; the timing is the same either way).
+  void track_line_fill(bool on) { track_line_fill_ = on; }
+  std::pair<int, int> line_fill_range() const { return {line_fill_min_, line_fill_max_}; }
 
  private:
   int depth_;
@@ -72,6 +79,8 @@ class FifoTiming {
   double last_write_ = 0;
   int max_fill_ = 0;
   double backpressure_ps_ = 0;
+  bool track_line_fill_ = false;
+  int line_fill_min_ = 0, line_fill_max_ = 0;
 };
 
 // A frame replayed through a FIFO at one clock, counting the pixels not ready in time: what

@@ -54,6 +54,10 @@ class OutputFifo : public sc_core::sc_module, public Published {
   int max_fill() const { return timing_.max_fill(); }
   // Pixels held when the last line's last pixel went in (run traces).
   int line_fill() const { return timing_.fill_after_last_line(); }
+  // Run traces (--series): the fewest and most pixels held while the last line went in, once
+  // track_line_fill() is on (FifoTiming::track_line_fill).
+  void track_line_fill() { timing_.track_line_fill(true); }
+  std::pair<int, int> line_fill_range() const { return timing_.line_fill_range(); }
   // Producer time lost to a full FIFO over the run, in whole write-clock cycles: a line's hold,
   // continuous in the timing, stalls the producer's pipeline for the clock edges it covers
   // (rounded up per line).

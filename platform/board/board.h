@@ -25,6 +25,7 @@
 namespace lensvp::models {
 class FrameStore;
 class DisplayFrames;
+class OutputFifo;
 struct DisplayedFrame;
 }  // namespace lensvp::models
 
@@ -103,6 +104,7 @@ struct BoardView {
   std::function<std::uint64_t()> three_point;  // when the unit has them (rc100)
   std::function<int()> buffer_rows;            // when the unit has a line buffer (hd720)
   std::function<int()> fifo_fill;              // with an output FIFO
+  models::OutputFifo* output_fifo = nullptr;   // the same (the run traces' per-line fill range)
   std::function<std::uint64_t()> dropped;      // input frames dropped
   std::function<std::int64_t()> irq_status;    // the interrupt status register, if any
   std::function<bool()> irq_pending;           // status & mask != 0

@@ -9,6 +9,7 @@
 #include "cli/checked_options.h"
 #include "cli/commands.h"
 #include "board/board.h"
+#include "output_fifo/output_fifo.h"
 #include "common/display_frames.h"
 #include "frame_store/frame_store.h"
 
@@ -75,6 +76,7 @@ struct InsideRun::Line {
   std::function<std::uint64_t()> three_point;  // cumulative three-point pixels, when the unit counts them
   std::function<std::uint64_t()> reads, pixels;  // reads for displayed pixels / displayed pixels, cumulative
   std::function<int()> fifo_fill, buffer_rows;   // when the board has them
+  models::OutputFifo* output_fifo = nullptr;     // with fifo_fill, when --series is written
   std::function<int()> dropped;
   std::function<sc_core::sc_time(int)> frame_start;
   models::FrameStore::BankStats prev[2]{};
@@ -138,7 +140,8 @@ std::vector<std::string> line_columns(bool rc100, bool fifo) {
     for (const char* k : {"reads", "writes", "bursts", "conflict_cycles"})
       c.push_back("bank" + std::to_string(b) + "_" + k);
   c.push_back(rc100 ? "three_point_pixels" : "line_buffer_rows");
-  if (fifo) c.push_back("fifo_fill");
+  if (fifo)
+    for (const char* k : {"fifo_fill", "fifo_fill_min", "fifo_fill_max"}) c.push_back(k);
   return c;
 }
 std::vector<std::string> frame_columns(bool rc100) {
@@ -167,8 +170,10 @@ void InsideRun::attach(const platform::BoardView& b) {
   v.dropped = b.dropped;
   v.frame_start = b.frame_start;
   const bool unit_counts_three_point = bool(b.three_point);
-  if (!o_.series.empty())
+  if (!o_.series.empty()) {
     lines_ = std::make_unique<trace::CsvTable>(o_.series, line_columns(unit_counts_three_point, bool(b.fifo_fill)));
+    if (b.output_fifo) b.output_fifo->track_line_fill(), v.output_fifo = b.output_fifo;
+  }
   if (!o_.frame_series.empty())
     frames_ = std::make_unique<trace::CsvTable>(o_.frame_series, frame_columns(unit_counts_three_point));
   if (o_.quality) {
@@ -368,7 +373,10 @@ void InsideRun::hook(models::FrameStore& store, models::DisplayFrames& display) 
         t.cell(std::int64_t(b.conflict_cycles - a.conflict_cycles));
       }
       t.cell(std::int64_t(v.three_point ? std::int64_t(line_tp) : std::int64_t(v.buffer_rows())));
-      if (v.fifo_fill) t.cell(std::int64_t(v.fifo_fill()));
+      if (v.fifo_fill) {
+        const auto [least, most] = v.output_fifo->line_fill_range();
+        t.cell(std::int64_t(v.fifo_fill())).cell(std::int64_t(least)).cell(std::int64_t(most));
+      }
       t.end_row();
     }
     v.prev[0] = now[0], v.prev[1] = now[1];

@@ -118,7 +118,7 @@ BoardView Hd720::view() {
   // Frame-store read cycles (the line-buffer fills) for the pixels shown.
   v.reads = [this] { return frame_store.bank_stats(0).read_cycles + frame_store.bank_stats(1).read_cycles; };
   v.pixels = [this] { return unit.rows_out() * std::uint64_t(kWidth); };
-  if (fifo) v.fifo_fill = [this] { return fifo->line_fill(); };
+  if (fifo) v.fifo_fill = [this] { return fifo->line_fill(); }, v.output_fifo = fifo.get();
   v.buffer_rows = [this] { return unit.line_buffer_rows(); };
   v.dropped = [this] { return source.frames_dropped(); };
   v.source_track = "720p source (frame-store write port)";

@@ -210,7 +210,7 @@ BoardView Rc100::view() {
   v.three_point = [this] { return interp.counters().three_point_pixels; };
   v.reads = [this] { return interp.counters().framestore_reads; };
   v.pixels = [this] { return interp.counters().output_pixels; };
-  if (fifo) v.fifo_fill = [this] { return fifo->line_fill(); };
+  if (fifo) v.fifo_fill = [this] { return fifo->line_fill(); }, v.output_fifo = fifo.get();
   v.dropped = [this] { return decoder.frames_dropped(); };
   v.irq_status = [this] { return std::int64_t(regs.peek(LENSVP_REG_IRQ_STATUS)); };
   v.irq_pending = [this] { return regs.irq_pending(); };

@@ -183,6 +183,13 @@ def test_hd720():
     check(all(0 < int(r["line_buffer_rows"]) <= 31 and 0 <= int(r["fifo_fill"]) <= 512 for r in lines),
           "line-buffer rows and FIFO fill in range")
     check(max(int(r["fifo_fill"]) for r in lines) > 0, "the FIFO fills")
+    # The line's range, not a sample at its last pixel: the most held over the lines is the
+    # FIFO's max_fill (the sample alone never reached it: 193 of 512), and the sample lies within.
+    check(all(int(r["fifo_fill_min"]) <= int(r["fifo_fill"]) <= int(r["fifo_fill_max"]) for r in lines),
+          "fifo_fill within [fifo_fill_min, fifo_fill_max]")
+    check(max(int(r["fifo_fill_max"]) for r in lines) == s["output_fifo"]["max_fill"] == 512,
+          f"fifo_fill_max reaches max_fill: {max(int(r['fifo_fill_max']) for r in lines)}")
+    check(max(int(r["fifo_fill"]) for r in lines) < 512, "the sample at the last pixel alone misses it")
     check(all(float(r["slack_clocks"]) >= 0 for r in lines) and s["underruns"] == 0, "720p50 at 105 MHz on time")
     check(s["quality"]["frames_measured"] >= 1 and s["quality"]["psnr_db_worst"] > 20, "hd720 quality")
     ev = json.load(open(d + "/t.json"))["traceEvents"]

@@ -67,6 +67,27 @@ TEST(FifoTiming, AFullFifoHoldsTheProducerUntilASlotIsRead) {
   for (int x = 0; x < 8; ++x) EXPECT_LE(l.ready[std::size_t(x)], 1000 + 100 * x) << "on time, " << x;
 }
 
+TEST(FifoTiming, TheLineFillRangeIsTheFewestBeforeAWriteAndTheMostAfterOneAndChangesNoTiming) {
+  // As above (depth 4, an infinitely fast producer): row 0 goes into an empty FIFO (0 held
+  // before its first pixel) and fills it (4); later rows find it part full.
+  FifoTiming tracked(4, 50, small_raster()), plain(4, 50, small_raster());
+  tracked.track_line_fill(true);
+  tracked.begin_frame(), plain.begin_frame();
+  const Line a = push(tracked, 0, 0, 0), b = push(plain, 0, 0, 0);
+  EXPECT_EQ(tracked.line_fill_range(), std::make_pair(0, 4));
+  EXPECT_EQ(a.ready, b.ready);
+  for (int row = 1; row < 4; ++row) {
+    const Line c = push(tracked, row, 10000.0 * row - 3000, 50), d = push(plain, row, 10000.0 * row - 3000, 50);
+    EXPECT_EQ(c.ready, d.ready) << "the same timing with the fill tracked, row " << row;
+    EXPECT_EQ(c.hold, d.hold) << row;
+    const auto [least, most] = tracked.line_fill_range();
+    EXPECT_LE(least, tracked.fill_after_last_line()) << row;
+    EXPECT_LE(tracked.fill_after_last_line(), most) << row;
+    EXPECT_LE(most, 4) << row;
+  }
+  EXPECT_EQ(plain.line_fill_range(), std::make_pair(0, 0)) << "untracked: not followed";
+}
+
 TEST(FifoTiming, TooShallowForTheSynchronisersRoundTripIsLate) {
   // Depth 2 and a 300 ps round trip through both synchronisers at 100 ps a pixel: late.
   FifoTiming f(2, 50, small_raster());
