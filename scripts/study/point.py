@@ -40,6 +40,10 @@ def run_lensvp(lensvp, platform, options, stats_path):
     memory = platform == study_mod.MEMORY
     args = [lensvp] + study_mod.run_args(platform, options)
     args += ["--json"] if memory else ["--quiet", "--force", "--stats", stats_path]
+    if options.get("series") is True:  # beside the stats: series.csv (a search's probes: series_<clock>.csv)
+        base = os.path.basename(stats_path)
+        name = study_mod.SERIES_FILE if base == "stats.json" else "series_" + base[len("clock_"):-len(".json")] + ".csv"
+        args += ["--series", os.path.join(os.path.dirname(stats_path), name)]
     if os.path.exists(stats_path):
         os.remove(stats_path)
     proc = subprocess.run(args, stdout=subprocess.PIPE if memory else subprocess.DEVNULL, stderr=subprocess.PIPE,
@@ -160,13 +164,16 @@ def run_point(params_path, point_path, lensvp):
     d = os.path.dirname(point_path)
     stats_path = os.path.join(d, "stats.json")
     err_path = os.path.join(d, "error.txt")
-    for stale in (err_path, stats_path):
+    for stale in (err_path, stats_path, os.path.join(d, study_mod.SERIES_FILE)):
         if os.path.exists(stale):
             os.remove(stale)
     try:
         if point.get("search"):
             best, result = search_clock(lensvp, point, os.path.join(d, "search"))
             os.replace(best["path"], stats_path)
+            best_series = best["path"].replace("clock_", "series_")[:-len(".json")] + ".csv"
+            if os.path.exists(best_series):
+                os.replace(best_series, os.path.join(d, study_mod.SERIES_FILE))
             args, extra = best["args"], {"search": result}
         else:
             rc, stats, err, args = run_lensvp(lensvp, point["platform"], point["options"], stats_path)

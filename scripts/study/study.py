@@ -16,6 +16,8 @@ import subprocess
 
 import yaml
 
+import plots as plots_mod
+
 
 class StudyError(Exception):
     pass
@@ -26,14 +28,18 @@ class StudyError(Exception):
 # by the `lensvp run` option that is its alias, underscores for dashes (`interp`, `clock_mhz`).
 # Besides the parameters, a few run options that are no parameter of the board:
 # --out/--stats/--force/--quiet belong to the sweep; --trace-bus writes a file of its own.
-RUN_OPTIONS = ["config", "board", "max_warnings", "quality", "firmware"]
-FLAGS = {"firmware", "quality"}  # options without a value: true gives the flag, false leaves it out
+RUN_OPTIONS = ["config", "board", "max_warnings", "quality", "firmware", "series"]
+FLAGS = {"firmware", "quality", "series"}  # options without a value: true gives the flag, false leaves it out
+# series: true records the point's line series (`--series` into the point's own series.csv), for
+# the report's views inside a run (slack, FIFO occupancy, frame-store bandwidth over the frame).
+SERIES_FILE = "series.csv"
 # firmware also takes a value (--firmware host | FILE.elf): a string is passed as that value.
 FLAG_VALUES = {"firmware"}
 # At most this many points a study (each is a directory and a process); `lensvp sweep
 # --max-points N` allows more.  Counted before anything is written.
 MAX_POINTS = 10000
 PART_KEYS = {"name", "platform", "options", "axes", "search", "description"}
+REPORT_KEYS = ("plots", "pareto")  # the study's views (scripts/study/plots.py checks them)
 SEARCHABLE = {"clock_mhz"}
 # `platform: memory` studies the external DRAM alone: each point is one `lensvp memory` run
 # (its figures as JSON), its names that command's options and the DRAM's parameters
@@ -94,6 +100,8 @@ def run_args(platform, options):
     args = ["memory"] if platform == MEMORY else ["run", "--platform", platform]
     for name in sorted(options):
         value = options[name]
+        if name == "series":
+            continue  # the point names its own file (point.run_lensvp)
         if name in FLAGS:
             if value is True:
                 args.append(option_flag(name))
@@ -341,6 +349,8 @@ def _load(path, lensvp):
     stem = os.path.splitext(os.path.basename(path))[0]
     name = str(raw.get("name", stem))
     check_name(name, f"{path}: name")
+    # What the report draws (plots:, pareto:) belongs to the whole study, parts or not.
+    views = {k: raw.pop(k) for k in REPORT_KEYS if k in raw}
     if "parts" in raw:
         extra = set(raw) - {"name", "description", "parts"}
         if extra:
@@ -357,8 +367,10 @@ def _load(path, lensvp):
     base = os.path.dirname(os.path.abspath(path))
     for part in parts:
         _resolve_files(part, base, lensvp)
-    return {"name": name, "path": os.path.abspath(path), "description": str(raw.get("description", "")),
-            "parts": parts}
+    study = {"name": name, "path": os.path.abspath(path), "description": str(raw.get("description", "")),
+             "parts": parts}
+    study.update(plots_mod.parse_views(views, parts, path, lensvp))
+    return study
 
 
 def _resolve_files(part, base, lensvp):

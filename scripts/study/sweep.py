@@ -119,7 +119,8 @@ def main(argv):
     with open(a.study) as f:
         source = f.read()
     write_if_changed(marker, json.dumps({"name": st["name"], "study_file": st["path"], "description": st["description"],
-                                          "parts": st["parts"], "lensvp": lensvp, "source": source}, indent=2) + "\n")
+                                          "parts": st["parts"], "plots": st["plots"], "pareto": st["pareto"],
+                                          "lensvp": lensvp, "source": source}, indent=2) + "\n")
     plan = {"points": [p["id"] for p in points], "axes": study_mod.axis_names(st)}
     write_if_changed(os.path.join(out, "plan.json"), json.dumps(plan, indent=2) + "\n")
 
