@@ -17,6 +17,14 @@ FifoTiming::FifoTiming(int depth, double write_clock_ps, DisplayRaster raster)
   read_at_.assign(ring, 0.0);
 }
 
+void FifoTiming::drain_fill_log() {
+  if (!fill_log_ || last_p_ < 0) return;
+  const std::int64_t mask = std::int64_t(read_at_.size()) - 1;
+  for (std::int64_t rd = std::max(read_, first_); rd <= last_p_; ++rd)
+    fill_log_->push_back({read_at_[std::size_t(rd & mask)], int(last_p_ - rd)});
+  read_ = last_p_ + 1;
+}
+
 void FifoTiming::begin_frame() {
   first_ = -1;
   read_ = 0;
@@ -46,11 +54,12 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
   int line_min = depth_, line_max = 0;  // (track_line_fill_)
   int x = 0;
   int scalar_until = 0;  // after a pixel held up, the next few one by one (held ones come in runs)
+  const bool tracking = track_line_fill_ || fill_log_;
   while (x < n) {
     // Where no pixel is held up, nothing waits on another pixel within `depth` of it and the
     // occupancy is known (the FIFO has been full once): a run of pixels at once, the same
     // arithmetic per pixel as below, up to the end of the ring's slots.
-    if (x >= scalar_until && fill >= depth_ && p - depth_ >= first_ && !track_line_fill_) {
+    if (x >= scalar_until && fill >= depth_ && p - depth_ >= first_ && !tracking) {
       const std::int64_t q = (p - depth_) & mask, w = p & mask, ring = mask + 1;
       const int m = int(std::min<std::int64_t>({n - x, depth_, ring - q, ring - w}));
       const int done = pixel_times::time_unheld(read_at + q, exit_ps + x, m, write_sync_ps_, hold, sync_read,
@@ -74,12 +83,16 @@ double FifoTiming::push_line(int row, const double* exit_ps, int n, double* read
     read_at[p & mask] = shown > ready ? shown : ready;
     // Occupancy when p goes in: written and not yet read (once it has been full, the most it
     // held is known: the depth).
-    if (fill < depth_ || track_line_fill_) {
-      while (rd < p && read_at[rd & mask] <= write) ++rd;
+    if (fill < depth_ || tracking) {
+      while (rd < p && read_at[rd & mask] <= write) {
+        ++rd;
+        if (fill_log_) fill_log_->push_back({read_at[(rd - 1) & mask], int(p - rd)});
+      }
       const int held = int(p - rd);  // before p goes in
       fill = std::max(fill, held + 1);
       line_min = std::min(line_min, held);
       line_max = std::max(line_max, held + 1);
+      if (fill_log_) fill_log_->push_back({write, held + 1});
     }
     ++x;
     ++p;

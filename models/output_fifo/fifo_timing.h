@@ -67,6 +67,16 @@ class FifoTiming {
   // once; the timing is the same either way).
   void track_line_fill(bool on) { track_line_fill_ = on; }
   std::pair<int, int> line_fill_range() const { return {line_fill_min_, line_fill_max_}; }
+  // Run traces (--vcd): every change of the occupancy (a write in, a read or drop out), in time
+  // order, appended to *log (nullptr: off; on, runs of pixels go one by one as for
+  // track_line_fill).  A read is logged when a later write comes, or by drain_fill_log().
+  struct FillChange {
+    double at_ps;  // from the frame's vsync
+    int fill;      // pixels held from then on
+  };
+  void log_fill(std::vector<FillChange>* log) { fill_log_ = log; }
+  // The reads of every pixel still held (the frame is over: each is read or dropped by vsync).
+  void drain_fill_log();
 
  private:
   int depth_;
@@ -80,6 +90,7 @@ class FifoTiming {
   int max_fill_ = 0;
   double backpressure_ps_ = 0;
   bool track_line_fill_ = false;
+  std::vector<FillChange>* fill_log_ = nullptr;
   int line_fill_min_ = 0, line_fill_max_ = 0;
 };
 

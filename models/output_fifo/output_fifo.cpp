@@ -14,7 +14,7 @@ OutputFifo::OutputFifo(sc_core::sc_module_name name, int depth, int channels, Cl
                        DisplayRaster raster, sc_core::sc_time frame_period, const BramDevice& device)
     : sc_module(name), in("in"), out("out"), channels_(channels), write_ps_(to_ps(write_clock.period())),
       frame_period_(frame_period), timing_(depth, write_ps_, raster),
-      footprint_(blocks_for(device, depth, 8 * channels)) {
+      footprint_(dual_port_footprint(device, depth, 8 * channels)) {
   in.register_b_transport(this, &OutputFifo::b_transport);
   exit_.resize(std::size_t(raster.width));
   ready_.resize(std::size_t(raster.width));
@@ -31,6 +31,7 @@ void OutputFifo::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& del
     return;
   }
   if (ext->frame != frame_) {  // vsync: the FIFO starts the frame empty
+    if (logging_fill_) timing_.drain_fill_log(), keep_fill_log();
     frame_ = ext->frame;
     timing_.begin_frame();
   }
@@ -41,6 +42,7 @@ void OutputFifo::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& del
   pixel_times::line_times(first, step, ext->ready_ps, w, exit_.data());  // first + (ready_ps[x] or step·x)
   const double hold = timing_.push_line(ext->row, exit_.data(), w, ready_.data());
   if (hold > 0) backpressure_cycles_ += std::uint64_t(std::ceil(hold / write_ps_ - 1e-9));
+  if (logging_fill_) keep_fill_log();
 
   // Downstream: the same pixels, with when the display can have each.
   const double ready0 = ready_[0];
@@ -54,6 +56,23 @@ void OutputFifo::b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& del
   gp.clear_extension(&down);
   gp.set_extension(ext);
   ext->backpressure = from_ps(hold);
+}
+
+void OutputFifo::log_fill_changes() {
+  logging_fill_ = true;
+  timing_.log_fill(&frame_log_);
+}
+
+void OutputFifo::keep_fill_log() {
+  const sc_core::sc_time vsync = frame_period_ * double(frame_ < 0 ? 0 : frame_);
+  for (const FifoTiming::FillChange& c : frame_log_) fill_changes_.push_back({vsync + from_ps(c.at_ps), c.fill});
+  frame_log_.clear();
+}
+
+std::vector<OutputFifo::FillChange> OutputFifo::take_fill_changes() {
+  std::vector<FillChange> out;
+  out.swap(fill_changes_);
+  return out;
 }
 
 void OutputFifo::declare_params(params::ParamTree& t, const std::string& prefix, int default_depth) {

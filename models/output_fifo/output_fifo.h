@@ -58,6 +58,14 @@ class OutputFifo : public sc_core::sc_module, public Published {
   // track_line_fill() is on (FifoTiming::track_line_fill).
   void track_line_fill() { timing_.track_line_fill(true); }
   std::pair<int, int> line_fill_range() const { return timing_.line_fill_range(); }
+  // Run traces (--vcd): every change of the occupancy from now on (FifoTiming::log_fill), at
+  // simulated time; take_fill_changes() hands over those logged so far and forgets them.
+  struct FillChange {
+    sc_core::sc_time at;
+    int fill;
+  };
+  void log_fill_changes();
+  std::vector<FillChange> take_fill_changes();
   // Producer time lost to a full FIFO over the run, in whole write-clock cycles: a line's hold,
   // continuous in the timing, stalls the producer's pipeline for the clock edges it covers
   // (rounded up per line).
@@ -78,6 +86,10 @@ class OutputFifo : public sc_core::sc_module, public Published {
   int frame_ = -1;
   std::uint64_t backpressure_cycles_ = 0;
   std::vector<double> exit_, ready_;
+  bool logging_fill_ = false;
+  std::vector<FifoTiming::FillChange> frame_log_;  // this frame's, from its vsync
+  std::vector<FillChange> fill_changes_;
+  void keep_fill_log();
 };
 
 }  // namespace lensvp::models

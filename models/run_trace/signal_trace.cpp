@@ -1,5 +1,6 @@
 #include "run_trace/signal_trace.h"
 
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 
@@ -42,6 +43,15 @@ SignalTrace::SignalTrace(sc_core::sc_module_name name, const std::string& path, 
   SC_METHOD(apply);
   sensitive << wake_;
   dont_initialize();
+  if (std::isfinite(window_.t1_us)) SC_THREAD(close_at_window_end);
+}
+
+void SignalTrace::close_at_window_end() {
+  wait(sc_core::sc_time(window_.t1_us, sc_core::SC_US));
+  end_step();
+  // SystemC writes the time stamp of the close: the window's end.
+  sc_core::sc_close_vcd_trace_file(file_);
+  file_ = nullptr;
 }
 
 SignalTrace::~SignalTrace() {
@@ -49,10 +59,33 @@ SignalTrace::~SignalTrace() {
 }
 
 void SignalTrace::commit() {
-  sc_core::sc_close_vcd_trace_file(file_);
-  file_ = nullptr;
+  if (file_) {
+    end_step();
+    sc_core::sc_close_vcd_trace_file(file_);
+    file_ = nullptr;
+  }
   output_.commit();
 }
+
+std::int64_t SignalTrace::value(int id) const {
+  const int s = slot_[std::size_t(id)];
+  return s >= 0 ? std::int64_t(*values_[std::size_t(s)]) : std::int64_t(*wires_[std::size_t(-1 - s)]);
+}
+
+std::uint64_t SignalTrace::step_changes() const {
+  if (step_ == sc_core::SC_ZERO_TIME) return 0;  // time 0: the initial values ($dumpvars)
+  std::uint64_t n = 0;
+  for (int id : touched_) n += value(id) != written_[std::size_t(id)];
+  return n;
+}
+
+void SignalTrace::end_step() {
+  changes_ += step_changes();
+  for (int id : touched_) written_[std::size_t(id)] = value(id), is_touched_[std::size_t(id)] = false;
+  touched_.clear();
+}
+
+std::uint64_t SignalTrace::changes() const { return changes_ + step_changes(); }
 
 int SignalTrace::add(const std::string& name, int bits, std::int64_t initial) {
   const int id = int(slot_.size());
@@ -65,6 +98,8 @@ int SignalTrace::add(const std::string& name, int bits, std::int64_t initial) {
     sc_core::sc_trace(file_, *values_.back(), name, bits);
     slot_.push_back(int(values_.size() - 1));
   }
+  written_.push_back(bits == 1 ? std::int64_t(initial != 0) : initial);
+  is_touched_.push_back(false);
   return id;
 }
 
@@ -100,13 +135,15 @@ void SignalTrace::post(int id, sc_core::sc_time at, std::int64_t v) {
 
 void SignalTrace::apply() {
   const sc_core::sc_time now = sc_core::sc_time_stamp();
+  if (!file_) return;  // closed at the window's end
+  if (now != step_) end_step(), step_ = now;  // SystemC wrote the last step's values when time moved on
   while (!queue_.empty() && queue_.top().at <= now) {
     const Change c = queue_.top();
     queue_.pop();
     const int s = slot_[std::size_t(c.id)];
     if (s >= 0) *values_[std::size_t(s)] = c.v;
     else *wires_[std::size_t(-1 - s)] = c.v != 0;
-    ++changes_;
+    if (!is_touched_[std::size_t(c.id)]) is_touched_[std::size_t(c.id)] = true, touched_.push_back(c.id);
   }
   if (!queue_.empty()) wake_.notify(queue_.top().at - now);
 }

@@ -50,7 +50,9 @@ class SignalTrace : public sc_core::sc_module {
   void post_rises(const sc_core::sc_signal_in_if<bool>& s, int id);
   // Value `v` of trace `id` from simulated time `at` on (at least the kernel's now).
   void post(int id, sc_core::sc_time at, std::int64_t v);
-  std::uint64_t changes() const { return changes_; }
+  // Value changes in the file: as SystemC writes them, one a traced value a time step where it
+  // ends different from the step before (those at time 0 are the file's initial values).
+  std::uint64_t changes() const;
 
  private:
   struct Change {
@@ -61,6 +63,11 @@ class SignalTrace : public sc_core::sc_module {
     bool operator>(const Change& o) const { return at != o.at ? at > o.at : seq > o.seq; }
   };
   void apply();
+  // The window's end: the file ends there (SystemC's last time stamp), every value as it was.
+  void close_at_window_end();
+  std::int64_t value(int id) const;
+  std::uint64_t step_changes() const;  // of the time step in progress
+  void end_step();
 
   fileio::ForeignOutput output_;
   sc_core::sc_trace_file* file_;
@@ -70,6 +77,10 @@ class SignalTrace : public sc_core::sc_module {
   std::vector<std::unique_ptr<sc_dt::int64>> values_;
   std::priority_queue<Change, std::vector<Change>, std::greater<Change>> queue_;
   std::uint64_t seq_ = 0, changes_ = 0, max_changes_;
+  std::vector<std::int64_t> written_;  // id -> the value the file holds
+  std::vector<int> touched_;           // ids set in the time step `step_`
+  std::vector<bool> is_touched_;
+  sc_core::sc_time step_;
   bool truncated_ = false;
   sc_core::sc_event wake_;
 };

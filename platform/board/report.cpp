@@ -24,6 +24,11 @@ nlohmann::json output_fifo_json(const models::DisplayPath& path, const models::O
   return j;
 }
 
+std::string fifo_blocks_phrase(const models::OutputFifo& fifo) {
+  const models::BramFootprint& f = fifo.footprint();
+  return f.lut_ram_slices > 0 ? "0 (distributed RAM)" : std::to_string(f.blocks);
+}
+
 std::string display_path_line(const models::DisplayPath& path, const models::OutputFifo* fifo, double pixel_mhz) {
   std::ostringstream m;
   m << std::fixed << std::setprecision(3);
@@ -31,8 +36,11 @@ std::string display_path_line(const models::DisplayPath& path, const models::Out
     m << "lock-step, no buffer: " << path.clocks_per_pixel << " core clock" << (path.clocks_per_pixel > 1 ? "s" : "")
       << " a pixel, pixel clock " << pixel_mhz << " MHz";
   } else {
-    m << "output FIFO " << path.fifo_depth << " pixels (most held " << fifo->max_fill() << ", " << fifo->bram_blocks()
-      << " block RAM" << (fifo->bram_blocks() == 1 ? "" : "s") << "), pixel clock " << pixel_mhz << " MHz";
+    const int slices = fifo->footprint().lut_ram_slices;
+    m << "output FIFO " << path.fifo_depth << " pixels (most held " << fifo->max_fill() << ", ";
+    if (slices > 0) m << "distributed RAM, " << slices << " slices";
+    else m << fifo->bram_blocks() << " block RAM" << (fifo->bram_blocks() == 1 ? "" : "s");
+    m << "), pixel clock " << pixel_mhz << " MHz";
   }
   return m.str();
 }

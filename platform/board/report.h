@@ -22,6 +22,10 @@ nlohmann::json output_fifo_json(const models::DisplayPath& path, const models::O
 // The summary's line about the display path: lock-step N clocks a pixel, or the FIFO.
 std::string display_path_line(const models::DisplayPath& path, const models::OutputFifo* fifo, double pixel_mhz);
 
+// The summary's block RAMs of the output FIFO: "2", or "0 (distributed RAM)" (its slices are on
+// the display path's line).
+std::string fifo_blocks_phrase(const models::OutputFifo& fifo);
+
 // The frame rate the display path sustains on its raster at this clock: frame_rate ×
 // clock / required clock, at most frame_rate (below it whenever the clock is short of the
 // required one); a run with underruns never reports the full frame_rate: if the required

@@ -12,12 +12,18 @@
 namespace lensvp::platform {
 
 inline nlohmann::json memory_json(int count, int words, int width_bits, const models::BramFootprint& each) {
-  return {{"count", count},
-          {"words", words},
-          {"width_bits", width_bits},
-          {"aspect", std::to_string(each.aspect.depth) + "x" + std::to_string(each.aspect.width)},
-          {"blocks_each", each.blocks},
-          {"blocks", count * each.blocks}};
+  nlohmann::json j = {{"count", count},
+                      {"words", words},
+                      {"width_bits", width_bits},
+                      {"aspect", std::to_string(each.aspect.depth) + "x" + std::to_string(each.aspect.width)},
+                      {"blocks_each", each.blocks},
+                      {"blocks", count * each.blocks}};
+  if (each.lut_ram_slices > 0) {  // distributed RAM (models::dual_port_footprint)
+    j["kind"] = "distributed";
+    j["primitive"] = "RAM" + std::to_string(each.aspect.depth) + "X1D";
+    j["lut_ram_slices"] = count * each.lut_ram_slices;
+  }
+  return j;
 }
 
 // {"line_buffer": {...}, "mesh": {...}, "fir_bank": {...}}: flattens as bram_memories.mesh.blocks.

@@ -133,6 +133,7 @@ Runner add_run_command(CLI::App& app, int argc, char** argv) {
   cmd->add_flag("--force", o->force,
                 "overwrite existing --stats / --out / --diagram / --series / --frame-series / --timeline / --vcd files");
   cmd->add_flag("--quiet", o->quiet, "no summary, no progress bar (and no model warnings unless --max-warnings)");
+  cmd->add_flag("--verbose", o->verbose, "each model warning or error also names its source file and line (for the model's developers)");
   cmd->add_option("--max-warnings", o->max_warnings, "print at most N model warnings such as underruns (default 10; 0 with --quiet)")
       ->check(range(0, 1000000));
   return [o, cmd, board] {

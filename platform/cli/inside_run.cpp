@@ -76,7 +76,7 @@ struct InsideRun::Line {
   std::function<std::uint64_t()> three_point;  // cumulative three-point pixels, when the unit counts them
   std::function<std::uint64_t()> reads, pixels;  // reads for displayed pixels / displayed pixels, cumulative
   std::function<int()> fifo_fill, buffer_rows;   // when the board has them
-  models::OutputFifo* output_fifo = nullptr;     // with fifo_fill, when --series is written
+  models::OutputFifo* output_fifo = nullptr;     // with fifo_fill
   std::function<int()> dropped;
   std::function<sc_core::sc_time(int)> frame_start;
   models::FrameStore::BankStats prev[2]{};
@@ -94,6 +94,9 @@ struct InsideRun::Line {
   // VCD values (-1: not traced) and what was posted last.
   int s_hsync = -1, s_vsync = -1, s_read_bank = -1, s_write_bank = -1, s_ready = -1, s_underrun = -1, s_line = -1,
       s_fifo = -1, s_irq_status = -1, s_cpu = -1, s_irq = -1;
+  // fifo_fill: the pixel-clock edge being gathered (-1: none yet), the fill at it, and the value
+  // posted last.
+  std::int64_t fifo_edge = -1, fifo_pending = 0, fifo_posted = 0;
   std::function<bool()> irq_pending;  // the interrupt line's level (status & mask)
   std::int64_t last_write_bank = -2, last_irq_status = -1;
   sc_core::sc_time handler_from;  // the firmware's wake (or the boot's start)
@@ -166,13 +169,14 @@ void InsideRun::attach(const platform::BoardView& b) {
   v.reads = b.reads;
   v.pixels = b.pixels;
   v.fifo_fill = b.fifo_fill;
+  v.output_fifo = b.output_fifo;
   v.buffer_rows = b.buffer_rows;
   v.dropped = b.dropped;
   v.frame_start = b.frame_start;
   const bool unit_counts_three_point = bool(b.three_point);
   if (!o_.series.empty()) {
     lines_ = std::make_unique<trace::CsvTable>(o_.series, line_columns(unit_counts_three_point, bool(b.fifo_fill)));
-    if (b.output_fifo) b.output_fifo->track_line_fill(), v.output_fifo = b.output_fifo;
+    if (b.output_fifo) b.output_fifo->track_line_fill();
   }
   if (!o_.frame_series.empty())
     frames_ = std::make_unique<trace::CsvTable>(o_.frame_series, frame_columns(unit_counts_three_point));
@@ -194,7 +198,8 @@ void InsideRun::attach(const platform::BoardView& b) {
   if (!o_.vcd.empty()) {
     vcd_ = std::make_unique<trace::SignalTrace>("vcd", vcd_path_, trace_window(),
                                                 std::uint64_t(o_.trace_max_mb * 1e6));
-    add_common_signals(bool(b.fifo_fill));
+    add_common_signals(bool(b.output_fifo));
+    if (b.output_fifo) b.output_fifo->log_fill_changes();
     if (b.irq_status) v.s_irq_status = vcd_->add("irq_status", 4);
     if (b.cpu) {
       v.s_cpu = vcd_->add("cpu_running", 1, 1);
@@ -245,6 +250,26 @@ void InsideRun::post_sync(int frame) {
     const sc_core::sc_time h = f0 + v.line_period * double(y) + v.hsync_begin;
     vcd_->post(v.s_hsync, h, 1);
     vcd_->post(v.s_hsync, h + v.hsync_len, 0);
+  }
+}
+
+// The FIFO's occupancy as a fill counter clocked by the pixel clock shows it: at each pixel-clock
+// edge (the display's reads are on them), the pixels held after every write and read up to that
+// edge, posted only when it differs from the value before.  At most one change a pixel clock:
+// bounded by the raster, and by --trace-max-mb as every trace.
+void InsideRun::post_fifo_fill() {
+  Line& v = *view_;
+  const double pixel_ps = v.pixel_us * 1e6;
+  trace::SignalTrace& s = *vcd_;
+  auto flush = [&] {
+    if (v.fifo_edge >= 0 && v.fifo_pending != v.fifo_posted)
+      s.post(v.s_fifo, models::from_ps(double(v.fifo_edge) * pixel_ps), v.fifo_pending), v.fifo_posted = v.fifo_pending;
+  };
+  for (const models::OutputFifo::FillChange& c : v.output_fifo->take_fill_changes()) {
+    // The edge at or after the change (a read at an edge, within rounding, is on it).
+    const auto edge = std::int64_t(std::ceil(models::to_ps(c.at) / pixel_ps - 1e-6));
+    if (edge != v.fifo_edge) flush(), v.fifo_edge = edge;
+    v.fifo_pending = c.fill;
   }
 }
 
@@ -347,7 +372,7 @@ void InsideRun::hook(models::FrameStore& store, models::DisplayFrames& display) 
         s.post(v.s_underrun, l.first_deadline + sc_core::sc_time(l.first_late * v.pixel_us, sc_core::SC_US), 1);
         s.post(v.s_underrun, end, 0);
       }
-      if (v.s_fifo >= 0) s.post(v.s_fifo, l.first_ready, v.fifo_fill());
+      if (v.s_fifo >= 0) post_fifo_fill();
       if (v.irq_status && v.s_cpu < 0) {  // no firmware: nobody clears them; sampled a line
         const std::int64_t st = v.irq_status();
         if (st != v.last_irq_status) s.post(v.s_irq_status, l.first_deadline, st), v.last_irq_status = st;

@@ -61,6 +61,7 @@ class InsideRun {
   // The VCD's traced values common to both boards, and the firmware's tracks and signals.
   void add_common_signals(bool fifo);
   void post_sync(int frame);
+  void post_fifo_fill();
   void hook_firmware(const platform::CpuProbes& cpu);
   InsideRunOptions o_;
   trace::TraceWindow series_window_;

@@ -10,6 +10,7 @@
 
 #include "cli/checked_options.h"
 #include "cli/commands.h"
+#include "cli/run_common.h"
 #include "cli/version.h"
 
 // libsystemc prints its banner before sc_main runs unless this variable says DISABLE; a
@@ -20,7 +21,7 @@ static const bool kQuietBanner = setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "DI
 // The model's reports (warnings such as underruns, errors) are diagnostics: to stderr, so
 // that stdout carries only a command's results (its summary, --json).  One line each:
 // severity, id, message and where in the simulation — not SystemC's "In file:" with the
-// build's source path, which says nothing to a user.  The other actions (log file, stop,
+// build's source path, which says nothing to a user (`run --verbose` appends it).  The other actions (log file, stop,
 // abort, throw) stay SystemC's.
 void report_to_stderr(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) {
   if (actions & sc_core::SC_DISPLAY) {
@@ -34,6 +35,8 @@ void report_to_stderr(const sc_core::sc_report& rep, const sc_core::sc_actions& 
       std::snprintf(at, sizeof at, " at %.6f ms]", rep.get_time().to_seconds() * 1e3);
       line += std::string(" [") + process + at;
     }
+    if (lensvp::cli::report_sources_shown() && rep.get_file_name() && *rep.get_file_name())
+      line += std::string(" (") + rep.get_file_name() + ":" + std::to_string(rep.get_line_number()) + ")";
     for (char& c : line)
       if (c == '\n') c = ' ';
     std::cerr << line << std::endl;

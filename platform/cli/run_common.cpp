@@ -27,6 +27,7 @@ namespace lensvp::cli {
 
 namespace {
 int g_max_warnings = 10, g_shown = 0, g_held = 0;
+bool g_report_sources = false;
 sc_core::sc_report_handler_proc g_next_handler = nullptr;
 
 void limited_handler(const sc_core::sc_report& rep, const sc_core::sc_actions& actions) {
@@ -43,7 +44,10 @@ void limited_handler(const sc_core::sc_report& rep, const sc_core::sc_actions& a
 }
 }  // namespace
 
+bool report_sources_shown() { return g_report_sources; }
+
 void limit_warnings(const RunOptions& o) {
+  g_report_sources = o.verbose;
   g_max_warnings = o.max_warnings >= 0 ? o.max_warnings : (o.quiet ? 0 : 10);
   // The models report as many of a kind as asked for (their own limit otherwise: 10).
   if (o.max_warnings > 0) models::set_max_reports_of_a_kind(o.max_warnings);

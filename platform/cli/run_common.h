@@ -48,6 +48,9 @@ int add_frame_stats(nlohmann::json& j, const std::vector<models::DisplayedFrame>
 // --max-warnings: prints at most that many of the models' warnings (SC_REPORT_WARNING; default
 // 10, none with --quiet), and says how many it held back.
 void limit_warnings(const RunOptions& o);
+// --verbose: each model report also says where in the source it was raised (SystemC's file and
+// line), for a model's developer; off, a report is one line without them.
+bool report_sources_shown();
 
 // --diagram FILE: when asked for, finishes elaborating the board (a zero-time start, nothing
 // simulated), writes its diagram and returns true; the run then ends there.

@@ -30,7 +30,7 @@ struct RunOptions {
   std::string console, console_in, fail_on_trap;  // fail_on_trap: "", "unhandled" or "any"
   bool fail_on_error = false, require_verdict = false;
   double fail_on_hang_ms = 0;  // 0: off
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, verbose = false;
   int max_warnings = -1;  // model warnings printed at most (-1: 10, 0 with --quiet)
   InsideRunOptions inside;  // --series, --frame-series, --quality, --timeline and their bounds
 };

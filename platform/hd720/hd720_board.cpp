@@ -209,7 +209,7 @@ void Hd720::summary(std::ostream& os, const nlohmann::json& j) const {
      << " pipeline clocks = " << j["latency_clocks"].get<std::uint64_t>() << " clocks; line buffer "
      << cfg.line_buffer_lines << " lines (mesh needs " << core->lines_needed() << ")\n"
      << "  block RAMs: line buffer " << line_buffer.blocks() << ", mesh " << mesh_blocks() << ", FIR " << fir_blocks()
-     << ", output FIFO " << fifo_blocks() << " = " << bram_blocks_total() << " of " << fpga.blocks << " ("
+     << ", output FIFO " << (fifo ? fifo_blocks_phrase(*fifo) : "0") << " = " << bram_blocks_total() << " of " << fpga.blocks << " ("
      << fpga.name << ")\n"
      << "  mesh " << m.cols << "x" << m.rows << " squares of " << m.square << " px, " << m.memory_bits() << " bits";
   if (!j["mesh_error_px"].is_null()) os << ", worst error " << std::setprecision(4) << j["mesh_error_px"].get<double>() << " px";

@@ -364,7 +364,7 @@ void Rc100::summary(std::ostream& os, const nlohmann::json& j) const {
   }
   os
      << "  block RAMs: correction " << lut_ram.blocks() << ", interpolation " << interp.bram_blocks()
-     << (fifo ? ", output FIFO " + std::to_string(fifo->bram_blocks()) : std::string()) << " of " << fpga.blocks;
+     << (fifo ? ", output FIFO " + fifo_blocks_phrase(*fifo) : std::string()) << " of " << fpga.blocks;
   const nlohmann::json& check = j["bram_blocks"]["paper_table1_check"];
   if (check["reproduced"].get<bool>()) {
     os << ": the paper's Table 1 (1 and 3; with decoder/VGA 4 and keyboard 1, 9 of 14)\n";

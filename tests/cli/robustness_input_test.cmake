@@ -182,6 +182,11 @@ run(TRUE run --frames 1 --interp four)
 if(ERR MATCHES "In file:" OR NOT ERR MATCHES "Warning: lensvp/vga_dac: [^\n]* \\[rc100\\.pipeline\\.scan at [0-9.]+ ms\\]\n")
   message(FATAL_ERROR "model warnings should be one line without a source path: ${ERR}")
 endif()
+# --verbose keeps them one line and appends where in the source each was raised.
+run(TRUE run --frames 1 --interp four --verbose --max-warnings 2)
+if(NOT ERR MATCHES "Warning: lensvp/vga_dac: [^\n]* ms\\] \\([^\n]*display_frames\\.cpp:[0-9]+\\)\n")
+  message(FATAL_ERROR "--verbose: model warnings should name their source file and line: ${ERR}")
+endif()
 # An image whose header claims more pixels than OpenCV decodes (65535 x 65535 PNG, 100000^2
 # BMP): one line saying so, not OpenCV's assertion text.
 execute_process(COMMAND /usr/bin/python3 -c "

@@ -264,6 +264,18 @@ def read_vcd(path):
     return changes
 
 
+def vcd_end(path):
+    """The file's last time stamp, ps (SystemC's at the close)."""
+    with open(path) as f:
+        stamps = [l for l in f if l.startswith("#")]
+    return int(stamps[-1][1:]) if stamps else 0
+
+
+def vcd_changes(v):
+    """Value changes after the initial values (those at time 0 are the $dumpvars block)."""
+    return sum(1 for ch in v.values() for t, _ in ch if t > 0)
+
+
 def rises(ch):
     return sum(1 for (a, b) in zip(ch, ch[1:]) if a[1] == 0 and b[1] == 1) + (1 if ch and ch[0][1] == 1 else 0)
 
@@ -287,6 +299,11 @@ def test_vcd():
     ready = sum(1 for r in lines if float(r["last_ready_us"]) < t1 - 1e-3)
     check(rises(v["line_ready"]) == ready, f"{rises(v['line_ready'])} line-ready pulses, {ready} lines ready in the window")
     check(max(x for _, x in v["unit_line"]) == 479, "the unit's line reaches 479")
+    # The file ends at the window's end, each signal at its value then (nothing frozen past it),
+    # and the stats count the changes the file holds.
+    check(abs(vcd_end(d + "/w.vcd") - t1 * 1e6) < 2, f"the VCD ends at {vcd_end(d + '/w.vcd')} ps, not the window's end")
+    check(vcd_changes(v) == s["traces"]["vcd"]["changes"],
+          f"the file holds {vcd_changes(v)} changes, traces.vcd.changes says {s['traces']['vcd']['changes']}")
     check(rises(v["irq"]) >= 3, "the interrupt line rises (vsync interrupts)")
     # Changes only at line granularity: no two hsync edges closer than the sync pulse.
     times = [t for t, _ in v["hsync"]][1:]  # (after the initial value)
@@ -297,6 +314,27 @@ def test_vcd():
     check(bus == s["firmware"]["bus_accesses"], f"{bus} bus transactions, stats {s['firmware']['bus_accesses']}")
     check(sum(1 for e in ev if e.get("cat") == "handler") >= 3, "interrupt handler spans")
     print(f"vcd: 3 vsync, 1575 hsync, {late} underrun pulses as the series; {bus} firmware transactions")
+
+
+def test_vcd_fifo():
+    """fifo_fill at every change of the output FIFO's occupancy, at most one a pixel clock."""
+    d = fresh("vcd_fifo")
+    run("run", "--platform", "rc100", "--frames", "2", "--quiet", "--output-fifo", "64", "--clock-mhz", "60",
+        "--vcd", d + "/w.vcd", "--trace-window", "f0:0", "--stats", d + "/s.json")
+    s = json.load(open(d + "/s.json"))
+    v = read_vcd(d + "/w.vcd")
+    fill = v["fifo_fill"]
+    values = {x for _, x in fill}
+    check(max(values) == s["output_fifo"]["max_fill"] == 64, f"fifo_fill reaches {max(values)}, max_fill {s['output_fifo']['max_fill']}")
+    check(len(fill) - 1 > 2 * 480, f"{len(fill) - 1} fifo_fill changes over 480 lines: as if sampled once a line")
+    ramp = [x for t, x in fill if 0 < t < fill[1][0] + 64 * 1e12 / 25.175e6]
+    check(len(ramp) > 20, f"the first line's ramp up in {len(ramp)} steps: the fill between samples is lost")
+    pixel_ps = 1e12 / 25.175e6
+    times = [t for t, _ in fill][1:]
+    check(all(b - a >= pixel_ps - 1 for a, b in zip(times, times[1:])), "two fifo_fill changes within a pixel clock")
+    check(all(a[1] != b[1] for a, b in zip(fill, fill[1:])), "a fifo_fill change to the value it had")
+    check(vcd_changes(v) == s["traces"]["vcd"]["changes"], "traces.vcd.changes is not the file's count")
+    print(f"vcd_fifo: {len(fill) - 1} fifo_fill changes over one frame, {len(values)} values, up to {max(values)}")
 
 
 def test_energy():
@@ -332,5 +370,5 @@ def test_sweep():
 
 
 {"slack": test_slack, "counts": test_counts, "quality": test_quality, "hd720": test_hd720,
- "errors": test_errors, "vcd": test_vcd, "energy": test_energy,
+ "errors": test_errors, "vcd": test_vcd, "vcd_fifo": test_vcd_fifo, "energy": test_energy,
  "sweep": test_sweep}[TEST]()

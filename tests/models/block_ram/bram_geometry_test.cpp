@@ -86,6 +86,24 @@ TEST(BramGeometry, Virtex2PaperLineBuffer) {
   EXPECT_EQ(blocks_for_lines(spartan2_xc2s200(), 3, 640, 9), 9);
 }
 
+TEST(BramGeometry, ASmallDualPortMemoryGoesInDistributedRamUpToTheDevicesLutRamPrimitive) {
+  // Spartan-II: RAM16X1D only, a slice a bit.  A 16 x 24 FIFO: 24 slices, no block.
+  const BramDevice s2 = spartan2_xc2s200(), v2 = virtex2_xc2v1000();
+  const BramFootprint small = dual_port_footprint(s2, 16, 24);
+  EXPECT_EQ(small.blocks, 0);
+  EXPECT_EQ(small.lut_ram_slices, 24);
+  EXPECT_EQ(small.aspect.depth, 16) << "RAM16X1D";
+  const BramFootprint deeper = dual_port_footprint(s2, 17, 24);
+  EXPECT_EQ(deeper.lut_ram_slices, 0) << "past 16 words: block RAM";
+  EXPECT_EQ(deeper.blocks, blocks_for(s2, 17, 24).blocks);
+  // Virtex-II: up to RAM64X1D (4 slices a bit); 33..64 words take the 64-deep primitive.
+  EXPECT_EQ(dual_port_footprint(v2, 32, 24).lut_ram_slices, 48);
+  EXPECT_EQ(dual_port_footprint(v2, 40, 24).lut_ram_slices, 96);
+  EXPECT_EQ(dual_port_footprint(v2, 64, 24).blocks, 0);
+  EXPECT_EQ(dual_port_footprint(v2, 65, 24).blocks, blocks_for(v2, 65, 24).blocks);
+  EXPECT_GT(dual_port_footprint(v2, 65, 24).blocks, 0);
+}
+
 TEST(BramGeometry, RejectsNonPositiveSizes) {
   const BramDevice s2 = spartan2_xc2s200();
   EXPECT_THROW(blocks_for(s2, 0, 8), std::invalid_argument);

@@ -88,6 +88,35 @@ TEST(FifoTiming, TheLineFillRangeIsTheFewestBeforeAWriteAndTheMostAfterOneAndCha
   EXPECT_EQ(plain.line_fill_range(), std::make_pair(0, 0)) << "untracked: not followed";
 }
 
+TEST(FifoTiming, TheFillLogIsEveryWriteAndReadInTimeOrderAndChangesNoTiming) {
+  // Depth 4, an infinitely fast producer on row 0 (it fills the FIFO), then rows in time: the
+  // log steps by one pixel at a time, never past the depth, and the frame's drain empties it.
+  std::vector<FifoTiming::FillChange> log;
+  FifoTiming logged(4, 50, small_raster()), plain(4, 50, small_raster());
+  logged.log_fill(&log);
+  logged.begin_frame(), plain.begin_frame();
+  for (int row = 0; row < 4; ++row) {
+    const double start = row ? 10000.0 * row - 3000 : 0, step = row ? 50 : 0;
+    const Line a = push(logged, row, start, step), b = push(plain, row, start, step);
+    EXPECT_EQ(a.ready, b.ready) << "the same timing with the fill logged, row " << row;
+  }
+  logged.drain_fill_log();
+  ASSERT_EQ(log.size(), 2u * 4 * 8) << "a write and a read a pixel";
+  int fill = 0, most = 0;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    if (i) {
+      EXPECT_LE(log[i - 1].at_ps, log[i].at_ps) << "in time order, change " << i;
+    }
+    EXPECT_EQ(std::abs(log[i].fill - fill), 1) << "one pixel in or out, change " << i;
+    fill = log[i].fill;
+    most = std::max(most, fill);
+    EXPECT_GE(fill, 0);
+    EXPECT_LE(fill, 4);
+  }
+  EXPECT_EQ(fill, 0) << "drained at the frame's end";
+  EXPECT_EQ(most, logged.max_fill());
+}
+
 TEST(FifoTiming, TooShallowForTheSynchronisersRoundTripIsLate) {
   // Depth 2 and a 300 ps round trip through both synchronisers at 100 ps a pixel: late.
   FifoTiming f(2, 50, small_raster());
