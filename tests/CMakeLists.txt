@@ -163,11 +163,17 @@ add_test(NAME cli.hd720 COMMAND ${CMAKE_COMMAND} -DLENSVP=$<TARGET_FILE:lensvp> 
 # Studies (scripts/study/: lensvp sweep on Snakemake, lensvp report): study files refused with
 # one line, a small sweep (CSV, per-point JSON, skipped re-runs, failed points, --force), the
 # minimum-clock search against required_clock_mhz, the Slurm profile as far as a dry run, the
-# shipped papers.yaml against the papers' claims, the report's plots, and parameters by their paths as axes.
-foreach(t errors sweep search cluster papers report param_axes memory rc100_on_dram)
+# shipped papers.yaml against the papers' claims, the report's plots, parameters by their paths as axes,
+# the general search over any numeric parameter (the shipped smallest_hd720.yaml: hd720's smallest
+# 720p50 FIFO is the model's 378), and lensvp_study.py (a sweep as a pandas DataFrame, one point run).
+foreach(t errors sweep search cluster papers report param_axes memory rc100_on_dram param_search notebook)
   add_test(NAME study.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study/study_test.py
            $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/study_${t} ${t})
 endforeach()
+# The report's views (scripts/study/report.py, plots.py): a study's plots: and pareto:, the page
+# self-contained, constant series as sentences, the non-dominated designs, views inside the runs, --png.
+add_test(NAME study.report_views COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study/report_test.py
+         $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/study_report_views)
 
 # The RV32IMC core (models/rv32_cpu): the hart alone (plain C++), then the SystemC CPU on a bus.
 add_executable(rv32_core_tests models/rv32_cpu/rv32_core_test.cpp)
@@ -291,6 +297,7 @@ endif()
 # The study-file reader's fuzz findings, replayed (scripts/fuzz also fuzzes it anew).
 add_test(NAME fuzz.study_regressions COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_study.py --seconds 0
          ${CMAKE_SOURCE_DIR}/scripts/studies/papers.yaml ${CMAKE_SOURCE_DIR}/scripts/studies/clock_vs_k.yaml
+         ${CMAKE_SOURCE_DIR}/scripts/studies/smallest_hd720.yaml ${CMAKE_SOURCE_DIR}/scripts/studies/fifo_tradeoff.yaml
          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/study/not_utf8.yaml
          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/study/control_character.yaml
          ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/study/platform_mapping.yaml)

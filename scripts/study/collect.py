@@ -12,8 +12,15 @@ from whole_file import write_whole
 # Per-frame series (one value an output frame) are not scalars of the run: they stay in the
 # point's stats.json.
 SERIES = {"output_checksums", "output_sources"}
-SEARCH_COLUMNS = ["min_clock_mhz", "search_tolerance_mhz", "clock_above_mhz", "underruns_above",
-                  "clock_below_mhz", "underruns_below", "search_confirmed", "search_runs"]
+# Every search: what it searched and found (search_value), one step beyond it toward the goal
+# (search_beyond: must not hold) and one step back (search_within: must hold).  The minimum-clock
+# search (the clock with goal min) has its own columns too.
+GENERAL_SEARCH_COLUMNS = ["search_param", "search_goal", "search_holds", "search_value", "search_step",
+                          "search_beyond", "search_within"]
+CLOCK_SEARCH_COLUMNS = ["min_clock_mhz", "search_tolerance_mhz", "clock_above_mhz", "underruns_above",
+                        "clock_below_mhz", "underruns_below"]
+SEARCH_TAIL = ["search_confirmed", "search_runs"]
+SEARCH_COLUMNS = GENERAL_SEARCH_COLUMNS + CLOCK_SEARCH_COLUMNS + SEARCH_TAIL
 
 
 def flatten(value, prefix, out):
@@ -65,15 +72,28 @@ def load_rows(out_dir):
             row["status"], row["error"] = "ok", ""
             s = result.get("search")
             if s:
-                row.update({"min_clock_mhz": s["min_clock_mhz"], "search_tolerance_mhz": s["tolerance"],
-                            "clock_above_mhz": s["clock_above_mhz"], "underruns_above": s["underruns_above"],
-                            "clock_below_mhz": s["clock_below_mhz"], "underruns_below": s["underruns_below"],
+                # (a point.json of before the general search has only the clock's keys)
+                row.update({"search_param": s.get("param", s.get("option")), "search_goal": s.get("goal", "min"),
+                            "search_holds": s.get("holds", "underruns == 0"),
+                            "search_value": s.get("value", s.get("min_clock_mhz")),
+                            "search_step": s.get("step", s.get("tolerance")),
+                            "search_beyond": s.get("beyond", s.get("clock_below_mhz")),
+                            "search_within": s.get("within", s.get("clock_above_mhz")),
                             "search_confirmed": s["confirmed"], "search_runs": s["runs"]})
+                if "min_clock_mhz" in s:
+                    row.update({"min_clock_mhz": s["min_clock_mhz"], "search_tolerance_mhz": s["tolerance"],
+                                "clock_above_mhz": s["clock_above_mhz"], "underruns_above": s["underruns_above"],
+                                "clock_below_mhz": s["clock_below_mhz"], "underruns_below": s["underruns_below"]})
             row["_stats"] = flat_stats(stats)
         else:
             row["status"] = "failed" if os.path.exists(err_path) else "not run"
             row["error"] = open(err_path).read().strip() if os.path.exists(err_path) else ""
             row["_stats"] = {}
+            searched = params.get("search")
+            if searched:  # what the failed search was of
+                row["search_param"] = searched.get("param", searched.get("option"))
+                row["search_goal"] = searched.get("goal", "min")
+                row["search_holds"] = searched.get("holds", "underruns == 0")
         rows.append(row)
     return plan, rows
 
@@ -85,8 +105,11 @@ def write_csv(out_dir, path):
         fixed += [k for k in r if k not in fixed and k not in plan["axes"] and not k.startswith("_") and
                   k not in ("point", "part", "platform", "status", "error") and k not in SEARCH_COLUMNS]
     columns = ["point", "part", "platform"] + plan["axes"] + fixed + ["status", "error"]
-    if any("min_clock_mhz" in r for r in rows):
-        columns += SEARCH_COLUMNS
+    if any("search_param" in r for r in rows):
+        columns += GENERAL_SEARCH_COLUMNS
+        if any("min_clock_mhz" in r for r in rows):
+            columns += CLOCK_SEARCH_COLUMNS
+        columns += SEARCH_TAIL
     stat_cols = []
     seen = set(columns)
     for r in rows:

@@ -12,12 +12,20 @@ import math
 import os
 import subprocess
 
+import collect
+import holds as holds_mod
 import study as study_mod
 from whole_file import write_whole
 
 
 class PointFailed(Exception):
     pass
+
+
+def _series_path(probe_path):
+    """A search probe's series file beside its stats: clock_25.175000.json -> series_25.175000.csv."""
+    d, base = os.path.split(probe_path)
+    return os.path.join(d, "series_" + base.split("_", 1)[1][:-len(".json")] + ".csv")
 
 
 def _error_line(proc):
@@ -40,10 +48,10 @@ def run_lensvp(lensvp, platform, options, stats_path):
     memory = platform == study_mod.MEMORY
     args = [lensvp] + study_mod.run_args(platform, options)
     args += ["--json"] if memory else ["--quiet", "--force", "--stats", stats_path]
-    if options.get("series") is True:  # beside the stats: series.csv (a search's probes: series_<clock>.csv)
-        base = os.path.basename(stats_path)
-        name = study_mod.SERIES_FILE if base == "stats.json" else "series_" + base[len("clock_"):-len(".json")] + ".csv"
-        args += ["--series", os.path.join(os.path.dirname(stats_path), name)]
+    if options.get("series") is True:  # beside the stats: series.csv (a search's probes: series_<value>.csv)
+        series = os.path.join(os.path.dirname(stats_path), study_mod.SERIES_FILE) \
+            if os.path.basename(stats_path) == "stats.json" else _series_path(stats_path)
+        args += ["--series", series]
     if os.path.exists(stats_path):
         os.remove(stats_path)
     proc = subprocess.run(args, stdout=subprocess.PIPE if memory else subprocess.DEVNULL, stderr=subprocess.PIPE,
@@ -56,29 +64,72 @@ def run_lensvp(lensvp, platform, options, stats_path):
         return 0, json.load(f), None, args
 
 
-class _Prober:
-    """valid(clock): the run at that clock finished with zero underruns.  A refused clock
-    (exit 2: e.g. a clock the board cannot take without an output FIFO) is not valid; a crash
-    fails the point."""
+CLOCK_PATHS = ("clock_mhz", "clock.core_mhz")
 
-    def __init__(self, lensvp, point, workdir):
-        self.lensvp, self.point, self.workdir = lensvp, point, workdir
+
+def normalise(s):
+    """One form for both searches: the old `{clock_mhz: {low, high, tolerance|grid}}` (study.py
+    keeps its dict, so its points keep their IDs) is the general search of the clock with goal
+    min, holds `underruns == 0`, and confirming runs at any clock above 0."""
+    if "param" in s:
+        g = dict(s)
+        g["legacy"] = False
+        lim = s.get("limits") or [None, None]
+        g["allowed"] = lambda v: (lim[0] is None or v >= lim[0] - 1e-9) and (lim[1] is None or v <= lim[1] + 1e-9)
+        g["positive"] = False
+    else:
+        g = {"param": s["option"], "path": "clock.core_mhz", "kind": "real", "goal": "min", "holds": holds_mod.DEFAULT,
+             "low": s["low"], "high": s["high"], "tolerance": s["tolerance"], "legacy": True,
+             "allowed": lambda v: v > 0, "positive": True}
+        if "grid" in s:
+            g["grid"] = s["grid"]
+    g["clock"] = g["path"] in CLOCK_PATHS or g["param"] in CLOCK_PATHS
+    g["tree"] = holds_mod.parse(g["holds"])
+    return g
+
+
+class _Prober:
+    """valid(value): the run with the searched parameter at that value finished and the search's
+    `holds` is true of its stats (default: zero underruns).  A refused value (exit 2: e.g. a clock
+    the board cannot take without an output FIFO) is not valid; a crash, or a `holds` that names a
+    stat the run does not have, fails the point."""
+
+    def __init__(self, lensvp, point, workdir, spec):
+        self.lensvp, self.point, self.workdir, self.s = lensvp, point, workdir, spec
         self.probes, self.runs = [], {}
 
-    def run(self, clock):
-        clock = round(clock, 6)
-        if clock in self.runs:
-            return self.runs[clock]
-        opts = dict(self.point["options"], **{self.point["search"]["option"]: clock})
-        path = os.path.join(self.workdir, f"clock_{clock:.6f}.json")
+    def name(self, v):
+        return f"{self.s['param']} = {v}" + (" MHz" if self.s["clock"] else "")
+
+    def run(self, value):
+        value = value if isinstance(value, int) else round(value, 6)
+        if value in self.runs:
+            return self.runs[value]
+        s = self.s
+        setting = s["format"].replace("{}", study_mod.format_value(value)) if s.get("format") else value
+        opts = dict(self.point["options"], **{s["param"]: setting})
+        label = str(value) if isinstance(value, int) else f"{value:.6f}"
+        path = os.path.join(self.workdir, f"{'clock' if s['clock'] else 'value'}_{label}.json")
         rc, stats, err, args = run_lensvp(self.lensvp, self.point["platform"], opts, path)
         if rc not in (0, 2):
-            raise PointFailed(f"at {clock} MHz: {err}")
-        underruns = stats["underruns"] if stats else None
-        self.probes.append({"clock_mhz": clock, "exit": rc, "underruns": underruns, "error": err})
-        r = {"clock": clock, "valid": rc == 0 and underruns == 0, "stats": stats, "underruns": underruns,
-             "error": err, "args": args, "path": path}
-        self.runs[clock] = r
+            raise PointFailed(f"at {value} MHz: {err}" if s["legacy"] else f"at {self.name(value)}: {err}")
+        flat = collect.flat_stats(stats) if stats else {}
+        holds = None
+        if rc == 0:
+            try:
+                holds = holds_mod.evaluate(s["tree"], flat)
+            except holds_mod.HoldsError as e:
+                raise PointFailed(f"holds '{s['holds']}' at {self.name(value)}: {e}")
+        underruns = stats.get("underruns") if stats else None
+        probe = {"value": value, "exit": rc, "holds": holds, "underruns": underruns, "error": err}
+        if s["clock"]:
+            probe["clock_mhz"] = value
+        if s.get("format"):
+            probe["setting"] = setting
+        self.probes.append(probe)
+        r = {"value": value, "clock": value, "valid": rc == 0 and holds is True, "stats": stats, "underruns": underruns,
+             "error": err, "args": args, "path": path, "shown": holds_mod.show(s["tree"], flat)}
+        self.runs[value] = r
         return r
 
 
@@ -86,76 +137,126 @@ def _what_fails(run):
     return f"is refused ({run['error']})" if run["error"] else f"has {run['underruns']} underruns"
 
 
-def search_clock(lensvp, point, workdir):
-    s = point["search"]
+def _why_not(run):
+    return f"is refused ({run['error']})" if run["error"] else f"does not hold ({run['shown']})"
+
+
+def search(lensvp, point, workdir):
+    """The point's search: the smallest (goal min) or largest (goal max) value of one parameter
+    for which `holds` is true, by bisection (to a tolerance) or on a grid, then confirmed with a
+    run one step beyond it toward the goal (must not hold) and one step back (must hold).  Holding
+    must be monotone: true at the range's far end (HI for min) and, for a tolerance search, false
+    at its goal end (LO for min); a grid search may answer with its goal end when the grid step
+    beyond it does not hold (or is outside what the parameter allows).  A search that never
+    brackets, or whose answer the runs around it do not confirm, raises PointFailed with the
+    reason.  Returns (the run at the answer, the result for point.json)."""
+    s = normalise(point["search"])
     os.makedirs(workdir, exist_ok=True)
-    p = _Prober(lensvp, point, workdir)
-    tol = s["tolerance"]
+    p = _Prober(lensvp, point, workdir, s)
+    toward = -1 if s["goal"] == "min" else 1  # the direction of the goal
+    lo, hi = s["low"], s["high"]
+    legacy, unit = s["legacy"], " MHz" if s["clock"] else ""
+    what = ("a minimum clock" if legacy else
+            f"the {'smallest' if s['goal'] == 'min' else 'largest'} {s['param']} for which '{s['holds']}'")
+    far_end, goal_end = ("high", "low") if s["goal"] == "min" else ("low", "high")
     if "grid" in s:
         g = s["grid"]
-        lo_n, hi_n = max(1, math.ceil(s["low"] / g - 1e-9)), math.floor(s["high"] / g + 1e-9)
+        lo_n, hi_n = math.ceil(lo / g - 1e-9), math.floor(hi / g + 1e-9)
+        if s["positive"]:
+            lo_n = max(1, lo_n)
         if hi_n < lo_n:
-            raise PointFailed(f"no multiple of {g} MHz between {s['low']} and {s['high']} MHz")
-        at = lambda n: round(n * g, 6)
-        top = p.run(at(hi_n))
-        if not top["valid"]:
-            raise PointFailed(f"not sustained even at {at(hi_n)} MHz ({top['error'] or str(top['underruns']) + ' underruns'})")
-        if p.run(at(lo_n))["valid"]:
-            best_n = lo_n
-        else:
-            lo, hi = lo_n, hi_n  # lo not valid, hi valid
-            while hi - lo > 1:
-                mid = (lo + hi) // 2
-                if p.run(at(mid))["valid"]:
-                    hi = mid
-                else:
-                    lo = mid
-            best_n = hi
-        best = p.run(at(best_n))
-        above = p.run(at(best_n + 1))
-        below = p.run(at(best_n - 1)) if best_n - 1 >= 1 else None
+            raise PointFailed(f"no multiple of {g}{unit} between {lo} and {hi}{unit}")
+        integral = isinstance(g, int) and isinstance(lo, int)
+        at = (lambda n: n * g) if integral else (lambda n: round(n * g, 6))
+        far_n, goal_n = (hi_n, lo_n) if toward < 0 else (lo_n, hi_n)
+        step_text = f"{g} MHz grid step" if legacy else f"grid step ({g}{unit})"
     else:
-        lo, hi = float(s["low"]), float(s["high"])
-        top = p.run(hi)
-        if not top["valid"]:
-            raise PointFailed(f"not sustained even at {hi} MHz ({top['error'] or str(top['underruns']) + ' underruns'})")
-        if p.run(lo)["valid"]:
+        tol = s["tolerance"]
+        at = lambda x: x  # noqa: E731
+        far_n, goal_n = (hi, lo) if toward < 0 else (lo, hi)
+        step_text = f"tolerance ({tol}{unit})"
+    far = p.run(at(far_n))
+    if not far["valid"]:
+        if legacy:
+            raise PointFailed(f"not sustained even at {far['value']} MHz ({far['error'] or str(far['underruns']) + ' underruns'})")
+        raise PointFailed(f"the search never brackets {what}: {p.name(far['value'])}, the range's {far_end} end, "
+                          f"{_why_not(far)} - so nowhere in [{lo}, {hi}] if it is monotone: widen 'range' or check 'holds'")
+    goal = p.run(at(goal_n))
+    if goal["valid"] and "grid" not in s:
+        if legacy:
             raise PointFailed(f"already no underruns at the search's low end, {lo} MHz: lower 'low'")
-        while hi - lo > tol:
-            mid = (lo + hi) / 2
-            if p.run(mid)["valid"]:
-                hi = mid
-            else:
-                lo = mid
-        # Confirm one tolerance either side: the bisection's bracket (lo, hi] is at most tol
-        # wide, so hi - tol is at or below lo (must have underruns) and hi + tol above it.
-        best = p.run(hi)
-        above = p.run(hi + tol)
-        below = p.run(hi - tol) if hi - tol > 0 else None
-    # A minimum that the runs around it do not confirm is no minimum: the underruns are not
-    # monotone in the clock (rc100 without an output FIFO holds only at whole multiples of the
-    # pixel clock), and the bisection's answer is an artefact of where it probed.
-    step = f"{s['grid']} MHz grid step" if "grid" in s else f"tolerance ({tol} MHz)"
-    if not above["valid"]:
-        raise PointFailed(f"the search did not bracket a minimum clock: {best['clock']} MHz has no underruns but one "
-                          f"{step} above, {above['clock']} MHz, " + _what_fails(above) + " - what holds is not "
-                          "monotone in the clock (a display path without an output FIFO holds only at whole multiples "
-                          "of the pixel clock: search it with grid: 25.175, or give it an output_fifo)")
-    if below is not None and below["valid"]:
-        raise PointFailed(f"the search did not bracket a minimum clock: one {step} below {best['clock']} MHz, "
-                          f"{below['clock']} MHz, has no underruns either - what holds is not monotone in the clock")
+        raise PointFailed(f"the search never brackets {what}: it already holds at {p.name(goal['value'])}, the range's "
+                          f"{goal_end} end ({goal['shown']}): widen 'range' past it")
+    if goal["valid"]:
+        best_n = goal_n
+    else:
+        good, bad = far_n, goal_n  # good holds, bad does not
+        if "grid" in s:
+            while abs(good - bad) > 1:
+                mid = (good + bad) // 2
+                good, bad = (mid, bad) if p.run(at(mid))["valid"] else (good, mid)
+        else:
+            while abs(good - bad) > tol:
+                mid = (good + bad) / 2
+                good, bad = (mid, bad) if p.run(mid)["valid"] else (good, mid)
+        best_n = good
+    # Confirm one step either side: the bisection's bracket is at most one step wide, so one
+    # step toward the goal is at or past its failing end, and one step back must hold too.
+    step = 1 if "grid" in s else tol
+    best = p.run(at(best_n))
+    beyond_v, within_v = at(best_n + toward * step), at(best_n - toward * step)
+    beyond = p.run(beyond_v) if s["allowed"](beyond_v) else None
+    within = p.run(within_v) if s["allowed"](within_v) else None
+    # An answer that the runs around it do not confirm is no answer: what holds is not monotone
+    # in the parameter (rc100 without an output FIFO holds only at whole multiples of the pixel
+    # clock), and the bisection's answer is an artefact of where it probed.
+    if within is not None and not within["valid"]:
+        if legacy:
+            raise PointFailed(f"the search did not bracket a minimum clock: {best['clock']} MHz has no underruns but one "
+                              f"{step_text} above, {within['clock']} MHz, " + _what_fails(within) + " - what holds is not "
+                              "monotone in the clock (a display path without an output FIFO holds only at whole multiples "
+                              "of the pixel clock: search it with grid: 25.175, or give it an output_fifo)")
+        raise PointFailed(f"the search did not bracket {what}: {p.name(best['value'])} holds but one {step_text} "
+                          f"{'above' if toward < 0 else 'below'}, {within['value']}{unit}, {_why_not(within)} - what "
+                          f"holds is not monotone in {s['param']}")
+    if beyond is not None and beyond["valid"]:
+        if legacy:
+            raise PointFailed(f"the search did not bracket a minimum clock: one {step_text} below {best['clock']} MHz, "
+                              f"{beyond['clock']} MHz, has no underruns either - what holds is not monotone in the clock")
+        hint = f": it holds at the range's {goal_end} end, so widen 'range' past it" if best_n == goal_n else \
+            f" - what holds is not monotone in {s['param']}"
+        raise PointFailed(f"the search did not bracket {what}: one {step_text} {'below' if toward < 0 else 'above'} "
+                          f"{p.name(best['value'])}, {beyond['value']}{unit}, holds too ({beyond['shown']}){hint}")
     result = {
-        "option": s["option"], "tolerance": tol, "grid": s.get("grid"),
-        "min_clock_mhz": best["clock"],
-        "clock_above_mhz": above["clock"], "underruns_above": above["underruns"],
-        "refused_above": above["error"],
-        "clock_below_mhz": below["clock"] if below else None,
-        "underruns_below": below["underruns"] if below else None,
-        "refused_below": below["error"] if below else None,
-        "confirmed": above["valid"] and (below is None or not below["valid"]),
+        "param": s["param"], "goal": s["goal"], "holds": s["holds"], "value": best["value"],
+        "step": s["grid"] if "grid" in s else tol, "grid": s.get("grid"), "tolerance": None if "grid" in s else tol,
+        "beyond": beyond["value"] if beyond else None, "holds_beyond": beyond["valid"] if beyond else None,
+        "refused_beyond": beyond["error"] if beyond else None,
+        "within": within["value"] if within else None, "holds_within": within["valid"] if within else None,
+        "refused_within": within["error"] if within else None,
+        "confirmed": (within is None or within["valid"]) and (beyond is None or not beyond["valid"]),
         "runs": len(p.probes), "probes": p.probes,
     }
+    if s.get("format"):
+        result["setting"] = s["format"].replace("{}", study_mod.format_value(best["value"]))
+    if s["clock"] and s["goal"] == "min":
+        # The minimum-clock search's own columns (results.csv, the report), as before.
+        result.update({
+            "option": s["param"], "tolerance": s["grid"] if "grid" in s else tol,
+            "min_clock_mhz": best["value"],
+            "clock_above_mhz": within["value"] if within else None,
+            "underruns_above": within["underruns"] if within else None,
+            "refused_above": within["error"] if within else None,
+            "clock_below_mhz": beyond["value"] if beyond else None,
+            "underruns_below": beyond["underruns"] if beyond else None,
+            "refused_below": beyond["error"] if beyond else None,
+        })
     return best, result
+
+
+def search_clock(lensvp, point, workdir):
+    """The minimum-clock search (`search: {clock_mhz: {...}}`): the general search of the clock."""
+    return search(lensvp, point, workdir)
 
 
 def run_point(params_path, point_path, lensvp):
@@ -169,9 +270,9 @@ def run_point(params_path, point_path, lensvp):
             os.remove(stale)
     try:
         if point.get("search"):
-            best, result = search_clock(lensvp, point, os.path.join(d, "search"))
+            best, result = search(lensvp, point, os.path.join(d, "search"))
             os.replace(best["path"], stats_path)
-            best_series = best["path"].replace("clock_", "series_")[:-len(".json")] + ".csv"
+            best_series = _series_path(best["path"])
             if os.path.exists(best_series):
                 os.replace(best_series, os.path.join(d, study_mod.SERIES_FILE))
             args, extra = best["args"], {"search": result}

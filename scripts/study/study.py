@@ -16,6 +16,7 @@ import subprocess
 
 import yaml
 
+import holds as holds_mod
 import plots as plots_mod
 
 
@@ -187,14 +188,21 @@ def check_name(name, where):
                          "(it names the output directory)")
 
 
-def parse_search(spec, platform, axes, options, where):
+def parse_search(spec, platform, axes, options, where, lensvp=None):
+    """`search: {clock_mhz: {low, high, tolerance|grid}}` (the minimum clock), or the general
+    form `search: {param: P, goal: min|max, holds: EXPR, range: [LO, HI], tolerance|grid,
+    format}` over any numeric parameter (README: "Searches")."""
+    if isinstance(spec, dict) and "param" in spec:
+        return parse_general_search(spec, platform, axes, options, where, lensvp)
     if not isinstance(spec, dict) or len(spec) != 1:
-        raise StudyError(f"{where}: search names one option to search (allowed: {', '.join(sorted(SEARCHABLE))})")
+        raise StudyError(f"{where}: search names one option to search (allowed: {', '.join(sorted(SEARCHABLE))}), "
+                         "or is {param: P, goal: min|max, holds: EXPR, range: [LO, HI]}")
     (name, body), = spec.items()
     if platform == MEMORY:
         raise StudyError(f"{where}: a memory study has no search (lensvp memory runs no clock to find)")
     if not isinstance(name, str) or name not in SEARCHABLE:
-        raise StudyError(f"{where}: cannot search '{name}' (allowed: {', '.join(sorted(SEARCHABLE))})")
+        raise StudyError(f"{where}: cannot search '{name}' (allowed: {', '.join(sorted(SEARCHABLE))}), "
+                         "or any numeric parameter with search: {param: P, goal, holds, range}")
     if name in axes or name in options:
         raise StudyError(f"{where}: '{name}' is searched, so it cannot also be an axis or a fixed option")
     if body is not None and not isinstance(body, dict):
@@ -228,6 +236,102 @@ def parse_search(spec, platform, axes, options, where):
         if not positive(t):
             raise StudyError(f"{where}.{name}: 'tolerance' must be a finite number > 0 (got {t!r})")
         s["tolerance"] = float(t)
+    return s
+
+
+
+SEARCH_KEYS = ("param", "goal", "holds", "range", "tolerance", "grid", "format")
+NUMERIC_KINDS = ("integer", "real")
+
+
+def _finite(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def searchable(names):
+    """The names of a board's numeric parameters that a search may take (no choice lists)."""
+    return [n for n, prm in names.items() if prm.get("kind") in NUMERIC_KINDS and not prm.get("choices")]
+
+
+def parse_general_search(spec, platform, axes, options, where, lensvp=None):
+    """The general search, checked against the board's parameter (kind, min..max).  Returns what
+    point.search() runs: {'param', 'path', 'kind', 'goal', 'holds', 'low', 'high', 'grid' or
+    'tolerance', 'limits' [min, max] (how far a confirming run may step), 'format'}."""
+    if platform == MEMORY:
+        raise StudyError(f"{where}: a memory study has no search (lensvp memory runs no clock to find)")
+    unknown = set(spec) - set(SEARCH_KEYS)
+    if unknown:
+        raise StudyError(f"{where}: unknown key '{sorted(unknown, key=str)[0]}' (allowed: {', '.join(SEARCH_KEYS)})")
+    names = catalog(lensvp)[platform]
+    name = spec["param"]
+    numeric = searchable(names)
+    if not isinstance(name, str) or name not in names:
+        raise StudyError(f"{where}.param: unknown parameter {name!r} for platform {platform} "
+                         f"(numeric ones: {', '.join(numeric)})")
+    prm = names[name]
+    kind = prm.get("kind")
+    fmt = spec.get("format")
+    if fmt is not None:
+        if kind != "text":
+            raise StudyError(f"{where}.format: only a text parameter takes a format ('{name}' is {kind or 'a run option'})")
+        if not isinstance(fmt, str) or fmt.count("{}") != 1 or fmt.replace("{}", "").count("{") or \
+                fmt.replace("{}", "").count("}"):
+            raise StudyError(f"{where}.format: a text with one '{{}}' for the searched number (e.g. '{{}}' or "
+                             f"'7,{{}}'), not {fmt!r}")
+    elif kind not in NUMERIC_KINDS or prm.get("choices"):
+        what = f"a choice of {prm.get('allowed')}" if prm.get("choices") else (f"{kind}" if kind else "a run option")
+        hint = "; a number in a text parameter is searched with format: '{}' or e.g. '7,{}'" if kind == "text" else ""
+        raise StudyError(f"{where}.param: cannot search '{name}' ({what}, not a number; numeric ones: "
+                         f"{', '.join(numeric)}{hint})")
+    path = prm.get("path") or name
+    for other in list(axes) + list(options):
+        if (names.get(other) or {}).get("path") == path or other in (name, path):
+            raise StudyError(f"{where}: '{name}' is searched, so it cannot also be an axis or a fixed option ('{other}')")
+    goal = spec.get("goal", "min")
+    if goal not in ("min", "max"):
+        raise StudyError(f"{where}.goal: min (the smallest value that holds) or max (the largest), not {goal!r}")
+    holds = spec.get("holds", holds_mod.DEFAULT)
+    try:
+        holds_mod.parse(holds)
+    except ValueError as e:
+        raise StudyError(f"{where}.holds: {e}")
+    rng = spec.get("range")
+    if not isinstance(rng, list) or len(rng) != 2 or not all(_finite(v) for v in rng):
+        raise StudyError(f"{where}.range: two finite numbers [LO, HI], not {rng!r}")
+    lo, hi = rng
+    if not lo < hi:
+        raise StudyError(f"{where}.range: LO ({lo}) must be below HI ({hi})")
+    # An integer parameter, and a text one (a count in its text: unit.multipliers), is searched on
+    # whole numbers unless (text only) a tolerance is given.
+    integer = kind == "integer" or (fmt is not None and "tolerance" not in spec)
+    pmin, pmax = prm.get("min"), prm.get("max")
+    if (pmin is not None and lo < pmin) or (pmax is not None and hi > pmax):
+        raise StudyError(f"{where}.range: [{lo}, {hi}] is outside what '{name}' allows ({prm.get('allowed')})")
+    if integer and not all(float(v).is_integer() for v in rng):
+        raise StudyError(f"{where}.range: '{name}' is a whole number: the range's ends must be too, not {rng}")
+    s = {"param": name, "path": path, "kind": kind, "goal": goal, "holds": " ".join(holds.split()),
+         "low": int(lo) if integer else lo, "high": int(hi) if integer else hi,
+         "limits": [pmin if pmin is not None else lo, pmax if pmax is not None else hi]}
+    if fmt is not None:
+        s["format"] = fmt
+    if "grid" in spec and "tolerance" in spec:
+        raise StudyError(f"{where}: give 'grid' or 'tolerance', not both (a grid search is exact to one step)")
+    if "grid" in spec:
+        g = spec["grid"]
+        if not _finite(g) or g <= 0 or (integer and not float(g).is_integer()):
+            raise StudyError(f"{where}.grid: a finite number > 0{' and whole' if integer else ''} (got {g!r})")
+        s["grid"] = int(g) if integer else float(g)
+    elif "tolerance" in spec:
+        t = spec["tolerance"]
+        if kind == "integer":
+            raise StudyError(f"{where}.tolerance: '{name}' is a whole number: search it on a grid (default 1), not a tolerance")
+        if not _finite(t) or t <= 0:
+            raise StudyError(f"{where}.tolerance: a finite number > 0 (got {t!r})")
+        s["tolerance"] = float(t)
+    elif integer:
+        s["grid"] = 1
+    else:
+        s["tolerance"] = (hi - lo) / 1000.0  # a thousandth of the range
     return s
 
 
@@ -272,7 +376,7 @@ def parse_part(raw, where, default_name, lensvp=None):
         axes[key] = values
     search = None
     if raw.get("search") is not None:
-        search = parse_search(raw["search"], platform, axes, options, f"{where}.search")
+        search = parse_search(raw["search"], platform, axes, options, f"{where}.search", lensvp)
     return {"name": name, "platform": platform, "options": options, "axes": axes, "search": search,
             "description": str(raw.get("description", ""))}
 

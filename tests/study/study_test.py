@@ -2,6 +2,7 @@
 """Tests of `lensvp sweep` / `lensvp report` (scripts/study/), as a user drives them.
 
     study_test.py LENSVP WORKDIR TEST     TEST: errors | sweep | search | cluster | papers | report | param_axes | memory
+                                               | rc100_on_dram | param_search | notebook
 
 Each TEST is its own ctest entry (tests/CMakeLists.txt).  Small sweeps: a few rc100 frames a point.
 """
@@ -9,6 +10,7 @@ Each TEST is its own ctest entry (tests/CMakeLists.txt).  Small sweeps: a few rc
 import csv
 import json
 import os
+import re
 import shutil
 import subprocess
 import threading
@@ -83,6 +85,42 @@ def test_errors():
         ("platform: rc100\naxes:\n  interp: [four]\naxes:\n  k: [0.1]\n", "duplicate key 'axes' (first on line 2)"),
         ("platform: rc100\nsearch:\n  clock_mhz: {low: .nan, high: 100}\n", "'low' must be a finite number > 0 (got nan)"),
         ("platform: rc100\nsearch:\n  clock_mhz: {low: 10, high: .inf}\n", "'high' must be a finite number > 0 (got inf)"),
+        # Issue #27: the general search, {param, goal, holds, range}, over any numeric parameter.
+        ("platform: hd720\nsearch: {param: nope, range: [0, 1]}\n",
+         "search.param: unknown parameter 'nope' for platform hd720 (numeric ones: frames, clock_mhz,"),
+        ("platform: rc100\nsearch: {param: interp, range: [0, 1]}\n",
+         "cannot search 'interp' (a choice of four | cache1 | cache2, not a number; numeric ones: frames, clock_mhz,"),
+        ("platform: hd720\nsearch: {param: unit.multipliers, range: [1, 7]}\n",
+         "cannot search 'unit.multipliers' (text, not a number; numeric ones:"),
+        ("platform: hd720\nsearch: {param: fps, range: [50, 60]}\n", "cannot search 'fps' (a choice of 50 | 60"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, goal: smallest, range: [0, 1024]}\n",
+         "search.goal: min (the smallest value that holds) or max (the largest), not 'smallest'"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, range: [1024]}\n", "search.range: two finite numbers [LO, HI], not [1024]"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth}\n", "search.range: two finite numbers [LO, HI], not None"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, range: [0, .nan]}\n", "search.range: two finite numbers"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, range: [512, 0]}\n", "search.range: LO (512) must be below HI (0)"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, range: [-1, 1024]}\n",
+         "search.range: [-1, 1024] is outside what 'output_fifo.depth' allows (0..1048576)"),
+        ("platform: hd720\nsearch: {param: clock_mhz, range: [50, 2000]}\n", "is outside what 'clock_mhz' allows (1..1000)"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, range: [0.5, 10]}\n", "'output_fifo.depth' is a whole number"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, range: [0, 9], tolerance: 1}\n", "search it on a grid"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, range: [0, 9], grid: 1.5}\n", "search.grid: a finite number > 0 and whole"),
+        ("platform: hd720\nsearch:\n  param: output_fifo.depth\n  range: [0, 1024]\n  holds: underruns ==\n",
+         "search.holds: 'holds: underruns ==' does not parse (SyntaxError"),
+        ("platform: hd720\nsearch:\n  param: output_fifo.depth\n  range: [0, 1024]\n  holds: __import__('os').system('x') == 0\n",
+         "search.holds: 'holds: __import__('os').system('x') == 0': Call is not allowed"),
+        ("platform: hd720\nsearch:\n  param: output_fifo.depth\n  range: [0, 1024]\n  holds: underruns + 1\n",
+         "is a value, not a condition"),
+        ("platform: hd720\naxes: {output_fifo: [64]}\nsearch: {param: output_fifo.depth, range: [0, 1024]}\n",
+         "'output_fifo.depth' is searched, so it cannot also be an axis or a fixed option ('output_fifo')"),
+        ("platform: hd720\noptions: {clock.core_mhz: 100}\nsearch: {param: clock_mhz, range: [50, 200]}\n",
+         "'clock_mhz' is searched, so it cannot also be an axis or a fixed option ('clock.core_mhz')"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, rnage: [0, 1]}\n", "search: unknown key 'rnage' (allowed: param, goal,"),
+        ("platform: hd720\nsearch: {param: output_fifo.depth, range: [0, 9], format: '{}'}\n",
+         "only a text parameter takes a format"),
+        ("platform: hd720\nsearch: {param: unit.multipliers, range: [1, 7], format: '{0.__class__}'}\n",
+         "search.format: a text with one '{}' for the searched number"),
+        ("platform: memory\nsearch: {param: dram.tRFC, range: [1, 9]}\n", "a memory study has no search"),
     ]
     for i, (text, needle) in enumerate(cases):
         path = write(f"bad{i}.yaml", text)
@@ -304,6 +342,142 @@ search: {clock_mhz: {low: 20, high: 201.4, tolerance: 1.0}}
     print("search: ok")
 
 
+def test_param_search():
+    """The general search (issue #27): the shipped smallest_hd720.yaml finds the model's smallest
+    720p50 FIFO at 105 MHz (378 pixels) and the fewest multipliers; goal max, a boolean stat, the
+    clock by the general form and by the old one; a search that never brackets, and a holds over a
+    stat the run does not have, fail loudly."""
+    out = os.path.join(WORK, "smallest")
+    p = lensvp("sweep", os.path.join(SRC, "scripts/studies/smallest_hd720.yaml"), "-j", "2", "--out", out, "--quiet")
+    check("3 of 3 points done" in p.stdout and "0 failed" in p.stdout, p.stdout)
+    rows = read_csv(os.path.join(out, "results.csv"))
+    by = {r["part"]: r for r in rows}
+    cols = list(rows[0])
+    check(cols.index("search_param") < cols.index("search_value") < cols.index("search_confirmed"), f"columns {cols[:20]}")
+    check("min_clock_mhz" not in cols, "no clock columns without a clock search")
+    fifo = by["smallest_fifo"]
+    check(fifo["status"] == "ok" and fifo["search_param"] == "output_fifo.depth" and fifo["search_goal"] == "min"
+          and fifo["search_holds"] == "underruns == 0", f"the FIFO search: {fifo}")
+    check(fifo["search_value"] == "378", f"the smallest 720p50 FIFO at 105 MHz is the model's 378, not {fifo['search_value']}")
+    check(fifo["search_beyond"] == "377" and fifo["search_within"] == "379" and fifo["search_confirmed"] == "true",
+          f"confirmed by 377 (underruns) and 379 (none): {fifo}")
+    check(fifo["params.output_fifo.depth"] == "378" and fifo["underruns"] == "0", "the row's stats are the run at 378")
+    with open(os.path.join(out, "points", fifo["point"], "point.json")) as f:
+        res = json.load(f)["search"]
+    probes = {pr["value"]: pr for pr in res["probes"]}
+    check(probes[377]["holds"] is False and probes[377]["underruns"] > 0 and probes[379]["holds"] is True,
+          f"the probes either side: {res['probes']}")
+    check(len(res["probes"]) == int(fifo["search_runs"]) <= 14, f"a bisection of [0, 1024]: {len(res['probes'])} runs")
+    both, horiz = by["fewest_multipliers"], by["fewest_horizontal"]
+    check(both["search_value"] == "7" and both["multipliers.total"] == "42" and both["search_beyond"] == "6",
+          f"N in both units: 7 a channel, 42 in all: {both['search_value']} {both['multipliers.total']}")
+    check(horiz["search_value"] == "4" and horiz["params.unit.multipliers"] == "7,4" and horiz["multipliers.total"] == "33"
+          and horiz["search_confirmed"] == "true", f"7 vertical, 4 horizontal: 33 in all: {horiz}")
+
+    # goal max over a boolean stat; the clock by the general form and by the old one.
+    study = write("general.yaml", """name: general
+parts:
+  - name: most_that_fit
+    platform: hd720
+    options: {frames: 1}
+    search: {param: unit.multipliers, format: '{}', goal: max, holds: multipliers.fits_device, range: [1, 7]}
+  - name: clock_general
+    platform: hd720
+    options: {frames: 2}
+    search: {param: clock_mhz, range: [60, 160], tolerance: 0.5}
+  - name: clock_old
+    platform: rc100
+    options: {frames: 2, interp: cache1}
+    search: {clock_mhz: {grid: 25.175, low: 25.175, high: 100.7}}
+""")
+    out = os.path.join(WORK, "general")
+    p = lensvp("sweep", study, "-j", "2", "--out", out, "--quiet")
+    check("3 of 3 points done" in p.stdout, p.stdout)
+    by = {r["part"]: r for r in read_csv(os.path.join(out, "results.csv"))}
+    most = by["most_that_fit"]
+    check(most["search_goal"] == "max" and most["search_value"] == "6" and most["multipliers.total"] == "36"
+          and most["search_beyond"] == "7" and most["search_within"] == "5", f"the most that fit the 40: {most}")
+    cg, co = by["clock_general"], by["clock_old"]
+    m = float(cg["min_clock_mhz"])
+    check(cg["search_param"] == "clock_mhz" and float(cg["search_value"]) == m and cg["search_tolerance_mhz"] == "0.5"
+          and abs(m - float(cg["required_clock_mhz"])) <= 0.5 and cg["search_confirmed"] == "true",
+          f"the general form of the clock search keeps min_clock_mhz: {m} vs required {cg['required_clock_mhz']}")
+    check(float(cg["clock_above_mhz"]) == float(cg["search_within"]) and float(cg["clock_below_mhz"]) == float(cg["search_beyond"])
+          and int(cg["underruns_below"]) > 0 and int(cg["underruns_above"]) == 0, f"confirming clocks: {cg}")
+    check(co["search_param"] == "clock_mhz" and co["min_clock_mhz"] == "25.175" and co["search_value"] == "25.175"
+          and co["search_goal"] == "min" and co["search_step"] == "25.175", f"the old form: {co}")
+
+    # Never brackets: 720p60 at 105 MHz underruns at any FIFO depth (platform/hd720/README.md).
+    study = write("never.yaml", """name: never
+platform: hd720
+options: {frames: 2, fps: 60}
+search: {param: output_fifo.depth, range: [0, 4096]}
+""")
+    out = os.path.join(WORK, "never")
+    p = lensvp("sweep", study, "--out", out, "--quiet", expect=1)
+    check("0 of 1 points done" in p.stdout and "1 failed" in p.stdout and "never brackets" in p.stdout, p.stdout)
+    [row] = read_csv(os.path.join(out, "results.csv"))
+    check(row["status"] == "failed" and row["search_param"] == "output_fifo.depth" and not row["search_value"], f"{row}")
+    check("the search never brackets the smallest output_fifo.depth for which 'underruns == 0': output_fifo.depth = 4096, "
+          "the range's high end, does not hold (underruns = " in row["error"] and "widen 'range'" in row["error"],
+          f"the reason: {row['error']}")
+    # Holds at the goal end on a grid, and one step past it too: not bracketed either.
+    study = write("at_end.yaml", """name: at_end
+parts:
+  - name: at_end
+    platform: hd720
+    options: {frames: 1}
+    search: {param: output_fifo.depth, range: [400, 1024]}
+  - name: no_such_stat
+    platform: hd720
+    options: {frames: 1}
+    search: {param: output_fifo.depth, range: [0, 1024], holds: underrun == 0}
+""")
+    out = os.path.join(WORK, "at_end")
+    p = lensvp("sweep", study, "-j", "2", "--out", out, "--quiet", expect=1)
+    check("0 of 2 points done" in p.stdout and "2 failed" in p.stdout, p.stdout)
+    by = {r["part"]: r for r in read_csv(os.path.join(out, "results.csv"))}
+    check("one grid step (1) below output_fifo.depth = 400, 399, holds too" in by["at_end"]["error"]
+          and "widen 'range' past it" in by["at_end"]["error"], by["at_end"]["error"])
+    check("holds 'underrun == 0' at output_fifo.depth = 1024: the run has no stat 'underrun' (did you mean underruns"
+          in by["no_such_stat"]["error"], by["no_such_stat"]["error"])
+    print("param_search: ok")
+
+
+def test_notebook():
+    """scripts/study/lensvp_study.py: a sweep's results as a pandas DataFrame, and one point run
+    from Python."""
+    import lensvp_study as ls
+    study = write("nb.yaml", "name: nb\nplatform: hd720\noptions: {frames: 1}\naxes:\n  output_fifo.depth: [377, 378]\n")
+    out = os.path.join(WORK, "nb")
+    lensvp("sweep", study, "-j", "2", "--out", out, "--quiet")
+    os.environ["LENSVP"] = LENSVP
+    df = ls.load(out)
+    check(len(df) == 2 and list(df.columns[:4]) == ["point", "part", "platform", "output_fifo.depth"], f"{df.columns[:6]}")
+    for col in ("output_fifo.depth", "underruns", "output_fps", "bram_blocks.total"):
+        check(df[col].dtype.kind in "if", f"{col} is numeric: {df[col].dtype}")
+    check(df["bram_blocks.fits_device"].dtype.kind in "bO" and set(df["bram_blocks.fits_device"]) == {False},
+          f"booleans: {df['bram_blocks.fits_device'].dtype}")
+    by = df.set_index("output_fifo.depth")
+    check(by.loc[377, "underruns"] > 0 and by.loc[378, "underruns"] == 0, f"377 underruns, 378 does not: {by['underruns']}")
+    stats = ls.run_point("hd720", {"output_fifo.depth": 377}, frames=1, lensvp=LENSVP)
+    check(stats["underruns"] == by.loc[377, "underruns"] and stats["params"]["output_fifo.depth"] == 377,
+          f"run_point = the sweep's point: {stats['underruns']}")
+    f = ls.run_point(platform="hd720", output_fifo__depth=378, frames=1, flat=True)
+    check(f["underruns"] == 0 and f["params.output_fifo.depth"] == 378, "keyword names, flattened stats")
+    for call, needle in [(lambda: ls.load(os.path.join(WORK, "nowhere")), "no such directory"),
+                         (lambda: ls.load(WORK), "not a sweep's output directory"),
+                         (lambda: ls.run_point("hd720", {"output_fifo.dpth": 1}), "unknown run option 'output_fifo.dpth'"),
+                         (lambda: ls.run_point("rc300"), "unknown platform 'rc300'"),
+                         (lambda: ls.run_point("hd720", frames=1, k=5), "exit 2: lensvp run:")]:
+        try:
+            call()
+            fail(f"no error for {needle}")
+        except (ls.StudyError, ls.PointFailed) as e:
+            check(needle in str(e) and "\n" not in str(e), f"{needle!r} in {e}")
+    print("notebook: ok")
+
+
 def test_cluster():
     # The cluster path: the same workflow with the Slurm profile, as far as a dry run.
     study = write("small.yaml", SMALL)
@@ -329,11 +503,13 @@ def test_papers():
     check("FAIL" not in c.stdout and c.stdout.count("PASS") >= 12, "every claim checked")
     p = lensvp("report", out)
     html = open(os.path.join(out, "report.html")).read()
-    check(html.count("<img class='plot' src='data:image/png;base64,") >= 5, "plots embedded")
+    check(html.count("<div class='plot") >= 5 and html.count("* plotly.js v") == 1, "plots drawn, plotly.js embedded once")
     for title in ("Minimum clock per design", "Output frame rate per design", "Frame-store reads per pixel",
                   "Three-point fraction", "Bank utilisation", "Block RAMs", "One frame before and after correction"):
         check(title in html, f"report has '{title}'")
-    check("http://" not in html and "https://" not in html and "<script" not in html, "self-contained")
+    # (plotly.js holds URLs in its own text: what matters is that the page fetches nothing)
+    check(not re.search(r"<(script|link|img|iframe)[^>]*(src|href)\s*=\s*['\"]?(https?:)?//", html, re.I),
+          "self-contained: nothing fetched")
     print("papers: ok")
 
 
@@ -466,4 +642,4 @@ if __name__ == "__main__":
     os.makedirs(WORK)
     {"errors": test_errors, "sweep": test_sweep, "search": test_search, "cluster": test_cluster,
      "papers": test_papers, "report": test_report, "param_axes": test_param_axes, "memory": test_memory,
-     "rc100_on_dram": test_rc100_on_dram}[sys.argv[3]]()
+     "rc100_on_dram": test_rc100_on_dram, "param_search": test_param_search, "notebook": test_notebook}[sys.argv[3]]()
