@@ -305,7 +305,7 @@ add_test(NAME fuzz.study_regressions COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SO
 set_tests_properties(fuzz.study_regressions PROPERTIES ENVIRONMENT LENSVP=$<TARGET_FILE:lensvp>)
 # Views inside a run (README "Inside a run"): the series against the PNGs and the stats, the
 # timeline's event counts, quality against the float reference, the bounds and bad options.
-foreach(t slack counts quality hd720 errors vcd vcd_fifo energy sweep)
+foreach(t slack counts quality hd720 errors vcd vcd_fifo dram_series energy sweep)
   add_test(NAME inside_run.${t} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_trace/inside_run_test.py
            $<TARGET_FILE:lensvp> ${CMAKE_CURRENT_BINARY_DIR}/inside_run_${t} ${t})
 endforeach()

@@ -59,6 +59,7 @@ const dram::DramStats& DramBanks::stats() const {
 
 sc_time DramBanks::write(std::uint64_t addr, std::uint32_t bytes, const sc_time& at) {
   const std::int64_t ready = cycle_at(at);
+  requested_write_ += bytes;
   dram::split_axi(addr, bytes, config().c.axi_burst_bytes(), [&](std::uint64_t a, std::uint32_t n) {
     posted_.push_back(dram::Burst{a, n, true, ready, kPostedTag});
   });
@@ -75,6 +76,7 @@ sc_time DramBanks::write(std::uint64_t addr, std::uint32_t bytes, const sc_time&
 
 sc_time DramBanks::read(std::uint64_t addr, std::uint32_t bytes, const sc_time& at) {
   const std::int64_t ready = cycle_at(at);
+  requested_read_ += bytes;
   submit_posted(ready);
   last_done_ = ready;
   dram::split_axi(addr, bytes, config().c.axi_burst_bytes(), [&](std::uint64_t a, std::uint32_t n) {
@@ -86,6 +88,7 @@ sc_time DramBanks::read(std::uint64_t addr, std::uint32_t bytes, const sc_time& 
 
 sc_time DramBanks::read_line(const std::vector<PixelRead>& reads, const sc_time& start) {
   ++lines_;
+  requested_read_ += reads.size() * std::uint64_t(pixel_bytes_);
   if (reads.empty()) return sc_core::SC_ZERO_TIME;
   deadline_.resize(reads.size());
   std::int64_t last = 0;

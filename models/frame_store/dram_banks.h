@@ -68,6 +68,10 @@ class DramBanks {
   void publish(nlohmann::json& out) const;
   std::uint64_t lines() const { return lines_; }
   std::uint64_t late_lines() const { return late_lines_; }
+  // Bytes asked of the DRAM so far (the run traces' per-line traffic): counted as the requests
+  // arrive, so reading them changes nothing of the schedule (stats() serves what is posted).
+  std::uint64_t requested_read_bytes() const { return requested_read_; }
+  std::uint64_t requested_write_bytes() const { return requested_write_; }
   const dram::DramStats& stats() const;
 
  private:
@@ -80,7 +84,7 @@ class DramBanks {
   Clock core_, dram_clock_;
   int pixel_bytes_;
   std::int64_t budget_;  // the read-ahead, DRAM cycles
-  std::uint64_t lines_ = 0, late_lines_ = 0;
+  std::uint64_t lines_ = 0, late_lines_ = 0, requested_read_ = 0, requested_write_ = 0;
   sc_core::sc_time worst_late_;
   // The line being served: each read's deadline, the latest lateness.
   std::vector<std::int64_t> deadline_;

@@ -11,6 +11,7 @@
 #include "board/board.h"
 #include "output_fifo/output_fifo.h"
 #include "common/display_frames.h"
+#include "frame_store/dram_banks.h"
 #include "frame_store/frame_store.h"
 
 namespace lensvp::cli {
@@ -80,6 +81,7 @@ struct InsideRun::Line {
   std::function<int()> dropped;
   std::function<sc_core::sc_time(int)> frame_start;
   models::FrameStore::BankStats prev[2]{};
+  std::uint64_t prev_dram_read = 0, prev_dram_write = 0;  // the frame store's DRAM, kind ddr
   std::uint64_t prev_three_point = 0;
   // The frame in progress.
   int frame = -1;
@@ -135,7 +137,7 @@ InsideRun::InsideRun(const InsideRunOptions& o) : o_(o) {
 InsideRun::~InsideRun() = default;
 
 namespace {
-std::vector<std::string> line_columns(bool rc100, bool fifo) {
+std::vector<std::string> line_columns(bool rc100, bool fifo, bool dram) {
   std::vector<std::string> c = {"frame",         "line",          "deadline_us",        "last_ready_us",
                                 "slack_clocks",  "last_slack_clocks", "late_pixels",    "first_late_x",
                                 "read_bank",     "source_frame"};
@@ -145,6 +147,8 @@ std::vector<std::string> line_columns(bool rc100, bool fifo) {
   c.push_back(rc100 ? "three_point_pixels" : "line_buffer_rows");
   if (fifo)
     for (const char* k : {"fifo_fill", "fifo_fill_min", "fifo_fill_max"}) c.push_back(k);
+  if (dram)
+    for (const char* k : {"dram_read_bytes", "dram_write_bytes"}) c.push_back(k);
   return c;
 }
 std::vector<std::string> frame_columns(bool rc100) {
@@ -175,7 +179,7 @@ void InsideRun::attach(const platform::BoardView& b) {
   v.frame_start = b.frame_start;
   const bool unit_counts_three_point = bool(b.three_point);
   if (!o_.series.empty()) {
-    lines_ = std::make_unique<trace::CsvTable>(o_.series, line_columns(unit_counts_three_point, bool(b.fifo_fill)));
+    lines_ = std::make_unique<trace::CsvTable>(o_.series, line_columns(unit_counts_three_point, bool(b.fifo_fill), b.store->dram() != nullptr));
     if (b.output_fifo) b.output_fifo->track_line_fill();
   }
   if (!o_.frame_series.empty())
@@ -402,9 +406,15 @@ void InsideRun::hook(models::FrameStore& store, models::DisplayFrames& display) 
         const auto [least, most] = v.output_fifo->line_fill_range();
         t.cell(std::int64_t(v.fifo_fill())).cell(std::int64_t(least)).cell(std::int64_t(most));
       }
+      if (const models::DramBanks* d = v.store->dram()) {
+        t.cell(std::int64_t(d->requested_read_bytes() - v.prev_dram_read));
+        t.cell(std::int64_t(d->requested_write_bytes() - v.prev_dram_write));
+      }
       t.end_row();
     }
     v.prev[0] = now[0], v.prev[1] = now[1];
+    if (const models::DramBanks* d = v.store->dram())
+      v.prev_dram_read = d->requested_read_bytes(), v.prev_dram_write = d->requested_write_bytes();
     if (timeline_) {
       const double begin = us(l.first_deadline), dur = us(l.last_deadline) + v.pixel_us - begin;
       char args[128];

@@ -38,8 +38,8 @@ PALETTE = ["#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3", "#937860", "#d
            "#64b5cd"]
 BRAM_PARTS = ["bram_blocks.correction", "bram_blocks.interpolation", "bram_blocks.output_fifo", "bram_blocks.line_buffer",
               "bram_blocks.mesh", "bram_blocks.fir_bank", "bram_blocks.fixed"]
-MAX_SERIES_POINTS = 12
-AVG = 8  # lines the frame-store traffic is averaged over  # points drawn inside a run (the first ones that recorded a series)
+MAX_SERIES_POINTS = 12  # points drawn inside a run (the first ones that recorded a series)
+AVG = 8  # lines the frame-store traffic is averaged over
 num = P.num
 
 
@@ -624,6 +624,30 @@ class Report:
             blocks.append(("html", "<p class='note'>Each bank's SRAM cycles booked (reads and writes) over "
                                    f"the clock cycles of the same time, averaged over {AVG} lines; above 1 the "
                                    "single port is oversubscribed.</p>"))
+        # DRAM traffic (a frame store in DRAM): bytes asked a line, as GB/s over the same time
+        facets = []
+        for r, cols in data:
+            t = cols["deadline_us"]
+            rd, wr = cols.get("dram_read_bytes"), cols.get("dram_write_bytes")
+            if not rd or not wr or len(t) < 2:
+                continue
+            traces = []
+            for name, col, colour in (("reads", rd, PALETTE[0]), ("writes", wr, PALETTE[1])):
+                ys = []
+                for i in range(len(t)):
+                    j = max(0, i - AVG)
+                    span = (t[i] - t[j]) if i > j and t[i] is not None and t[j] is not None else None
+                    ys.append(sum(v or 0 for v in col[j + 1:i + 1]) / span / 1000 if span and span > 0 else None)
+                traces.append({"name": name, "x": ms(cols), "y": ys, "kind": "line", "color": colour})
+            peak = num(r.get("counters.frame_store.dram.peak_gbps"))
+            facets.append(facet(r, traces, hlines=[(peak, "the DRAM's peak")] if peak else []))
+        if facets:
+            add_run_view("dram_traffic", "Frame-store DRAM traffic over the frames", "simulated time (ms)", "GB/s",
+                         facets)
+            blocks.append(("html", "<p class='note'>Bytes the frame store asked of its DRAM (the reader's pixel "
+                                   f"reads, the decoder's write bursts) over the same time, averaged over {AVG} "
+                                   "lines, against the device's peak.</p>"))
+            idle = []
         if idle:
             blocks.append(("html", "<p class='constant'>" + html.escape(", ".join(idle)) +
                            ": no SRAM bank cycles in the series (a DRAM frame store: its traffic is in the "

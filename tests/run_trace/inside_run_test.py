@@ -337,6 +337,24 @@ def test_vcd_fifo():
     print(f"vcd_fifo: {len(fill) - 1} fifo_fill changes over one frame, {len(values)} values, up to {max(values)}")
 
 
+def test_dram_series():
+    """A frame store in DRAM: the line series has the bytes asked of it a line, which add up to the
+    controller's own counts (reads exactly; writes but the last line's, posted after the last row)."""
+    d = fresh("dram_series")
+    run("run", "--platform", "rc100", "--frames", "3", "--quiet", "--set", "frame_store.kind=ddr",
+        "--series", d + "/l.csv", "--stats", d + "/s.json")
+    lines = rows(d + "/l.csv")
+    dram = json.load(open(d + "/s.json"))["counters"]["frame_store"]["dram"]
+    read = sum(int(r["dram_read_bytes"]) for r in lines)
+    written = sum(int(r["dram_write_bytes"]) for r in lines)
+    check(read == dram["bytes_read"], f"the series reads {read} bytes, the DRAM served {dram['bytes_read']}")
+    check(0 <= dram["bytes_written"] - written <= 640 * 3, f"the series writes {written}, the DRAM {dram['bytes_written']}")
+    check(max(int(r["dram_read_bytes"]) for r in lines) > 0, "no line reads the DRAM")
+    run("run", "--platform", "rc100", "--frames", "1", "--quiet", "--series", d + "/sram.csv")
+    check("dram_read_bytes" not in open(d + "/sram.csv").readline(), "an SRAM frame store has DRAM columns")
+    print(f"dram_series: {read} bytes read, {written} written over {len(lines)} lines")
+
+
 def test_energy():
     def energy(*args):
         return json.loads(run("energy", "--json", *args).stdout)
@@ -370,5 +388,6 @@ def test_sweep():
 
 
 {"slack": test_slack, "counts": test_counts, "quality": test_quality, "hd720": test_hd720,
- "errors": test_errors, "vcd": test_vcd, "vcd_fifo": test_vcd_fifo, "energy": test_energy,
+ "errors": test_errors, "vcd": test_vcd, "vcd_fifo": test_vcd_fifo, "dram_series": test_dram_series,
+ "energy": test_energy,
  "sweep": test_sweep}[TEST]()

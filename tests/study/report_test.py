@@ -148,6 +148,14 @@ def main():
         check(needle in p.stderr and p.stderr.count("\n") == 1 and "Traceback" not in p.stderr,
               f"{bad}: {p.stderr}")
         check(not os.path.exists(os.path.join(WORK, "bad_out")), "nothing written for a bad study")
+    # A frame store in DRAM: its traffic over the frames, against the device's peak.
+    dd = write("dram.yaml", "name: dram\nplatform: rc100\noptions: {frames: 2, series: true, frame_store.kind: ddr}\n"
+                            "axes: {interp: [cache1]}\n")
+    lensvp("sweep", dd, "-j", "2", "--out", os.path.join(WORK, "dram_out"))
+    lensvp("report", os.path.join(WORK, "dram_out"))
+    page = open(os.path.join(WORK, "dram_out", "report.html")).read()
+    check("Frame-store DRAM traffic over the frames" in page and ("the DRAM&#x27;s peak" in page or "the DRAM's peak" in page),
+          "the DRAM's traffic inside the run, against its peak")
     print("report views: ok")
 
 
